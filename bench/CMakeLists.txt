@@ -1,0 +1,1 @@
+# filled in as the layer is built

@@ -1,0 +1,16 @@
+# The simulation library. It depends on Eigen and OpenMP only: no gRPC, protobuf, SQLite
+# or HDF5 (DESIGN.md §1); the worker maps service types onto these config structs.
+add_library(sorter_engine STATIC
+  core/run_observer.cc
+  fluid/twin_jet.cc
+  adjust/integrators.cc
+  adjust/sorter_geometry_2d.cc
+  adjust/flight_2d.cc
+  adjust/representative_particles.cc
+  adjust/objective.cc
+  adjust/genetic_algorithm.cc
+  adjust/adjustment_table.cc
+  adjust/adjustment_study.cc
+  adjust/seed_materials.cc)
+target_include_directories(sorter_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sorter_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -1,0 +1,11 @@
+add_library(sorter_storage STATIC
+  status.cc
+  sqlite_job_store.cc
+  result_file.cc)
+target_include_directories(sorter_storage PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sorter_storage PUBLIC SQLite::SQLite3 PRIVATE hdf5::hdf5 Threads::Threads)
+
+# Result files in terms of the API messages; shared by the worker (writes) and the server
+# (reads), so that both see one layout.
+add_library(sorter_result_tables STATIC result_tables.cc)
+target_link_libraries(sorter_result_tables PUBLIC sorter_storage sorter_proto)

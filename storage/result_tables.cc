@@ -1,0 +1,225 @@
+#include "storage/result_tables.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/reflection.h>
+
+#include <cmath>
+#include <map>
+
+#include "storage/result_file.h"
+
+namespace sorter::storage {
+namespace {
+
+namespace pb = google::protobuf;
+
+constexpr int kFormatVersion = 1;
+
+// Units of result fields, by field name; dimensionless when absent.
+const std::map<std::string, std::string>& Units() {
+  static const std::map<std::string, std::string> units = {
+      {"belt_velocity", "m/s"},       {"particle_velocity", "m/s"},   {"delta_alpha_deg", "deg"},
+      {"delta_beta_deg", "deg"},      {"delta_x_c", "m"},             {"delta_x_n", "m"},
+      {"alpha_deg", "deg"},           {"beta_deg", "deg"},            {"x_c", "m"},
+      {"x_n", "m"},                   {"activation_duration", "s"},   {"activation_offset", "s"},
+      {"edge_x", "m"},                {"activation_x", "m"},          {"accept_x", "m"},
+      {"term_distance", "m"},         {"term_crossing", "m"},         {"term_angle", "deg"},
+      {"mass", "kg"},                 {"projection_area_min", "m^2"}, {"projection_area_max", "m^2"},
+      {"time_step", "s"},             {"end_point_error", "m"},       {"wall_time_seconds", "s"},
+  };
+  return units;
+}
+
+std::string UnitsOf(const std::string& field) {
+  auto it = Units().find(field);
+  return it == Units().end() ? "1" : it->second;
+}
+
+// One column per scalar field of `descriptor`; repeated/message fields are not columns.
+template <class RepeatedRows>
+Table RowsToTable(const pb::Descriptor* descriptor, const RepeatedRows& rows) {
+  Table table;
+  for (int f = 0; f < descriptor->field_count(); ++f) {
+    const pb::FieldDescriptor* field = descriptor->field(f);
+    if (field->is_repeated() || field->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) continue;
+    if (field->cpp_type() == pb::FieldDescriptor::CPPTYPE_STRING) {
+      TextColumn col{field->name(), "", {}};
+      for (const auto& row : rows) col.values.push_back(row.GetReflection()->GetString(row, field));
+      table.text.push_back(std::move(col));
+      continue;
+    }
+    NumericColumn col{field->name(), UnitsOf(field->name()), "", {}};
+    for (const auto& row : rows) {
+      const pb::Reflection* r = row.GetReflection();
+      double v = 0.0;
+      switch (field->cpp_type()) {
+        case pb::FieldDescriptor::CPPTYPE_DOUBLE: v = r->GetDouble(row, field); break;
+        case pb::FieldDescriptor::CPPTYPE_FLOAT: v = r->GetFloat(row, field); break;
+        case pb::FieldDescriptor::CPPTYPE_INT32: v = r->GetInt32(row, field); break;
+        case pb::FieldDescriptor::CPPTYPE_INT64: v = static_cast<double>(r->GetInt64(row, field)); break;
+        case pb::FieldDescriptor::CPPTYPE_UINT32: v = r->GetUInt32(row, field); break;
+        case pb::FieldDescriptor::CPPTYPE_UINT64: v = static_cast<double>(r->GetUInt64(row, field)); break;
+        case pb::FieldDescriptor::CPPTYPE_BOOL: v = r->GetBool(row, field) ? 1.0 : 0.0; break;
+        case pb::FieldDescriptor::CPPTYPE_ENUM: v = r->GetEnumValue(row, field); break;
+        default: break;
+      }
+      col.values.push_back(v);
+    }
+    table.numeric.push_back(std::move(col));
+  }
+  return table;
+}
+
+// Fills `rows` from a table; columns without a field of that name are ignored, so newer
+// files with extra columns still read.
+template <class Row>
+Status TableToRows(const Table& table, pb::RepeatedPtrField<Row>* rows) {
+  const size_t n = table.rows();
+  for (size_t i = 0; i < n; ++i) rows->Add();
+  const pb::Descriptor* descriptor = Row::descriptor();
+  for (const NumericColumn& col : table.numeric) {
+    const pb::FieldDescriptor* field = descriptor->FindFieldByName(col.name);
+    if (!field || field->is_repeated()) continue;
+    for (size_t i = 0; i < n; ++i) {
+      Row& row = (*rows)[static_cast<int>(i)];
+      const pb::Reflection* r = row.GetReflection();
+      const double v = col.values[i];
+      switch (field->cpp_type()) {
+        case pb::FieldDescriptor::CPPTYPE_DOUBLE: r->SetDouble(&row, field, v); break;
+        case pb::FieldDescriptor::CPPTYPE_FLOAT: r->SetFloat(&row, field, static_cast<float>(v)); break;
+        case pb::FieldDescriptor::CPPTYPE_INT32: r->SetInt32(&row, field, static_cast<int32_t>(std::llround(v))); break;
+        case pb::FieldDescriptor::CPPTYPE_INT64: r->SetInt64(&row, field, std::llround(v)); break;
+        case pb::FieldDescriptor::CPPTYPE_UINT32: r->SetUInt32(&row, field, static_cast<uint32_t>(std::llround(v))); break;
+        case pb::FieldDescriptor::CPPTYPE_UINT64: r->SetUInt64(&row, field, static_cast<uint64_t>(std::llround(v))); break;
+        case pb::FieldDescriptor::CPPTYPE_BOOL: r->SetBool(&row, field, v != 0.0); break;
+        case pb::FieldDescriptor::CPPTYPE_ENUM: r->SetEnumValue(&row, field, static_cast<int>(std::llround(v))); break;
+        default: break;
+      }
+    }
+  }
+  for (const TextColumn& col : table.text) {
+    const pb::FieldDescriptor* field = descriptor->FindFieldByName(col.name);
+    if (!field || field->is_repeated() || field->cpp_type() != pb::FieldDescriptor::CPPTYPE_STRING) continue;
+    for (size_t i = 0; i < n; ++i) {
+      Row& row = (*rows)[static_cast<int>(i)];
+      row.GetReflection()->SetString(&row, field, col.values[i]);
+    }
+  }
+  return Status::Ok();
+}
+
+#define RETURN_IF_ERROR(expr)          \
+  do {                                 \
+    Status _s = (expr);                \
+    if (!_s.ok()) return _s;           \
+  } while (0)
+
+std::string BaseName(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+Status WriteResultFile(const std::string& final_path, const std::string& job_id, const std::string& run_kind,
+                       const std::string& scenario_json, const v1::Results& results) {
+  ResultFileWriter w;
+  RETURN_IF_ERROR(w.Create(final_path));
+  RETURN_IF_ERROR(w.SetStringAttribute("/", "format", "sorter-result"));
+  RETURN_IF_ERROR(w.SetNumberAttribute("/", "format_version", kFormatVersion));
+  RETURN_IF_ERROR(w.SetStringAttribute("/", "job_id", job_id));
+  RETURN_IF_ERROR(w.SetStringAttribute("/", "run_kind", run_kind));
+  RETURN_IF_ERROR(w.WriteText("/scenario", scenario_json));
+  const v1::Provenance& p = results.provenance();
+  RETURN_IF_ERROR(w.SetStringAttribute("/provenance", "engine_version", p.engine_version()));
+  RETURN_IF_ERROR(w.SetStringAttribute("/provenance", "git_commit", p.git_commit()));
+  // Seeds may exceed 2^53: exact as a string, convenient as a number.
+  RETURN_IF_ERROR(w.SetStringAttribute("/provenance", "seed_decimal", std::to_string(p.seed())));
+  RETURN_IF_ERROR(w.SetNumberAttribute("/provenance", "seed", static_cast<double>(p.seed())));
+  RETURN_IF_ERROR(w.SetNumberAttribute("/provenance", "threads", p.threads()));
+  RETURN_IF_ERROR(w.SetNumberAttribute("/provenance", "wall_time_seconds", p.wall_time_seconds()));
+  RETURN_IF_ERROR(w.SetStringAttribute("/provenance", "created_utc", p.created_utc()));
+  RETURN_IF_ERROR(w.SetStringAttribute("/provenance", "host", p.host()));
+
+  if (results.has_adjustment()) {
+    const v1::AdjustmentResult& a = results.adjustment();
+    RETURN_IF_ERROR(w.WriteTable("/adjustment/table", RowsToTable(v1::AdjustmentRow::descriptor(), a.rows())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/adjustment/particles", RowsToTable(v1::RepresentativeParticleRow::descriptor(), a.particles())));
+    const v1::WorkPrecision& wp = a.work_precision();
+    RETURN_IF_ERROR(w.WriteTable("/adjustment/work_precision",
+                                 RowsToTable(v1::WorkPrecisionRow::descriptor(), wp.rows())));
+    RETURN_IF_ERROR(w.SetStringAttribute("/adjustment/work_precision", "material", wp.material()));
+    RETURN_IF_ERROR(w.SetNumberAttribute("/adjustment/work_precision", "belt_velocity", wp.belt_velocity()));
+    RETURN_IF_ERROR(w.SetNumberAttribute("/adjustment/work_precision", "particle_velocity", wp.particle_velocity()));
+    RETURN_IF_ERROR(
+        w.SetNumberAttribute("/adjustment/work_precision", "reference_uncertainty", wp.reference_uncertainty()));
+  }
+  return w.Commit();
+}
+
+Status ReadResultFile(const std::string& path, v1::Results* out, std::string* scenario_json) {
+  ResultFileReader r;
+  RETURN_IF_ERROR(r.Open(path));
+  std::string format;
+  RETURN_IF_ERROR(r.ReadStringAttribute("/", "format", &format));
+  if (format != "sorter-result") return Status::Corruption(path + ": not a sorter result file");
+  double version = 0;
+  RETURN_IF_ERROR(r.ReadNumberAttribute("/", "format_version", &version));
+  if (version > kFormatVersion) {
+    return Status::FailedPrecondition(path + ": format_version " + std::to_string(static_cast<int>(version)) +
+                                      " is newer than this build reads");
+  }
+  v1::Results results;
+  std::string job_id;
+  RETURN_IF_ERROR(r.ReadStringAttribute("/", "job_id", &job_id));
+  results.set_job("jobs/" + job_id);
+  results.set_result_file(BaseName(path));
+  if (scenario_json) RETURN_IF_ERROR(r.ReadText("/scenario", scenario_json));
+
+  v1::Provenance* p = results.mutable_provenance();
+  std::string text, seed;
+  double number = 0;
+  RETURN_IF_ERROR(r.ReadStringAttribute("/provenance", "engine_version", &text));
+  p->set_engine_version(text);
+  RETURN_IF_ERROR(r.ReadStringAttribute("/provenance", "git_commit", &text));
+  p->set_git_commit(text);
+  RETURN_IF_ERROR(r.ReadStringAttribute("/provenance", "seed_decimal", &seed));
+  p->set_seed(std::stoull(seed));
+  RETURN_IF_ERROR(r.ReadNumberAttribute("/provenance", "threads", &number));
+  p->set_threads(static_cast<int32_t>(number));
+  RETURN_IF_ERROR(r.ReadNumberAttribute("/provenance", "wall_time_seconds", &number));
+  p->set_wall_time_seconds(number);
+  RETURN_IF_ERROR(r.ReadStringAttribute("/provenance", "created_utc", &text));
+  p->set_created_utc(text);
+  RETURN_IF_ERROR(r.ReadStringAttribute("/provenance", "host", &text));
+  p->set_host(text);
+
+  std::string kind;
+  RETURN_IF_ERROR(r.ReadStringAttribute("/", "run_kind", &kind));
+  if (kind == "adjustment") {
+    v1::AdjustmentResult* a = results.mutable_adjustment();
+    Table table;
+    RETURN_IF_ERROR(r.ReadTable("/adjustment/table", &table));
+    RETURN_IF_ERROR(TableToRows(table, a->mutable_rows()));
+    RETURN_IF_ERROR(r.ReadTable("/adjustment/particles", &table));
+    RETURN_IF_ERROR(TableToRows(table, a->mutable_particles()));
+    v1::WorkPrecision* wp = a->mutable_work_precision();
+    RETURN_IF_ERROR(r.ReadTable("/adjustment/work_precision", &table));
+    RETURN_IF_ERROR(TableToRows(table, wp->mutable_rows()));
+    RETURN_IF_ERROR(r.ReadStringAttribute("/adjustment/work_precision", "material", &text));
+    wp->set_material(text);
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/adjustment/work_precision", "belt_velocity", &number));
+    wp->set_belt_velocity(number);
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/adjustment/work_precision", "particle_velocity", &number));
+    wp->set_particle_velocity(number);
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/adjustment/work_precision", "reference_uncertainty", &number));
+    wp->set_reference_uncertainty(number);
+  } else {
+    return Status::FailedPrecondition(path + ": run kind '" + kind + "' is not known to this build");
+  }
+  *out = std::move(results);
+  return Status::Ok();
+}
+
+}  // namespace sorter::storage

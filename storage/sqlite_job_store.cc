@@ -1,0 +1,755 @@
+// SQLite implementation of JobStore. One connection guarded by one mutex: the store is
+// shared by the server's request threads and its lease reaper, and SQLite serialises
+// writers anyway, so a connection pool would buy nothing but lock contention.
+#include <sqlite3.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <random>
+#include <string_view>
+#include <unordered_map>
+
+#include "storage/job_store.h"
+
+namespace sorter::storage {
+
+bool IsTerminal(JobState s) {
+  return s == JobState::kSucceeded || s == JobState::kFailed || s == JobState::kCancelled;
+}
+
+const char* JobStateName(JobState s) {
+  switch (s) {
+    case JobState::kQueued: return "QUEUED";
+    case JobState::kRunning: return "RUNNING";
+    case JobState::kSucceeded: return "SUCCEEDED";
+    case JobState::kFailed: return "FAILED";
+    case JobState::kCancelled: return "CANCELLED";
+  }
+  return "UNKNOWN";
+}
+
+namespace {
+
+// sorter.v1.JobStage value a freshly leased job reports until the worker's first heartbeat.
+constexpr int kStagePreparing = 2;
+constexpr int kDefaultPageSize = 50;
+constexpr int kMaxPageSize = 1000;
+
+// Append only. An applied migration is never edited: databases in the field already ran
+// it, and the version number is all that records what they ran.
+constexpr std::array<std::string_view, 1> kMigrations = {
+    // 1: the jobs table.
+    R"sql(
+CREATE TABLE jobs (
+  seq                  INTEGER PRIMARY KEY AUTOINCREMENT,
+  id                   TEXT    NOT NULL UNIQUE,
+  tenant               TEXT    NOT NULL CHECK (tenant <> ''),
+  request_id           TEXT    NOT NULL DEFAULT '',
+  kind                 TEXT    NOT NULL DEFAULT '',
+  label                TEXT    NOT NULL DEFAULT '',
+  priority             INTEGER NOT NULL DEFAULT 0,
+  spec                 BLOB    NOT NULL,
+  state                INTEGER NOT NULL CHECK (state BETWEEN 1 AND 5),
+  stage                INTEGER NOT NULL DEFAULT 0,
+  progress_fraction    REAL    NOT NULL DEFAULT 0,
+  progress_detail      TEXT    NOT NULL DEFAULT '',
+  progress_eta_seconds REAL    NOT NULL DEFAULT -1,
+  progress_step_index  INTEGER NOT NULL DEFAULT 0,
+  progress_step_count  INTEGER NOT NULL DEFAULT 0,
+  create_time_us       INTEGER NOT NULL,
+  start_time_us        INTEGER NOT NULL DEFAULT 0,
+  end_time_us          INTEGER NOT NULL DEFAULT 0,
+  update_time_us       INTEGER NOT NULL,
+  attempts             INTEGER NOT NULL DEFAULT 0,
+  max_attempts         INTEGER NOT NULL CHECK (max_attempts >= 1),
+  worker_id            TEXT    NOT NULL DEFAULT '',
+  lease_token          TEXT    NOT NULL DEFAULT '',
+  lease_expire_us      INTEGER NOT NULL DEFAULT 0,
+  cancel_requested     INTEGER NOT NULL DEFAULT 0,
+  error_code           INTEGER NOT NULL DEFAULT 0,
+  error_message        TEXT    NOT NULL DEFAULT '',
+  result_file          TEXT    NOT NULL DEFAULT ''
+);
+CREATE UNIQUE INDEX jobs_tenant_request ON jobs (tenant, request_id) WHERE request_id <> '';
+CREATE INDEX jobs_queue ON jobs (state, priority DESC, seq);
+CREATE INDEX jobs_tenant_seq ON jobs (tenant, seq);
+)sql",
+};
+
+// Column order must match ReadRecord().
+#define JOB_COLUMNS                                                                     \
+  "id, seq, tenant, request_id, kind, label, priority, spec, state, stage, "            \
+  "progress_fraction, progress_detail, progress_eta_seconds, progress_step_index, "     \
+  "progress_step_count, create_time_us, start_time_us, end_time_us, update_time_us, "   \
+  "attempts, max_attempts, worker_id, lease_token, lease_expire_us, cancel_requested, " \
+  "error_code, error_message, result_file"
+
+constexpr const char* kSelectById = "SELECT " JOB_COLUMNS " FROM jobs WHERE id = ?1";
+constexpr const char* kSelectByTenantId =
+    "SELECT " JOB_COLUMNS " FROM jobs WHERE id = ?1 AND tenant = ?2";
+constexpr const char* kSelectByRequest =
+    "SELECT " JOB_COLUMNS " FROM jobs WHERE tenant = ?1 AND request_id = ?2 AND request_id <> ''";
+// One statement for every filter combination: NULL / '' disable a filter, so there is
+// never a reason to splice anything into the SQL text.
+constexpr const char* kSelectPage = "SELECT " JOB_COLUMNS
+                                    " FROM jobs WHERE tenant = ?1 AND seq > ?2"
+                                    " AND (?3 IS NULL OR state = ?3) AND (?4 = '' OR kind = ?4)"
+                                    " ORDER BY seq ASC LIMIT ?5";
+constexpr const char* kInsert =
+    "INSERT INTO jobs (id, tenant, request_id, kind, label, priority, spec, state, "
+    "create_time_us, update_time_us, max_attempts) "
+    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, 1, ?8, ?8, ?9)";
+constexpr const char* kCancelQueued =
+    "UPDATE jobs SET state = 5, cancel_requested = 1, end_time_us = ?2, update_time_us = ?2 "
+    "WHERE id = ?1 AND state = 1";
+constexpr const char* kCancelRunning =
+    "UPDATE jobs SET cancel_requested = 1, update_time_us = ?2 WHERE id = ?1 AND state = 2";
+constexpr const char* kNextQueued =
+    "SELECT id FROM jobs WHERE state = 1 ORDER BY priority DESC, seq ASC LIMIT 1";
+// A new attempt starts from scratch, so the previous attempt's progress is dropped.
+constexpr const char* kLease =
+    "UPDATE jobs SET state = 2, worker_id = ?2, lease_token = ?3, lease_expire_us = ?4, "
+    "attempts = attempts + 1, start_time_us = CASE WHEN start_time_us = 0 THEN ?5 ELSE "
+    "start_time_us END, update_time_us = ?5, stage = ?6, error_code = 0, error_message = '', "
+    "progress_fraction = 0, progress_detail = '', progress_eta_seconds = -1, "
+    "progress_step_index = 0, progress_step_count = 0 "
+    "WHERE id = ?1 AND state = 1";
+constexpr const char* kHeartbeat =
+    "UPDATE jobs SET stage = ?3, progress_fraction = ?4, progress_detail = ?5, "
+    "progress_eta_seconds = ?6, progress_step_index = ?7, progress_step_count = ?8, "
+    "lease_expire_us = ?9, update_time_us = ?10 "
+    "WHERE id = ?1 AND lease_token = ?2 AND state = 2 "
+    "RETURNING cancel_requested";
+// Terminal transitions drop the token (so it can never match again) but keep worker_id as
+// the record of who ran the last attempt.
+constexpr const char* kComplete =
+    "UPDATE jobs SET state = 3, result_file = ?3, progress_fraction = 1, end_time_us = ?4, "
+    "update_time_us = ?4, lease_token = '', lease_expire_us = 0 "
+    "WHERE id = ?1 AND lease_token = ?2 AND state = 2";
+constexpr const char* kFail =
+    "UPDATE jobs SET state = 4, error_code = ?3, error_message = ?4, end_time_us = ?5, "
+    "update_time_us = ?5, lease_token = '', lease_expire_us = 0 "
+    "WHERE id = ?1 AND lease_token = ?2 AND state = 2";
+constexpr const char* kAckCancel =
+    "UPDATE jobs SET state = 5, end_time_us = ?3, update_time_us = ?3, lease_token = '', "
+    "lease_expire_us = 0 WHERE id = ?1 AND lease_token = ?2 AND state = 2";
+constexpr const char* kSelectExpired =
+    "SELECT id, attempts, max_attempts, cancel_requested FROM jobs "
+    "WHERE state = 2 AND lease_expire_us < ?1 ORDER BY seq ASC";
+constexpr const char* kExpireToQueued =
+    "UPDATE jobs SET state = 1, worker_id = '', lease_token = '', lease_expire_us = 0, "
+    "update_time_us = ?2 WHERE id = ?1 AND state = 2";
+constexpr const char* kExpireToFailed =
+    "UPDATE jobs SET state = 4, error_code = ?3, error_message = ?4, end_time_us = ?2, "
+    "update_time_us = ?2, lease_token = '', lease_expire_us = 0 WHERE id = ?1 AND state = 2";
+constexpr const char* kExpireToCancelled =
+    "UPDATE jobs SET state = 5, end_time_us = ?2, update_time_us = ?2, lease_token = '', "
+    "lease_expire_us = 0 WHERE id = ?1 AND state = 2";
+constexpr const char* kSelectState = "SELECT state FROM jobs WHERE id = ?1";
+
+Status SqliteError(sqlite3* db, int rc, std::string_view what) {
+  std::string msg = "sqlite: ";
+  msg += what;
+  msg += ": ";
+  // sqlite3_errmsg describes the most recent failure on the connection, which for a
+  // failed open/prepare/step is the one at hand; errstr is the fallback without a handle.
+  msg += db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+  const int primary = rc & 0xff;
+  if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB) return Status::Corruption(msg);
+  return Status::IoError(msg);
+}
+
+int64_t WallClockMicros() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string ColumnText(sqlite3_stmt* st, int col) {
+  const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(st, col));
+  if (p == nullptr) return {};
+  return std::string(p, static_cast<size_t>(sqlite3_column_bytes(st, col)));
+}
+
+std::string ColumnBlob(sqlite3_stmt* st, int col) {
+  // column_blob returns NULL for a zero-length blob.
+  const auto* p = static_cast<const char*>(sqlite3_column_blob(st, col));
+  if (p == nullptr) return {};
+  return std::string(p, static_cast<size_t>(sqlite3_column_bytes(st, col)));
+}
+
+void ReadRecord(sqlite3_stmt* st, JobRecord* r) {
+  int c = 0;
+  r->id = ColumnText(st, c++);
+  r->seq = sqlite3_column_int64(st, c++);
+  r->tenant = ColumnText(st, c++);
+  r->request_id = ColumnText(st, c++);
+  r->kind = ColumnText(st, c++);
+  r->label = ColumnText(st, c++);
+  r->priority = sqlite3_column_int(st, c++);
+  r->spec = ColumnBlob(st, c++);
+  r->state = static_cast<JobState>(sqlite3_column_int(st, c++));
+  r->stage = sqlite3_column_int(st, c++);
+  r->progress.fraction = sqlite3_column_double(st, c++);
+  r->progress.detail = ColumnText(st, c++);
+  r->progress.eta_seconds = sqlite3_column_double(st, c++);
+  r->progress.step_index = sqlite3_column_int64(st, c++);
+  r->progress.step_count = sqlite3_column_int64(st, c++);
+  r->create_time_us = sqlite3_column_int64(st, c++);
+  r->start_time_us = sqlite3_column_int64(st, c++);
+  r->end_time_us = sqlite3_column_int64(st, c++);
+  r->update_time_us = sqlite3_column_int64(st, c++);
+  r->attempts = sqlite3_column_int(st, c++);
+  r->max_attempts = sqlite3_column_int(st, c++);
+  r->worker_id = ColumnText(st, c++);
+  r->lease_token = ColumnText(st, c++);
+  r->lease_expire_us = sqlite3_column_int64(st, c++);
+  r->cancel_requested = sqlite3_column_int(st, c++) != 0;
+  r->error_code = sqlite3_column_int(st, c++);
+  r->error_message = ColumnText(st, c++);
+  r->result_file = ColumnText(st, c++);
+}
+
+// A cached statement in use. Resetting on scope exit matters: a statement left mid-step
+// keeps a read transaction open, which in WAL mode pins the WAL and blocks checkpoints.
+class Stmt {
+ public:
+  explicit Stmt(sqlite3_stmt* st) : st_(st) {}
+  ~Stmt() {
+    if (st_ != nullptr) {
+      sqlite3_reset(st_);
+      sqlite3_clear_bindings(st_);
+    }
+  }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+
+  void Bind(int i, std::string_view v) {
+    sqlite3_bind_text(st_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+  }
+  void BindBlob(int i, std::string_view v) {
+    // A non-null pointer with size 0 binds an empty blob, not NULL (spec is NOT NULL).
+    static const char kEmpty = 0;
+    sqlite3_bind_blob(st_, i, v.empty() ? &kEmpty : v.data(), static_cast<int>(v.size()),
+                      SQLITE_TRANSIENT);
+  }
+  void Bind(int i, int64_t v) { sqlite3_bind_int64(st_, i, v); }
+  void Bind(int i, int v) { sqlite3_bind_int(st_, i, v); }
+  void Bind(int i, double v) { sqlite3_bind_double(st_, i, v); }
+  void BindNull(int i) { sqlite3_bind_null(st_, i); }
+
+  // SQLITE_ROW, SQLITE_DONE or an error code.
+  int Step() { return sqlite3_step(st_); }
+  sqlite3_stmt* get() const { return st_; }
+
+ private:
+  sqlite3_stmt* st_;
+};
+
+class SqliteJobStore final : public JobStore {
+ public:
+  SqliteJobStore() {
+    std::random_device rd;
+    std::seed_seq seq{rd(), rd(), rd(), rd(), rd(), rd(), rd(), rd()};
+    rng_.seed(seq);
+  }
+
+  ~SqliteJobStore() override {
+    for (auto& [sql, st] : cache_) sqlite3_finalize(st);
+    // close_v2 so that a leaked statement cannot keep the handle (and the file) open.
+    if (db_ != nullptr) sqlite3_close_v2(db_);
+  }
+
+  Status Open(const std::string& path) {
+    const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
+    path_ = path;
+    int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+    if (rc != SQLITE_OK) return Err(rc, "open");
+    sqlite3_extended_result_codes(db_, 1);
+    // Before anything else touches the file, so that even the journal-mode switch waits
+    // for another process instead of failing with SQLITE_BUSY.
+    sqlite3_busy_timeout(db_, 5000);
+
+    std::string mode;
+    if (Status s = QueryText("PRAGMA journal_mode=WAL", &mode); !s.ok()) return s;
+    if (mode != "wal" && path != ":memory:" && !path.empty()) {
+      return Status::IoError("sqlite: " + path + ": cannot enable WAL journal (got '" + mode +
+                             "')");
+    }
+    for (const char* pragma : {"PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON"}) {
+      if (Status s = ExecScript(pragma); !s.ok()) return s;
+    }
+    return Migrate();
+  }
+
+  Status Create(const NewJob& job, int64_t now_us, JobRecord* out, bool* created) override {
+    if (job.tenant.empty()) return Status::InvalidArgument("tenant is required");
+    if (job.max_attempts < 1) {
+      return Status::InvalidArgument("max_attempts must be >= 1, got " +
+                                     std::to_string(job.max_attempts));
+    }
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    if (!job.request_id.empty()) {
+      bool found = false;
+      Status s = SelectOne(kSelectByRequest, {job.tenant, job.request_id}, out, &found);
+      if (!s.ok()) return s;
+      if (found) {
+        if (created != nullptr) *created = false;
+        return txn.Commit();
+      }
+    }
+    // A 64-bit id collision is astronomically unlikely but cheap to survive.
+    for (int attempt = 0;; ++attempt) {
+      const std::string id = "j" + RandomHex(1);
+      Status s = Prepare(kInsert);
+      if (!s.ok()) return s;
+      Stmt st(Cached(kInsert));
+      st.Bind(1, id);
+      st.Bind(2, job.tenant);
+      st.Bind(3, job.request_id);
+      st.Bind(4, job.kind);
+      st.Bind(5, job.label);
+      st.Bind(6, job.priority);
+      st.BindBlob(7, job.spec);
+      st.Bind(8, now_us);
+      st.Bind(9, job.max_attempts);
+      const int rc = st.Step();
+      if (rc == SQLITE_CONSTRAINT_UNIQUE && attempt < 3) continue;
+      if (rc != SQLITE_DONE) return Err(rc, "insert job");
+      bool found = false;
+      if (s = SelectOne(kSelectById, {id}, out, &found); !s.ok()) return s;
+      if (!found) return Status::Internal("inserted job " + id + " not found");
+      break;
+    }
+    if (created != nullptr) *created = true;
+    return txn.Commit();
+  }
+
+  Status Get(const std::string& tenant, const std::string& id, JobRecord* out) override {
+    std::lock_guard lock(mu_);
+    bool found = false;
+    Status s = SelectOne(kSelectByTenantId, {id, tenant}, out, &found);
+    if (!s.ok()) return s;
+    return found ? Status::Ok() : NotFound(id);
+  }
+
+  Status GetById(const std::string& id, JobRecord* out) override {
+    std::lock_guard lock(mu_);
+    bool found = false;
+    Status s = SelectOne(kSelectById, {id}, out, &found);
+    if (!s.ok()) return s;
+    return found ? Status::Ok() : NotFound(id);
+  }
+
+  Status List(const ListFilter& filter, ListPage* out) override {
+    if (filter.tenant.empty()) return Status::InvalidArgument("tenant is required");
+    if (filter.page_size < 0 || filter.page_size > kMaxPageSize) {
+      return Status::InvalidArgument("page_size must be in 0..1000 (0 = default 50), got " +
+                                     std::to_string(filter.page_size));
+    }
+    if (filter.after_seq < 0) return Status::InvalidArgument("invalid page token");
+    const int page_size = filter.page_size == 0 ? kDefaultPageSize : filter.page_size;
+
+    std::lock_guard lock(mu_);
+    if (Status s = Prepare(kSelectPage); !s.ok()) return s;
+    Stmt st(Cached(kSelectPage));
+    st.Bind(1, filter.tenant);
+    st.Bind(2, filter.after_seq);
+    if (filter.state.has_value()) {
+      st.Bind(3, static_cast<int>(*filter.state));
+    } else {
+      st.BindNull(3);
+    }
+    st.Bind(4, filter.kind);
+    // One extra row tells whether another page exists without a COUNT query.
+    st.Bind(5, page_size + 1);
+
+    out->jobs.clear();
+    out->next_after_seq = 0;
+    bool more = false;
+    int rc;
+    while ((rc = st.Step()) == SQLITE_ROW) {
+      if (static_cast<int>(out->jobs.size()) == page_size) {
+        more = true;
+        break;
+      }
+      ReadRecord(st.get(), &out->jobs.emplace_back());
+    }
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) return Err(rc, "list jobs");
+    if (more) out->next_after_seq = out->jobs.back().seq;
+    return Status::Ok();
+  }
+
+  Status RequestCancel(const std::string& tenant, const std::string& id, int64_t now_us,
+                       JobRecord* out) override {
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    bool found = false;
+    Status s = SelectOne(kSelectByTenantId, {id, tenant}, out, &found);
+    if (!s.ok()) return s;
+    if (!found) return NotFound(id);
+    const char* sql = nullptr;
+    if (out->state == JobState::kQueued) sql = kCancelQueued;
+    if (out->state == JobState::kRunning) sql = kCancelRunning;
+    if (sql != nullptr) {
+      int changes = 0;
+      if (s = Exec(sql, {Arg(id), Arg(now_us)}, &changes); !s.ok()) return s;
+      if (s = SelectOne(kSelectById, {id}, out, &found); !s.ok()) return s;
+    }
+    return txn.Commit();
+  }
+
+  Status LeaseNext(const std::string& worker_id, int64_t lease_duration_us, int64_t now_us,
+                   std::optional<JobRecord>* out) override {
+    if (worker_id.empty()) return Status::InvalidArgument("worker_id is required");
+    if (lease_duration_us <= 0) return Status::InvalidArgument("lease duration must be > 0");
+    out->reset();
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+
+    std::string id;
+    {
+      if (Status s = Prepare(kNextQueued); !s.ok()) return s;
+      Stmt st(Cached(kNextQueued));
+      const int rc = st.Step();
+      if (rc == SQLITE_DONE) return txn.Commit();
+      if (rc != SQLITE_ROW) return Err(rc, "select next queued job");
+      id = ColumnText(st.get(), 0);
+    }
+    const std::string token = RandomHex(2);
+    int changes = 0;
+    Status s = Exec(kLease,
+                    {Arg(id), Arg(worker_id), Arg(token), Arg(now_us + lease_duration_us),
+                     Arg(now_us), Arg(int64_t{kStagePreparing})},
+                    &changes);
+    if (!s.ok()) return s;
+    JobRecord rec;
+    bool found = false;
+    if (s = SelectOne(kSelectById, {id}, &rec, &found); !s.ok()) return s;
+    if (s = txn.Commit(); !s.ok()) return s;
+    *out = std::move(rec);
+    return Status::Ok();
+  }
+
+  Status Heartbeat(const std::string& id, const std::string& lease_token, int stage,
+                   const JobProgress& progress, int64_t lease_duration_us, int64_t now_us,
+                   bool* cancel_requested) override {
+    // NaN would be stored as NULL and trip the NOT NULL constraint with an opaque message.
+    if (!std::isfinite(progress.fraction)) {
+      return Status::InvalidArgument("progress fraction must be finite");
+    }
+    if (lease_duration_us <= 0) return Status::InvalidArgument("lease duration must be > 0");
+    const double eta = std::isfinite(progress.eta_seconds) ? progress.eta_seconds : -1.0;
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    if (Status s = Prepare(kHeartbeat); !s.ok()) return s;
+    bool requested = false;
+    {
+      Stmt st(Cached(kHeartbeat));
+      st.Bind(1, id);
+      st.Bind(2, lease_token);
+      st.Bind(3, stage);
+      st.Bind(4, progress.fraction);
+      st.Bind(5, progress.detail);
+      st.Bind(6, eta);
+      st.Bind(7, progress.step_index);
+      st.Bind(8, progress.step_count);
+      st.Bind(9, now_us + lease_duration_us);
+      st.Bind(10, now_us);
+      int rc = st.Step();
+      if (rc == SQLITE_DONE) return LeaseLost(id);
+      if (rc != SQLITE_ROW) return Err(rc, "heartbeat");
+      requested = sqlite3_column_int(st.get(), 0) != 0;
+      // RETURNING rows must be stepped to completion before the update is final.
+      while ((rc = st.Step()) == SQLITE_ROW) {
+      }
+      if (rc != SQLITE_DONE) return Err(rc, "heartbeat");
+    }
+    if (Status s = txn.Commit(); !s.ok()) return s;
+    if (cancel_requested != nullptr) *cancel_requested = requested;
+    return Status::Ok();
+  }
+
+  Status Complete(const std::string& id, const std::string& lease_token,
+                  const std::string& result_file, int64_t now_us) override {
+    return FencedUpdate(kComplete, id, {Arg(id), Arg(lease_token), Arg(result_file), Arg(now_us)});
+  }
+
+  Status Fail(const std::string& id, const std::string& lease_token, int error_code,
+              const std::string& message, int64_t now_us) override {
+    return FencedUpdate(
+        kFail, id,
+        {Arg(id), Arg(lease_token), Arg(int64_t{error_code}), Arg(message), Arg(now_us)});
+  }
+
+  Status AcknowledgeCancel(const std::string& id, const std::string& lease_token,
+                           int64_t now_us) override {
+    return FencedUpdate(kAckCancel, id, {Arg(id), Arg(lease_token), Arg(now_us)});
+  }
+
+  Status ExpireLeases(int64_t now_us, std::vector<std::string>* expired_ids) override {
+    struct Expired {
+      std::string id;
+      int attempts;
+      int max_attempts;
+      bool cancel_requested;
+    };
+    if (expired_ids != nullptr) expired_ids->clear();
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    std::vector<Expired> expired;
+    {
+      if (Status s = Prepare(kSelectExpired); !s.ok()) return s;
+      Stmt st(Cached(kSelectExpired));
+      st.Bind(1, now_us);
+      int rc;
+      while ((rc = st.Step()) == SQLITE_ROW) {
+        expired.push_back({ColumnText(st.get(), 0), sqlite3_column_int(st.get(), 1),
+                           sqlite3_column_int(st.get(), 2), sqlite3_column_int(st.get(), 3) != 0});
+      }
+      if (rc != SQLITE_DONE) return Err(rc, "select expired leases");
+    }
+    for (const Expired& e : expired) {
+      int changes = 0;
+      Status s;
+      if (e.cancel_requested) {
+        s = Exec(kExpireToCancelled, {Arg(e.id), Arg(now_us)}, &changes);
+      } else if (e.attempts >= e.max_attempts) {
+        s = Exec(
+            kExpireToFailed,
+            {Arg(e.id), Arg(now_us), Arg(int64_t{static_cast<int>(Status::Code::kUnavailable)}),
+             Arg("lease expired after " + std::to_string(e.attempts) + " attempts (worker lost)")},
+            &changes);
+      } else {
+        s = Exec(kExpireToQueued, {Arg(e.id), Arg(now_us)}, &changes);
+      }
+      if (!s.ok()) return s;
+    }
+    if (Status s = txn.Commit(); !s.ok()) return s;
+    if (expired_ids != nullptr) {
+      for (Expired& e : expired) expired_ids->push_back(std::move(e.id));
+    }
+    return Status::Ok();
+  }
+
+ private:
+  // A bound value for Exec(): text or integer.
+  struct Arg {
+    Arg(std::string v) : text(std::move(v)), is_text(true) {}
+    Arg(const char* v) : text(v), is_text(true) {}
+    Arg(int64_t v) : integer(v) {}
+    std::string text;
+    int64_t integer = 0;
+    bool is_text = false;
+  };
+
+  // BEGIN IMMEDIATE takes the write lock up front: a deferred transaction that reads and
+  // then writes can fail with SQLITE_BUSY at the write, past the busy handler's help.
+  class Txn {
+   public:
+    explicit Txn(SqliteJobStore* store) : store_(store) {}
+    ~Txn() {
+      if (open_ && !sqlite3_get_autocommit(store_->db_)) {
+        int changes = 0;
+        (void)store_->Exec("ROLLBACK", {}, &changes);
+      }
+    }
+    Txn(const Txn&) = delete;
+    Txn& operator=(const Txn&) = delete;
+    Status Begin() {
+      int changes = 0;
+      Status s = store_->Exec("BEGIN IMMEDIATE", {}, &changes);
+      open_ = s.ok();
+      return s;
+    }
+    Status Commit() {
+      int changes = 0;
+      Status s = store_->Exec("COMMIT", {}, &changes);
+      if (s.ok()) open_ = false;
+      return s;
+    }
+
+   private:
+    SqliteJobStore* store_;
+    bool open_ = false;
+  };
+
+  Status Err(int rc, std::string_view what) const {
+    return SqliteError(db_, rc, path_ + ": " + std::string(what));
+  }
+
+  static Status NotFound(const std::string& id) {
+    return Status::NotFound("job " + id + " not found");
+  }
+
+  Status Prepare(const char* sql) {
+    auto it = cache_.find(sql);
+    if (it != cache_.end()) return Status::Ok();
+    sqlite3_stmt* st = nullptr;
+    const int rc = sqlite3_prepare_v3(db_, sql, -1, SQLITE_PREPARE_PERSISTENT, &st, nullptr);
+    if (rc != SQLITE_OK) return Err(rc, std::string("prepare ") + sql);
+    cache_.emplace(sql, st);
+    return Status::Ok();
+  }
+  sqlite3_stmt* Cached(const char* sql) { return cache_.at(sql); }
+
+  // Runs a statement that returns no rows we care about.
+  Status Exec(const char* sql, std::initializer_list<Arg> args, int* changes) {
+    if (Status s = Prepare(sql); !s.ok()) return s;
+    Stmt st(Cached(sql));
+    int i = 1;
+    for (const Arg& a : args) {
+      if (a.is_text) {
+        st.Bind(i++, a.text);
+      } else {
+        st.Bind(i++, a.integer);
+      }
+    }
+    int rc;
+    while ((rc = st.Step()) == SQLITE_ROW) {
+    }
+    if (rc != SQLITE_DONE) return Err(rc, sql);
+    *changes = sqlite3_changes(db_);
+    return Status::Ok();
+  }
+
+  Status SelectOne(const char* sql, std::initializer_list<std::string_view> args, JobRecord* out,
+                   bool* found) {
+    if (Status s = Prepare(sql); !s.ok()) return s;
+    Stmt st(Cached(sql));
+    int i = 1;
+    for (std::string_view a : args) st.Bind(i++, a);
+    const int rc = st.Step();
+    *found = rc == SQLITE_ROW;
+    if (rc == SQLITE_ROW) {
+      ReadRecord(st.get(), out);
+      return Status::Ok();
+    }
+    if (rc == SQLITE_DONE) return Status::Ok();
+    return Err(rc, "select job");
+  }
+
+  // Complete/Fail/AcknowledgeCancel: the update only matches while the caller's token is
+  // the current one, so a worker whose lease lapsed cannot touch a re-leased job.
+  Status FencedUpdate(const char* sql, const std::string& id, std::initializer_list<Arg> args) {
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    int changes = 0;
+    if (Status s = Exec(sql, args, &changes); !s.ok()) return s;
+    if (changes == 0) return LeaseLost(id);
+    return txn.Commit();
+  }
+
+  // Explains why a fenced update matched nothing. Runs inside the caller's transaction.
+  Status LeaseLost(const std::string& id) {
+    if (Status s = Prepare(kSelectState); !s.ok()) return s;
+    Stmt st(Cached(kSelectState));
+    st.Bind(1, id);
+    const int rc = st.Step();
+    if (rc == SQLITE_DONE) return NotFound(id);
+    if (rc != SQLITE_ROW) return Err(rc, "select job state");
+    const auto state = static_cast<JobState>(sqlite3_column_int(st.get(), 0));
+    std::string why = state == JobState::kRunning
+                          ? "the token does not match the current lease"
+                          : std::string("the job is ") + JobStateName(state);
+    return Status::FailedPrecondition("lease on job " + id + " is no longer held (" + why + ")");
+  }
+
+  // For constant SQL only (pragmas, migrations); may hold several statements.
+  Status ExecScript(std::string_view script) {
+    const char* p = script.data();
+    const char* end = script.data() + script.size();
+    while (p < end) {
+      sqlite3_stmt* st = nullptr;
+      const char* tail = nullptr;
+      int rc = sqlite3_prepare_v2(db_, p, static_cast<int>(end - p), &st, &tail);
+      if (rc != SQLITE_OK) return Err(rc, "prepare script");
+      p = tail;
+      if (st == nullptr) continue;  // whitespace or a comment
+      while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+      }
+      Status s = rc == SQLITE_DONE ? Status::Ok() : Err(rc, "run script");
+      sqlite3_finalize(st);
+      if (!s.ok()) return s;
+    }
+    return Status::Ok();
+  }
+
+  Status QueryText(const char* sql, std::string* out) {
+    sqlite3_stmt* st = nullptr;
+    int rc = sqlite3_prepare_v2(db_, sql, -1, &st, nullptr);
+    if (rc != SQLITE_OK) return Err(rc, sql);
+    rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) *out = ColumnText(st, 0);
+    Status s = (rc == SQLITE_ROW || rc == SQLITE_DONE) ? Status::Ok() : Err(rc, sql);
+    sqlite3_finalize(st);
+    return s;
+  }
+
+  Status Migrate() {
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    Status s = ExecScript(
+        "CREATE TABLE IF NOT EXISTS schema_migrations ("
+        "version INTEGER PRIMARY KEY, applied_at INTEGER NOT NULL)");
+    if (!s.ok()) return s;
+    std::string current_text;
+    if (s = QueryText("SELECT COALESCE(MAX(version), 0) FROM schema_migrations", &current_text);
+        !s.ok()) {
+      return s;
+    }
+    const long long current = std::stoll(current_text);
+    if (current > static_cast<long long>(kMigrations.size())) {
+      return Status::FailedPrecondition("job store schema version " + current_text +
+                                        " is newer than this binary supports (" +
+                                        std::to_string(kMigrations.size()) + ")");
+    }
+    for (size_t v = static_cast<size_t>(current) + 1; v <= kMigrations.size(); ++v) {
+      if (s = ExecScript(kMigrations[v - 1]); !s.ok()) return s;
+      int changes = 0;
+      s = Exec("INSERT INTO schema_migrations (version, applied_at) VALUES (?1, ?2)",
+               {Arg(static_cast<int64_t>(v)), Arg(WallClockMicros())}, &changes);
+      if (!s.ok()) return s;
+    }
+    return txn.Commit();
+  }
+
+  // `words` 64-bit words as 16*words lowercase hex digits.
+  std::string RandomHex(int words) {
+    std::string out;
+    char buf[17];
+    for (int i = 0; i < words; ++i) {
+      std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(rng_()));
+      out += buf;
+    }
+    return out;
+  }
+
+  std::mutex mu_;
+  std::string path_;
+  sqlite3* db_ = nullptr;
+  // Keyed by the address of the SQL constant; every SQL string used is a literal.
+  std::unordered_map<const char*, sqlite3_stmt*> cache_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace
+
+Status OpenSqliteJobStore(const std::string& path, std::unique_ptr<JobStore>* out) {
+  auto store = std::make_unique<SqliteJobStore>();
+  if (Status s = store->Open(path); !s.ok()) return s;
+  *out = std::move(store);
+  return Status::Ok();
+}
+
+}  // namespace sorter::storage

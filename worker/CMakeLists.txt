@@ -1,0 +1,15 @@
+# The worker layer: maps API messages onto engine configs (the one place that does),
+# runs jobs, and talks to the server.
+add_library(sorter_worker_lib STATIC
+  scenario_convert.cc
+  result_convert.cc
+  job_runner.cc
+  worker_loop.cc)
+target_link_libraries(sorter_worker_lib PUBLIC sorter_engine sorter_proto sorter_result_tables gRPC::grpc++)
+target_compile_definitions(sorter_worker_lib PRIVATE SORTER_GIT_COMMIT="${SORTER_GIT_COMMIT}")
+
+add_executable(sorter-worker worker_main.cc)
+target_link_libraries(sorter-worker PRIVATE sorter_worker_lib CLI11::CLI11)
+add_executable(sorter-sim sim_main.cc)
+target_link_libraries(sorter-sim PRIVATE sorter_worker_lib CLI11::CLI11)
+set_target_properties(sorter-worker sorter-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,27 @@
+// The one place where the public scenario (sorter.v1.Scenario) meets the engine's plain
+// config structs. Absent optional fields take the engine's defaults, so the engine's
+// config is the single source of default values. Both directions exist so that the
+// effective scenario (every default filled in) can be written into the result file and
+// so that the mapping is testable as a round trip.
+//
+// The scenario is assumed validated (server/scenario_validation.h); the engine checks its
+// own preconditions again.
+#pragma once
+
+#include <string>
+
+#include "engine/adjust/adjustment_study.h"
+#include "sorter/v1/scenario.pb.h"
+
+namespace sorter::worker {
+
+// Returns false with *error set when the scenario's run kind is not an adjustment run.
+bool ToAdjustmentStudyConfig(const v1::Scenario& scenario, engine::AdjustmentStudyConfig* out, std::string* error);
+
+// The scenario that describes `config` completely (all optional fields present).
+v1::Scenario FromAdjustmentStudyConfig(const engine::AdjustmentStudyConfig& config, const v1::Scenario& original);
+
+// "adjustment", or "" when no run kind is set.
+std::string RunKindOf(const v1::Scenario& scenario);
+
+}  // namespace sorter::worker

@@ -1,0 +1,47 @@
+// The worker process's main loop (DESIGN.md §2, STYLE.md 11): lease a job from the
+// server, run it while a second thread heartbeats with progress, then upload the result
+// file (CompleteJob) or report the failure. The same protocol serves local workers that
+// sorterd starts and remote workers on other hosts.
+//
+// Threads: the loop thread leases and runs the engine; a heartbeat thread per job sends
+// the latest progress every `heartbeat_seconds` and turns "cancel requested" or "lease
+// lost" answers into a stop flag the engine polls, so a cancel takes effect within a
+// heartbeat plus one optimiser generation (well under a second).
+#pragma once
+
+#include <grpcpp/grpcpp.h>
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "sorter/v1/worker_service.grpc.pb.h"
+
+namespace sorter::worker {
+
+struct WorkerOptions {
+  std::string worker_id;
+  int threads = 0;                  // engine threads per job; 0 = all cores
+  std::string scratch_dir;          // local result files before upload
+  int max_jobs = 0;                 // stop after this many jobs; 0 = never
+  double idle_poll_seconds = 0.2;   // wait between leases when the queue is empty (doubles to 2 s)
+  double heartbeat_seconds = 0.25;
+};
+
+class WorkerLoop {
+ public:
+  WorkerLoop(std::shared_ptr<grpc::Channel> channel, WorkerOptions options);
+  // Returns the number of jobs it ran to an outcome it reported.
+  int Run();
+  // Safe to call from a signal handler.
+  void Stop() { stop_.store(true); }
+
+ private:
+  bool ProcessJob(const v1::LeaseJobResponse& lease);
+
+  std::unique_ptr<v1::WorkerService::Stub> stub_;
+  WorkerOptions options_;
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace sorter::worker
