@@ -23,7 +23,7 @@ const std::map<std::string, std::string>& Units() {
       {"alpha_deg", "deg"},           {"beta_deg", "deg"},            {"x_c", "m"},
       {"x_n", "m"},                   {"activation_duration", "s"},   {"activation_offset", "s"},
       {"edge_x", "m"},                {"activation_x", "m"},          {"accept_x", "m"},
-      {"term_distance", "m"},         {"term_crossing", "m"},         {"term_angle", "deg"},
+      {"term_distance", "m"},         {"term_crossing", "m"},         {"term_angle", "deg"}, {"deflection_angle_deg", "deg"},
       {"mass", "kg"},                 {"projection_area_min", "m^2"}, {"projection_area_max", "m^2"},
       {"time_step", "s"},             {"end_point_error", "m"},       {"wall_time_seconds", "s"},
   };

@@ -33,6 +33,7 @@ v1::AdjustmentResult ToAdjustmentResult(const engine::AdjustmentStudyResult& r) 
     p->set_generations_geometry(e.generations_geometry);
     p->set_generations_timing(e.generations_timing);
     p->set_evaluations(e.evaluations);
+    p->set_deflection_angle_deg(e.deflection_angle_deg);
   }
   for (const engine::MaterialParticles& m : r.particles) {
     for (const engine::RepresentativeParticle& rp : m.particles) {
@@ -92,6 +93,7 @@ engine::AdjustmentRow FromAdjustmentRow(const v1::AdjustmentRow& p) {
   e.generations_geometry = p.generations_geometry();
   e.generations_timing = p.generations_timing();
   e.evaluations = p.evaluations();
+  e.deflection_angle_deg = p.deflection_angle_deg();
   return e;
 }
 

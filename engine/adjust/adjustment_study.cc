@@ -193,6 +193,7 @@ EngineError RunAdjustmentStudy(const AdjustmentStudyConfig& config, RunObserver&
       row.term_distance = geo_eval.term_distance;
       row.term_crossing = geo_eval.term_crossing;
       row.term_angle = geo_eval.term_angle;
+      row.deflection_angle_deg = MeanDeflectionAngleDeg(model, FlyAll(model, placed, &timing));
       row.particle_count = static_cast<int>(model.particles.size());
       row.hits_geometry = geo_eval.crossed;
       row.hits_timing = tim_eval.in_window;

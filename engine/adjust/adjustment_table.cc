@@ -29,6 +29,7 @@ AdjustmentRow Blend(const AdjustmentRow& a, const AdjustmentRow& b, double w) {
   r.term_distance = Lerp(a.term_distance, b.term_distance, w);
   r.term_crossing = Lerp(a.term_crossing, b.term_crossing, w);
   r.term_angle = Lerp(a.term_angle, b.term_angle, w);
+  r.deflection_angle_deg = Lerp(a.deflection_angle_deg, b.deflection_angle_deg, w);
   return r;
 }
 

@@ -26,6 +26,9 @@ struct AdjustmentRow {
   double term_distance = 0.0;        // m, |I - 3 cm|
   double term_crossing = 0.0;        // m, mean |II - l_c/2| (O.1)
   double term_angle = 0.0;           // deg, mean |III - 90| (O.1)
+  // deg, mean angle between the pulsed (O.2) paths at the opening and the undeflected
+  // path at the same instant: how far the jet has to turn the particles.
+  double deflection_angle_deg = 0.0;
   int particle_count = 0;
   int hits_geometry = 0;             // paths entering the opening, jet permanently open
   int hits_timing = 0;               // paths entering the opening window, pulsed jet

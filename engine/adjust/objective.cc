@@ -121,6 +121,18 @@ std::vector<FlightResult> FlyAll(const AdjustmentModel& model, const PlacedSorte
   return flights;
 }
 
+double MeanDeflectionAngleDeg(const AdjustmentModel& model, const std::vector<FlightResult>& flights) {
+  if (flights.empty()) return 0.0;
+  const Parabola path = Undeflected(model);
+  double sum = 0.0;
+  for (const FlightResult& f : flights) {
+    const Eigen::Vector2d u = path.VelocityAt(f.time);
+    const double c = u.dot(f.velocity) / (u.norm() * f.velocity.norm());
+    sum += std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+  }
+  return sum / static_cast<double>(flights.size());
+}
+
 Evaluation EvaluateGeometry(const AdjustmentModel& model, const PlacedSorter& placed) {
   Evaluation e;
   const double n = static_cast<double>(model.particles.size());

@@ -105,6 +105,10 @@ Evaluation EvaluateGeometry(const AdjustmentModel& model, const PlacedSorter& pl
 // O.2: jet open during [edge_time + offset, edge_time + offset + duration].
 Evaluation EvaluateTiming(const AdjustmentModel& model, const PlacedSorter& placed, const Timing& timing);
 
+// Mean angle (deg) between each flight's velocity where it ended and the undeflected
+// path's velocity at the same instant.
+double MeanDeflectionAngleDeg(const AdjustmentModel& model, const std::vector<FlightResult>& flights);
+
 // The flights behind an evaluation (for tables, plots and tests). `timing` null = O.1.
 std::vector<FlightResult> FlyAll(const AdjustmentModel& model, const PlacedSorter& placed, const Timing* timing,
                                  std::vector<std::vector<Eigen::Vector2d>>* paths = nullptr);

@@ -1,0 +1,17 @@
+# Fast unit tests of the engine.
+add_executable(engine_tests
+  twin_jet_test.cc
+  flight_2d_test.cc
+  sorter_geometry_2d_test.cc
+  representative_particles_test.cc
+  genetic_algorithm_test.cc
+  objective_test.cc
+  adjustment_table_test.cc)
+target_link_libraries(engine_tests PRIVATE sorter_engine GTest::gtest_main)
+gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 30)
+
+# Physics validation of whole runs: slower, labelled so that `ctest -L physics` selects
+# them; CI runs them too (sized to fit).
+add_executable(engine_physics_tests adjustment_study_test.cc work_precision_test.cc)
+target_link_libraries(engine_physics_tests PRIVATE sorter_engine GTest::gtest_main)
+gtest_discover_tests(engine_physics_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 600)

@@ -1,0 +1,66 @@
+#include "engine/adjust/objective.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/adjust/adjustment_study.h"
+#include "engine/adjust/seed_materials.h"
+
+namespace sorter::engine {
+namespace {
+
+AdjustmentModel SeedModel(double v) {
+  AdjustmentStudyConfig c;
+  c.materials = SeedMaterials();
+  return MakeAdjustmentModel(c, c.materials[1], v);
+}
+
+TEST(PlaceSorter, InitialArrangementClearsTheUndeflectedPathsAt1p1) {
+  // PHYSICS.md §1: the initial guess must not already intersect the undeflected
+  // trajectories at 1.1 m/s.
+  const AdjustmentModel m = SeedModel(1.1);
+  const PlacedSorter p = PlaceSorter(m, {});
+  EXPECT_EQ(p.violation, 0.0);
+  EXPECT_TRUE(p.reaches_jet);
+  EXPECT_TRUE(p.crosses_axis);
+  EXPECT_GT(p.edge_x, 0.0);
+  EXPECT_NEAR(p.axis_distance, 0.03, 0.01);
+}
+
+TEST(PlaceSorter, AContainerOnTheUndeflectedPathIsInfeasible) {
+  // The trivial "solution" the seed's constraint rules out: catch the undeflected paths.
+  AdjustmentModel m = SeedModel(1.1);
+  m.reject.z = -0.12;
+  m.reject.x = 0.13;  // the 1.1 m/s parabola passes z = -0.07 at x = 0.13
+  const PlacedSorter p = PlaceSorter(m, {});
+  EXPECT_GT(p.violation, 0.0);
+  EXPECT_GT(EvaluateGeometry(m, p).penalty, m.penalties.infeasible);
+}
+
+TEST(EvaluateGeometry, PermanentJetSendsAllTwelveIntoTheInitialOpening) {
+  const AdjustmentModel m = SeedModel(1.1);
+  const PlacedSorter p = PlaceSorter(m, {});
+  const Evaluation e = EvaluateGeometry(m, p);
+  EXPECT_EQ(e.crossed, 12);
+  EXPECT_FALSE(e.numerical_failure);
+  EXPECT_GT(e.objective, 0.0);
+}
+
+TEST(EvaluateTiming, ShorterPulsesCostLessUntilPathsMissTheWindow) {
+  const AdjustmentModel m = SeedModel(1.1);
+  const PlacedSorter p = PlaceSorter(m, {});
+  const Evaluation long_pulse = EvaluateTiming(m, p, {0.02, 0.0});
+  const Evaluation no_pulse = EvaluateTiming(m, p, {1e-6, 0.0});
+  EXPECT_LT(no_pulse.in_window, 12);  // a pulse of a microsecond deflects nothing
+  EXPECT_GT(no_pulse.objective, long_pulse.objective);
+}
+
+TEST(MeanDeflectionAngle, IsZeroWithoutJet) {
+  const AdjustmentModel m = SeedModel(1.1);
+  const PlacedSorter p = PlaceSorter(m, {});
+  const Timing never{1e-9, 0.5};  // opens after the particles have gone
+  EXPECT_NEAR(MeanDeflectionAngleDeg(m, FlyAll(m, p, &never)), 0.0, 1e-9);
+  EXPECT_GT(MeanDeflectionAngleDeg(m, FlyAll(m, p, nullptr)), 5.0);
+}
+
+}  // namespace
+}  // namespace sorter::engine
