@@ -1,1 +1,3 @@
-# filled in as the layer is built
+# Benchmarks (never timed tests). Run: scripts/bench.sh or build/bench/adjustment_bench.
+add_executable(adjustment_bench adjustment_bench.cc)
+target_link_libraries(adjustment_bench PRIVATE sorter_engine benchmark::benchmark)

@@ -30,11 +30,11 @@ struct FlightRhs {
     bool in_jet = false;
     Eigen::Vector2d u = Eigen::Vector2d::Zero();
     if (jet_open) {
-      double s, n;
+      double s, n, speed = 0.0;
       jet->Local(p, &s, &n);
-      if (jet->jet().RegionMargin(s, n) > 0.0) {
+      if (jet->jet().MarginAndSpeed(s, n, &speed) > 0.0) {
         in_jet = true;
-        u = jet->jet().SliceSpeed(s, n) * jet->pose().axis;
+        u = speed * jet->pose().axis;
       }
     }
     if (in_jet || drag_everywhere) {

@@ -8,7 +8,7 @@ namespace sorter::engine {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kClearanceSamples = 48;
+constexpr int kClearanceSamples = 32;
 
 Parabola Undeflected(const AdjustmentModel& model) {
   return {Eigen::Vector2d::Zero(), Eigen::Vector2d(model.particle_velocity, 0.0), model.physics.gravity};

@@ -71,6 +71,18 @@ class TwinJet {
     const double rh = HalfWidth(s);
     return kSqrt2 * CentrelineSpeedSingle(s) * std::exp(-kLn2 * (n * n + quarter_a2_) / (rh * rh));
   }
+  // Both of the above in one pass (the flight's right-hand side needs both): returns the
+  // region margin and sets *speed when inside.
+  double MarginAndSpeed(double s, double n, double* speed) const {
+    const double ds = s - s0_;
+    const double rh = std::max(spread_ * ds, 0.5 * d_);
+    const double margin = std::min(std::min(s, length_ - s), k_cut_ * rh - std::abs(n));
+    if (margin > 0.0) {
+      const double uc = ds <= 0.0 ? u0_ : std::min(u0_, b_ * u0_ * d_ / ds);
+      *speed = kSqrt2 * uc * std::exp(-kLn2 * (n * n + quarter_a2_) / (rh * rh));
+    }
+    return margin;
+  }
   // Signed distance-like value: > 0 inside the coupling region, <= 0 outside.
   double RegionMargin(double s, double n) const {
     return std::min(std::min(s, length_ - s), k_cut_ * HalfWidth(s) - std::abs(n));

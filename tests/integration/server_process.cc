@@ -1,0 +1,101 @@
+#include "server_process.h"
+
+#include <signal.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+
+namespace sorter::testing {
+
+ServerProcess::~ServerProcess() {
+  if (pid_ > 0) Stop();
+}
+
+bool ServerProcess::Start(const std::string& data_dir, int workers, std::string* error) {
+  int out[2];
+  if (pipe(out) != 0) {
+    *error = "pipe failed";
+    return false;
+  }
+  const std::string workers_arg = std::to_string(workers);
+  pid_ = fork();
+  if (pid_ == 0) {
+    dup2(out[1], 1);
+    close(out[0]);
+    close(out[1]);
+    execl(SORTERD_PATH, SORTERD_PATH, "--data", data_dir.c_str(), "--port", "0", "--workers", workers_arg.c_str(),
+          "--worker-threads", "1", "--lease-seconds", "3", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(out[1]);
+  // Read lines until "LISTENING grpc=HOST:PORT" (or 20 s pass).
+  FILE* f = fdopen(out[0], "r");
+  char line[512];
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < until && std::fgets(line, sizeof line, f)) {
+    const char* key = std::strstr(line, "LISTENING grpc=");
+    if (key) {
+      address_ = key + std::strlen("LISTENING grpc=");
+      while (!address_.empty() && (address_.back() == '\n' || address_.back() == '\r')) address_.pop_back();
+      // Keep draining stdout so the server never blocks on a full pipe.
+      std::thread([f] {
+        char buf[512];
+        while (std::fgets(buf, sizeof buf, f)) {
+        }
+        std::fclose(f);
+      }).detach();
+      return true;
+    }
+  }
+  *error = "sorterd did not print its LISTENING line";
+  return false;
+}
+
+int ServerProcess::Stop() {
+  if (pid_ <= 0) return -1;
+  kill(pid_, SIGTERM);
+  int status = 0;
+  waitpid(pid_, &status, 0);
+  pid_ = -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int RunCommand(const std::vector<std::string>& argv, std::string* output) {
+  int out[2];
+  if (pipe(out) != 0) return -1;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(out[1], 1);
+    dup2(out[1], 2);
+    close(out[0]);
+    close(out[1]);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  close(out[1]);
+  output->clear();
+  char buf[4096];
+  ssize_t n;
+  while ((n = read(out[0], buf, sizeof buf)) > 0) output->append(buf, static_cast<size_t>(n));
+  close(out[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string MakeTempDir(const std::string& prefix) {
+  std::string templ = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+  if (!mkdtemp(templ.data())) return "";
+  return templ;
+}
+
+}  // namespace sorter::testing
