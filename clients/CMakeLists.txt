@@ -1,1 +1,1 @@
-# filled in as the layer is built
+add_subdirectory(sorterctl)

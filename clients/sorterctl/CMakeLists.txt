@@ -1,0 +1,22 @@
+# sorterctl: the command-line client of SorterService. Everything but main.cc lives in
+# sorterctl_lib so that tests/clients can test the formatting and file parsing directly.
+add_library(sorterctl_lib STATIC
+  channel.cc
+  commands.cc
+  job_format.cc
+  progress_bar.cc
+  proto_json.cc
+  result_tables_format.cc
+  rpc_error.cc
+  scenario_file.cc
+  terminal.cc
+  text_table.cc
+  text_width.cc
+  watch_job.cc)
+target_include_directories(sorterctl_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sorterctl_lib PUBLIC sorter_proto)
+
+# CLI11 is header-only and slow to compile: only main.cc includes it.
+add_executable(sorterctl main.cc)
+target_link_libraries(sorterctl PRIVATE sorterctl_lib CLI11::CLI11)
+set_target_properties(sorterctl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,98 @@
+// sorterctl: command-line client of sorter.v1.SorterService. CLI11 wiring only; the
+// commands are in commands.h.
+#include <CLI/CLI.hpp>
+
+#include <cstdlib>
+#include <functional>
+#include <string>
+
+#include "clients/sorterctl/channel.h"
+#include "clients/sorterctl/commands.h"
+#include "clients/sorterctl/rpc_error.h"
+#include "clients/sorterctl/terminal.h"
+
+namespace cli = sorter::cli;
+
+int main(int argc, char** argv) {
+  CLI::App app{"sorterctl: submit and follow simulation jobs of the optical belt sorter service"};
+  app.require_subcommand(1);
+  app.fallthrough();  // --server works before or after the subcommand
+
+  std::string server = "127.0.0.1:50051";
+  app.add_option("--server", server, "HOST:PORT of the sorter service")
+      ->envname("SORTER_SERVER")
+      ->capture_default_str();
+
+  const cli::Console console = cli::StdConsole();
+  const cli::GlobalOptions global;
+  std::function<int(cli::Stub&)> run;
+  const auto table_json = CLI::IsMember({"table", "json"});
+  std::string format = "table";
+
+  cli::SubmitOptions submit;
+  CLI::App* submit_cmd = app.add_subcommand("submit", "Queue a job from a scenario file (Scenario or JobSpec JSON)");
+  submit_cmd->add_option("scenario", submit.scenario_file, "SCENARIO.json")->required();
+  submit_cmd->add_option("--request-id", submit.request_id, "Idempotency key (default: random)");
+  submit_cmd->add_option("--priority", submit.priority, "Priority, higher runs first [-100, 100]");
+  submit_cmd->add_option("--label", submit.label, "Free-text label");
+  submit_cmd->add_flag("--watch", submit.watch, "Follow the job until it ends");
+  submit_cmd->add_flag("--results", submit.results, "Print the results when it succeeded (implies --watch)");
+  submit_cmd->add_option("--format", format, "Output format")->check(table_json)->capture_default_str();
+  submit_cmd->callback([&] {
+    submit.format = cli::ParseFormat(format);
+    run = [&](cli::Stub& stub) { return cli::RunSubmit(stub, global, submit, console); };
+  });
+
+  std::string id;
+  CLI::App* watch_cmd = app.add_subcommand("watch", "Follow a job with a progress bar until it ends");
+  watch_cmd->add_option("id", id, "Job id")->required();
+  watch_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunWatch(stub, id, console); }; });
+
+  CLI::App* get_cmd = app.add_subcommand("get", "Show a job");
+  get_cmd->add_option("id", id, "Job id")->required();
+  get_cmd->add_option("--format", format, "Output format")->check(table_json)->capture_default_str();
+  get_cmd->callback([&] {
+    run = [&](cli::Stub& stub) { return cli::RunGet(stub, global, id, cli::ParseFormat(format), console); };
+  });
+
+  cli::ListOptions list;
+  CLI::App* list_cmd = app.add_subcommand("list", "List jobs, oldest first");
+  list_cmd->add_option("--state", list.state, "Only jobs in this state (e.g. SUCCEEDED)");
+  list_cmd->add_option("--kind", list.kind, "Only jobs of this run kind (e.g. adjustment)");
+  list_cmd->add_option("--page-size", list.page_size, "Jobs per page (server default 50, at most 1000)");
+  list_cmd->add_option("--page-token", list.page_token, "Continue from a previous page");
+  list_cmd->add_flag("--all", list.all, "Follow the pages to the end");
+  list_cmd->add_option("--format", format, "Output format")->check(table_json)->capture_default_str();
+  list_cmd->callback([&] {
+    list.format = cli::ParseFormat(format);
+    run = [&](cli::Stub& stub) { return cli::RunList(stub, global, list, console); };
+  });
+
+  CLI::App* cancel_cmd = app.add_subcommand("cancel", "Cancel a job");
+  cancel_cmd->add_option("id", id, "Job id")->required();
+  cancel_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunCancel(stub, global, id, console); }; });
+
+  CLI::App* results_cmd = app.add_subcommand("results", "Print the results of a succeeded job");
+  results_cmd->add_option("id", id, "Job id")->required();
+  results_cmd->add_option("--format", format, "Output format")
+      ->check(CLI::IsMember({"table", "json", "csv"}))
+      ->capture_default_str();
+  results_cmd->callback([&] {
+    run = [&](cli::Stub& stub) { return cli::RunResults(stub, global, id, cli::ParseFormat(format), console); };
+  });
+
+  CLI::App* caps_cmd = app.add_subcommand("capabilities", "Show what the service can run");
+  caps_cmd->add_option("--format", format, "Output format")->check(table_json)->capture_default_str();
+  caps_cmd->callback([&] {
+    run = [&](cli::Stub& stub) { return cli::RunCapabilities(stub, global, cli::ParseFormat(format), console); };
+  });
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? cli::exit_code::kOk : cli::exit_code::kUsage;
+  }
+
+  const auto stub = sorter::v1::SorterService::NewStub(cli::MakeChannel(server));
+  return run(*stub);
+}

@@ -1,0 +1,190 @@
+#include "clients/sorterctl/result_tables_format.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/message.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "clients/sorterctl/text_table.h"
+
+namespace sorter::cli {
+namespace {
+
+using google::protobuf::FieldDescriptor;
+
+std::string Fixed(double value, int decimals) {
+  if (!std::isfinite(value)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  return buf;
+}
+
+std::string Scientific(double value, int digits) {
+  if (!std::isfinite(value)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*e", digits, value);
+  return buf;
+}
+
+std::string General(double value) {
+  if (!std::isfinite(value)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", value);
+  return buf;
+}
+
+std::string Shortest(double value) {
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
+  return ec == std::errc() ? std::string(buf, end) : General(value);
+}
+
+std::string CsvQuote(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string CsvValue(const google::protobuf::Message& m, const FieldDescriptor* f) {
+  const google::protobuf::Reflection* r = m.GetReflection();
+  switch (f->cpp_type()) {
+    case FieldDescriptor::CPPTYPE_STRING:
+      return CsvQuote(r->GetString(m, f));
+    case FieldDescriptor::CPPTYPE_DOUBLE:
+      return Shortest(r->GetDouble(m, f));
+    case FieldDescriptor::CPPTYPE_FLOAT:
+      return Shortest(r->GetFloat(m, f));
+    case FieldDescriptor::CPPTYPE_INT32:
+      return std::to_string(r->GetInt32(m, f));
+    case FieldDescriptor::CPPTYPE_INT64:
+      return std::to_string(r->GetInt64(m, f));
+    case FieldDescriptor::CPPTYPE_UINT32:
+      return std::to_string(r->GetUInt32(m, f));
+    case FieldDescriptor::CPPTYPE_UINT64:
+      return std::to_string(r->GetUInt64(m, f));
+    case FieldDescriptor::CPPTYPE_BOOL:
+      return r->GetBool(m, f) ? "true" : "false";
+    case FieldDescriptor::CPPTYPE_ENUM:
+      return r->GetEnum(m, f)->name();
+    case FieldDescriptor::CPPTYPE_MESSAGE:
+      return "";
+  }
+  return "";
+}
+
+std::string Hits(const v1::AdjustmentRow& row) {
+  return std::to_string(row.hits_timing()) + "/" + std::to_string(row.particle_count());
+}
+
+}  // namespace
+
+std::string FormatAdjustmentTables(const v1::AdjustmentResult& result) {
+  std::vector<std::string> materials;
+  for (const v1::AdjustmentRow& row : result.rows()) {
+    bool seen = false;
+    for (const std::string& m : materials) seen = seen || m == row.material();
+    if (!seen) materials.push_back(row.material());
+  }
+
+  std::string out;
+  for (const std::string& material : materials) {
+    TextTable table({{"v_belt [m/s]"},
+                     {"v_p [m/s]"},
+                     {"dalpha [deg]"},
+                     {"dbeta [deg]"},
+                     {"dx_c [mm]"},
+                     {"dx_n [mm]"},
+                     {"dt [ms]"},
+                     {"tau [ms]"},
+                     {"x_A [mm]"},
+                     {"hits"}});
+    for (const v1::AdjustmentRow& row : result.rows()) {
+      if (row.material() != material) continue;
+      table.AddRow({Fixed(row.belt_velocity(), 2), Fixed(row.particle_velocity(), 3),
+                    Fixed(row.delta_alpha_deg(), 2), Fixed(row.delta_beta_deg(), 2),
+                    Fixed(row.delta_x_c() * 1e3, 2), Fixed(row.delta_x_n() * 1e3, 2),
+                    Fixed(row.activation_duration() * 1e3, 2), Fixed(row.activation_offset() * 1e3, 2),
+                    Fixed(row.activation_x() * 1e3, 2), Hits(row)});
+    }
+    if (!out.empty()) out += "\n";
+    out += "adjustment (" + material + ")\n" + table.Render();
+  }
+  return out;
+}
+
+std::string FormatWorkPrecisionTable(const v1::WorkPrecision& wp) {
+  if (wp.rows().empty()) return "";
+  TextTable table({{"", Align::kLeft},
+                   {"integrator", Align::kLeft},
+                   {"step [s]"},
+                   {"tol"},
+                   {"end-point error [m]"},
+                   {"wall [us]"},
+                   {"steps"},
+                   {"order"}});
+  bool any_seed = false;
+  for (const v1::WorkPrecisionRow& row : wp.rows()) {
+    any_seed = any_seed || row.seed_setting();
+    table.AddRow({row.seed_setting() ? "*" : "", row.integrator(), row.time_step() > 0 ? General(row.time_step()) : "-",
+                  row.tolerance() > 0 ? General(row.tolerance()) : "-", Scientific(row.end_point_error(), 3),
+                  Fixed(row.wall_time_seconds() * 1e6, 1), std::to_string(row.steps()),
+                  Fixed(row.observed_order(), 2)});
+  }
+  std::string out = "work-precision (" + wp.material() + " at " + Fixed(wp.belt_velocity(), 2) + " m/s)\n";
+  out += table.Render();
+  if (any_seed) out += "* = the seed's setting\n";
+  return out;
+}
+
+std::string FormatResultsText(const v1::Results& results) {
+  std::string out = results.job();
+  if (results.has_provenance()) {
+    const v1::Provenance& p = results.provenance();
+    char wall[32];
+    std::snprintf(wall, sizeof wall, "%.1f", p.wall_time_seconds());
+    out += ": engine " + p.engine_version() + " (" + p.git_commit() + "), seed " + std::to_string(p.seed()) + ", " +
+           std::to_string(p.threads()) + " threads, " + wall + " s on " + p.host() + ", " + p.created_utc();
+  }
+  out += "\n\n";
+  if (results.has_adjustment()) {
+    out += FormatAdjustmentTables(results.adjustment());
+    const std::string wp = FormatWorkPrecisionTable(results.adjustment().work_precision());
+    if (!wp.empty()) out += "\n" + wp;
+  } else {
+    out += "(no result tables for this run kind)\n";
+  }
+  out += "\nHDF5: " + (results.result_path().empty() ? results.result_file() : results.result_path()) + "\n";
+  return out;
+}
+
+std::string AdjustmentCsvHeader() {
+  const google::protobuf::Descriptor* d = v1::AdjustmentRow::descriptor();
+  std::string header;
+  for (int i = 0; i < d->field_count(); ++i) {
+    if (i > 0) header += ',';
+    header += d->field(i)->name();
+  }
+  return header;
+}
+
+std::string FormatAdjustmentCsv(const v1::AdjustmentResult& result) {
+  const google::protobuf::Descriptor* d = v1::AdjustmentRow::descriptor();
+  std::string out = AdjustmentCsvHeader() + "\n";
+  for (const v1::AdjustmentRow& row : result.rows()) {
+    for (int i = 0; i < d->field_count(); ++i) {
+      if (i > 0) out += ',';
+      out += CsvValue(row, d->field(i));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace sorter::cli
