@@ -10,7 +10,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEventTimeTolerance = 1e-12;  // s, event location stops below this...
 constexpr double kEventDistanceTolerance = 1e-13;  // m, ...or this close to the boundary
-constexpr double kMinProbeStep = 1e-7;          // s, smallest march step toward the jet
+constexpr double kMinProbeStep = 5e-6;          // s, smallest march step toward the jet
+                                                // (0.2 mm at 40 m/s; the region is >= 4 mm wide)
 constexpr int kMaxSegments = 64;                // a flight has a handful; guards loops
 
 enum EventBits : int { kLeftJet = 1, kCrossedLine = 2, kHitFloor = 4, kNonFinite = 8 };

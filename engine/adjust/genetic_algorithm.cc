@@ -64,9 +64,18 @@ GaResult MinimizeGa(const BatchObjective& objective, const Genome& lo, const Gen
   GaResult result;
   std::vector<double> values(n);
   std::vector<int> order(n);
-  auto evaluate_and_rank = [&]() {
-    objective(population, &values);
-    result.evaluations += n;
+  // The first `keep` individuals are elites whose values are already known: only the
+  // others are evaluated (the objective is deterministic).
+  auto evaluate_and_rank = [&](int keep) {
+    if (keep == 0) {
+      objective(population, &values);
+    } else {
+      const std::vector<Genome> fresh(population.begin() + keep, population.end());
+      std::vector<double> fresh_values(fresh.size());
+      objective(fresh, &fresh_values);
+      std::copy(fresh_values.begin(), fresh_values.end(), values.begin() + keep);
+    }
+    result.evaluations += n - keep;
     for (double& v : values) {
       if (!std::isfinite(v)) v = std::numeric_limits<double>::max();
     }
@@ -82,12 +91,16 @@ GaResult MinimizeGa(const BatchObjective& objective, const Genome& lo, const Gen
     return population[best];
   };
 
-  evaluate_and_rank();
+  evaluate_and_rank(0);
+  const int elites = std::clamp(config.elite_count, 1, n - 1);
+  std::vector<double> elite_values(elites);
   for (int gen = 1; gen <= config.max_generations; ++gen) {
     std::vector<Genome> next;
     next.reserve(n);
-    const int elites = std::clamp(config.elite_count, 1, n - 1);
-    for (int i = 0; i < elites; ++i) next.push_back(population[order[i]]);
+    for (int i = 0; i < elites; ++i) {
+      next.push_back(population[order[i]]);
+      elite_values[i] = values[order[i]];
+    }
     const int crossovers = static_cast<int>(std::lround((n - elites) * config.crossover_fraction));
     const double shrink = 1.0 - static_cast<double>(gen - 1) / config.max_generations;
     for (int i = 0; i < n - elites; ++i) {
@@ -105,7 +118,8 @@ GaResult MinimizeGa(const BatchObjective& objective, const Genome& lo, const Gen
       next.push_back(std::move(child));
     }
     population = std::move(next);
-    evaluate_and_rank();
+    std::copy(elite_values.begin(), elite_values.end(), values.begin());
+    evaluate_and_rank(elites);
     result.generations = gen;
     result.best_history.push_back(values[order[0]]);
     if (on_generation && on_generation(gen, values[order[0]])) {

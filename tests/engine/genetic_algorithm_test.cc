@@ -24,7 +24,8 @@ TEST(GeneticAlgorithm, FindsTheMinimumOfABoundedSphere) {
   EXPECT_NEAR(r.best[2], 2.0, 1e-2);
   EXPECT_GE(r.generations, c.min_generations);
   EXPECT_LE(r.generations, c.max_generations);
-  EXPECT_EQ(r.evaluations, static_cast<long long>(c.population) * (r.generations + 1));
+  // Elites keep their values: each generation evaluates only the newcomers.
+  EXPECT_EQ(r.evaluations, c.population + static_cast<long long>(c.population - c.elite_count) * r.generations);
   // Elitism: the best never gets worse.
   for (size_t i = 1; i < r.best_history.size(); ++i) EXPECT_LE(r.best_history[i], r.best_history[i - 1]);
 }
