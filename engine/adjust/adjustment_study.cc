@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 
 namespace sorter::engine {
 namespace {
@@ -107,9 +108,40 @@ EngineError ValidateAdjustmentStudy(const AdjustmentStudyConfig& c) {
   return EngineError::Ok();
 }
 
+EngineError CheckStepStability(const AdjustmentStudyConfig& c) {
+  // Real-axis stability limits of h*lambda for the explicit methods.
+  double limit = 0.0;
+  switch (c.integration.integrator) {
+    case Integrator::kForwardEuler: limit = 2.0; break;
+    case Integrator::kHeun: limit = 2.0; break;
+    case Integrator::kRungeKutta4: limit = 2.785; break;
+    case Integrator::kDormandPrince45: return EngineError::Ok();  // step control adapts
+  }
+  const TwinJet jet(c.jet);
+  const double slip = std::numbers::sqrt2 * jet.exit_velocity();
+  double shortest = std::numeric_limits<double>::infinity();
+  for (const MaterialSpec& m : c.materials) {
+    for (const Particle2D& p : FlightParticles(RepresentativeParticles(m))) {
+      // d(k|w|w)/dw = 2k|w|: the relaxation rate of quadratic drag at slip speed |w|.
+      const double rate = c.physics.air_density * c.physics.drag_coefficient * p.area * slip / p.mass;
+      shortest = std::min(shortest, 1.0 / rate);
+    }
+  }
+  // A margin of 2 below the limit keeps the damping of the drag mode accurate, not just bounded.
+  const double safe = 0.5 * limit * shortest;
+  if (c.integration.time_step > safe) {
+    return EngineError::Numerical(Format(
+        "integration.time_step = %.3g s is unstable for %s: the lightest particle relaxes to the jet's speed "
+        "in %.3g s; use a time step of at most %.3g s, or the adaptive integrator",
+        c.integration.time_step, IntegratorName(c.integration.integrator), shortest, safe));
+  }
+  return EngineError::Ok();
+}
+
 EngineError RunAdjustmentStudy(const AdjustmentStudyConfig& config, RunObserver& observer,
                                AdjustmentStudyResult* out) {
   if (EngineError e = ValidateAdjustmentStudy(config); !e.ok()) return e;
+  if (EngineError e = CheckStepStability(config); !e.ok()) return e;
   const Clock::time_point start = Clock::now();
   const int threads = config.threads > 0 ? config.threads : omp_get_max_threads();
   std::vector<double> velocities = config.belt_velocities;

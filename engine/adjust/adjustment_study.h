@@ -106,6 +106,13 @@ struct AdjustmentStudyResult {
 // line of defence for direct callers).
 EngineError ValidateAdjustmentStudy(const AdjustmentStudyConfig& config);
 
+// Refuses a fixed step that would be unstable for the lightest, largest particle in the
+// jet's core: explicit methods need h |lambda| inside their stability region, with
+// lambda = -1/t_relax and t_relax = m / (rho c_D A u_max) for quadratic drag linearised
+// about the slip speed u_max (the jet's exit speed on the axis). Returns kNumerical with
+// the safe step in the message.
+EngineError CheckStepStability(const AdjustmentStudyConfig& config);
+
 EngineError RunAdjustmentStudy(const AdjustmentStudyConfig& config, RunObserver& observer,
                                AdjustmentStudyResult* result);
 

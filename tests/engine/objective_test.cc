@@ -64,3 +64,28 @@ TEST(MeanDeflectionAngle, IsZeroWithoutJet) {
 
 }  // namespace
 }  // namespace sorter::engine
+
+namespace sorter::engine {
+namespace {
+
+TEST(CheckStepStability, RefusesAStepBeyondTheDragRelaxationAndNamesTheSafeOne) {
+  AdjustmentStudyConfig c;
+  c.materials = SeedMaterials();
+  EXPECT_TRUE(CheckStepStability(c).ok());  // RK4 at 1 ms
+  c.integration = {Integrator::kForwardEuler, 1e-2, 0, 0};
+  const EngineError e = CheckStepStability(c);
+  EXPECT_EQ(e.kind, EngineErrorKind::kNumerical);
+  EXPECT_NE(e.message.find("at most"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("integration.time_step"), std::string::npos) << e.message;
+  c.integration = {Integrator::kForwardEuler, 1e-4, 0, 0};  // the seed's setting
+  EXPECT_TRUE(CheckStepStability(c).ok());
+  c.integration = {Integrator::kDormandPrince45, 1e-2, 1e-6, 1e-9};
+  EXPECT_TRUE(CheckStepStability(c).ok());
+  // The run refuses before it starts.
+  AdjustmentStudyResult r;
+  c.integration = {Integrator::kForwardEuler, 1e-2, 0, 0};
+  EXPECT_EQ(RunAdjustmentStudy(c, NullObserver(), &r).kind, EngineErrorKind::kNumerical);
+}
+
+}  // namespace
+}  // namespace sorter::engine
