@@ -14,4 +14,6 @@ gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 30)
 # them; CI runs them too (sized to fit).
 add_executable(engine_physics_tests adjustment_study_test.cc work_precision_test.cc)
 target_link_libraries(engine_physics_tests PRIVATE sorter_engine GTest::gtest_main)
-gtest_discover_tests(engine_physics_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 600)
+# One ctest entry for the whole binary: the seed-trend tests share one full study run.
+add_test(NAME engine_physics_tests COMMAND engine_physics_tests)
+set_tests_properties(engine_physics_tests PROPERTIES LABELS physics TIMEOUT 600)
