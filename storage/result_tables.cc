@@ -3,7 +3,9 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/reflection.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 
 #include "storage/result_file.h"
@@ -185,7 +187,13 @@ Status ReadResultFile(const std::string& path, v1::Results* out, std::string* sc
   RETURN_IF_ERROR(r.ReadStringAttribute("/provenance", "git_commit", &text));
   p->set_git_commit(text);
   RETURN_IF_ERROR(r.ReadStringAttribute("/provenance", "seed_decimal", &seed));
-  p->set_seed(std::stoull(seed));
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long seed_value = std::strtoull(seed.c_str(), &end, 10);
+  if (seed.empty() || errno != 0 || *end != '\0') {
+    return Status::Corruption(path + ": /provenance seed_decimal is not a decimal number");
+  }
+  p->set_seed(seed_value);
   RETURN_IF_ERROR(r.ReadNumberAttribute("/provenance", "threads", &number));
   p->set_threads(static_cast<int32_t>(number));
   RETURN_IF_ERROR(r.ReadNumberAttribute("/provenance", "wall_time_seconds", &number));

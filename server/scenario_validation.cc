@@ -1,0 +1,457 @@
+#include "server/scenario_validation.h"
+
+#include <google/protobuf/descriptor.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace sorter::server {
+namespace {
+
+namespace pb = google::protobuf;
+
+// Defaults that other fields' ranges depend on (scenario.proto).
+constexpr double kDefaultOpeningLength = 0.0586;  // RejectContainer.opening_length, m
+constexpr uint32_t kDefaultMinGenerations = 30;   // GeneticAlgorithm.min_generations
+
+constexpr int kMaxRepresentatives = 100;
+constexpr int kMaxVelocityPoints = 100;
+constexpr int kMaxStudySteps = 20;
+constexpr size_t kMaxLabelChars = 200;
+constexpr size_t kMaxScenarioNameChars = 200;
+constexpr size_t kMaxDescriptionChars = 4000;
+constexpr size_t kMaxRequestIdChars = 128;
+constexpr size_t kMaxMaterialNameChars = 64;
+
+// Shortest round-trip text of a double, in the notation a person would write:
+// "0.0293", "2000000", "1e-07", "nan", "-inf".
+std::string Num(double v) {
+  char buf[400];  // fixed notation of the largest finite double fits
+  const double mag = std::fabs(v);
+  const bool fixed = v == 0 || (mag >= 1e-5 && mag < 1e7);
+  const auto r = fixed ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
+                       : std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// UTF-8 code points (proto3 strings are valid UTF-8 once parsed): "characters" in the
+// proto comments means what a user counts, not bytes.
+size_t CharCount(const std::string& s) {
+  size_t n = 0;
+  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+  return n;
+}
+
+// A real interval; `lo_name`/`hi_name` label a bound that is another field's value.
+struct Interval {
+  double lo;
+  bool lo_closed;
+  double hi;
+  bool hi_closed;
+  std::string lo_name = {};
+
+  bool Contains(double v) const {
+    // Written so that NaN fails: every comparison with NaN is false.
+    const bool above = lo_closed ? (lo <= v) : (lo < v);
+    const bool below = hi_closed ? (v <= hi) : (v < hi);
+    return above && below;
+  }
+  std::string ToString() const {
+    const std::string low = lo_name.empty() ? Num(lo) : lo_name + " (" + Num(lo) + ")";
+    return std::string(lo_closed ? "[" : "(") + low + ", " + Num(hi) + (hi_closed ? "]" : ")");
+  }
+};
+Interval OC(double lo, double hi) { return {lo, false, hi, true}; }  // (lo, hi]
+Interval CC(double lo, double hi) { return {lo, true, hi, true}; }   // [lo, hi]
+Interval OO(double lo, double hi) { return {lo, false, hi, false}; } // (lo, hi)
+Interval CO(double lo, double hi) { return {lo, true, hi, false}; }  // [lo, hi)
+
+std::string Field(const std::string& path, const char* name) { return path + "." + name; }
+std::string Index(const std::string& path, int i) { return path + "[" + std::to_string(i) + "]"; }
+
+// Collects violations; one per field at most (the first rule a field breaks).
+class Checker {
+ public:
+  void Fail(const std::string& path, const std::string& what) {
+    if (static_cast<int>(errors_.size()) < kMaxReportedViolations) {
+      errors_.push_back(path + ": " + what);
+    } else {
+      ++dropped_;
+    }
+  }
+
+  // Returns whether v is in the interval, so callers can skip dependent checks.
+  bool Real(const std::string& path, double v, const Interval& iv, const char* unit) {
+    if (iv.Contains(v)) return true;
+    std::string what = "must be in " + iv.ToString();
+    if (unit[0] != '\0') what += std::string(" ") + unit;
+    Fail(path, what + ", got " + Num(v));
+    return false;
+  }
+
+  bool Int(const std::string& path, int64_t v, int64_t lo, int64_t hi, const std::string& lo_name = "") {
+    if (lo <= v && v <= hi) return true;
+    const std::string low = lo_name.empty() ? std::to_string(lo) : lo_name + " (" + std::to_string(lo) + ")";
+    Fail(path, "must be in [" + low + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    return false;
+  }
+
+  // A proto3 enum holds any int32 from the wire; only values this build knows pass.
+  // `required`: the zero value (*_UNSPECIFIED) is refused too.
+  void Enum(const std::string& path, int value, const pb::EnumDescriptor* type, bool required) {
+    const bool known = type->FindValueByNumber(value) != nullptr;
+    if (known && (value != 0 || !required)) return;
+    std::string allowed;
+    for (int i = 0; i < type->value_count(); ++i) {
+      if (type->value(i)->number() == 0) continue;
+      if (!allowed.empty()) allowed += ", ";
+      allowed += type->value(i)->name();
+    }
+    if (!required) allowed += " (or unset for the default)";
+    if (!known) {
+      Fail(path, "unknown value " + std::to_string(value) + "; allowed: " + allowed);
+    } else {
+      Fail(path, "required; allowed: " + allowed);
+    }
+  }
+
+  // Returns whether the elements should be checked.
+  bool MaxSize(const std::string& path, int size, int max, const char* noun) {
+    if (size <= max) return true;
+    Fail(path, "at most " + std::to_string(max) + " " + noun + ", got " + std::to_string(size));
+    return false;
+  }
+
+  void Text(const std::string& path, const std::string& s, size_t max_chars) {
+    const size_t n = CharCount(s);
+    if (n <= max_chars) return;
+    Fail(path, "at most " + std::to_string(max_chars) + " characters, got " + std::to_string(n));
+  }
+
+  Status Result() const {
+    if (errors_.empty()) return Status::Ok();
+    std::string msg;
+    for (const std::string& e : errors_) {
+      if (!msg.empty()) msg += "; ";
+      msg += e;
+    }
+    if (dropped_ > 0) msg += "; ... and " + std::to_string(dropped_) + " more";
+    return Status::InvalidArgument(msg);
+  }
+
+ private:
+  std::vector<std::string> errors_;
+  int dropped_ = 0;
+};
+
+// [A-Za-z0-9_-]{1,64}. Not std::regex: see tests/storage/job_store_test.cc (GCC 12
+// false positive under -fsanitize with -Werror).
+bool IsMaterialName(const std::string& s) {
+  if (s.empty() || s.size() > kMaxMaterialNameChars) return false;
+  for (char c : s) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+                    c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+void CheckSorter(Checker& c, const std::string& p, const v1::Sorter& s) {
+  if (s.has_belt()) {
+    const std::string b = Field(p, "belt");
+    const v1::Belt& belt = s.belt();
+    if (belt.has_length()) c.Real(Field(b, "length"), belt.length(), OC(0, 10), "m");
+    if (belt.has_width()) c.Real(Field(b, "width"), belt.width(), OC(0, 5), "m");
+  }
+  if (s.has_nozzle_bar()) {
+    const std::string n = Field(p, "nozzle_bar");
+    const v1::NozzleBar& bar = s.nozzle_bar();
+    if (bar.has_nozzle_count()) c.Int(Field(n, "nozzle_count"), bar.nozzle_count(), 1, 1024);
+    if (bar.has_pitch()) c.Real(Field(n, "pitch"), bar.pitch(), OC(0, 0.1), "m");
+    if (bar.has_outlet_diameter()) c.Real(Field(n, "outlet_diameter"), bar.outlet_diameter(), OC(0, 0.02), "m");
+    if (bar.has_outlet_spacing()) c.Real(Field(n, "outlet_spacing"), bar.outlet_spacing(), CC(0, 0.05), "m");
+    if (bar.has_x()) c.Real(Field(n, "x"), bar.x(), CC(-0.5, 1), "m");
+    if (bar.has_z()) c.Real(Field(n, "z"), bar.z(), CC(-1, 1), "m");
+    if (bar.has_jet_angle_deg()) c.Real(Field(n, "jet_angle_deg"), bar.jet_angle_deg(), CC(-90, 90), "deg");
+  }
+  if (s.has_reject_container()) {
+    const std::string r = Field(p, "reject_container");
+    const v1::RejectContainer& rc = s.reject_container();
+    if (rc.has_x()) c.Real(Field(r, "x"), rc.x(), CC(-0.5, 2), "m");
+    if (rc.has_z()) c.Real(Field(r, "z"), rc.z(), CC(-2, 1), "m");
+    if (rc.has_opening_angle_deg()) {
+      c.Real(Field(r, "opening_angle_deg"), rc.opening_angle_deg(), OO(0, 180), "deg");
+    }
+    if (rc.has_opening_length()) c.Real(Field(r, "opening_length"), rc.opening_length(), OC(0, 1), "m");
+    if (rc.has_depth()) c.Real(Field(r, "depth"), rc.depth(), OC(0, 2), "m");
+  }
+  if (s.has_accept_container()) {
+    const std::string a = Field(p, "accept_container");
+    const v1::AcceptContainer& ac = s.accept_container();
+    if (ac.has_z()) c.Real(Field(a, "z"), ac.z(), CC(-3, 0), "m");
+    if (ac.has_opening_width()) c.Real(Field(a, "opening_width"), ac.opening_width(), OC(0, 2), "m");
+    if (ac.has_depth()) c.Real(Field(a, "depth"), ac.depth(), OC(0, 2), "m");
+  }
+}
+
+void CheckJet(Checker& c, const std::string& p, const v1::JetField& jet) {
+  if (!jet.has_analytic_twin_jet()) return;  // no source: the default analytic jet
+  const std::string j = Field(p, "analytic_twin_jet");
+  const v1::AnalyticTwinJet& t = jet.analytic_twin_jet();
+  if (t.has_supply_pressure_gauge()) {
+    c.Real(Field(j, "supply_pressure_gauge"), t.supply_pressure_gauge(), OC(0, 2e6), "Pa");
+  }
+  if (t.has_ambient_pressure()) c.Real(Field(j, "ambient_pressure"), t.ambient_pressure(), CC(1e4, 2e5), "Pa");
+  if (t.has_supply_temperature()) {
+    c.Real(Field(j, "supply_temperature"), t.supply_temperature(), CC(200, 400), "K");
+  }
+  if (t.has_exit_velocity()) c.Real(Field(j, "exit_velocity"), t.exit_velocity(), OC(0, 1000), "m/s");
+  if (t.has_decay_constant()) c.Real(Field(j, "decay_constant"), t.decay_constant(), OC(0, 20), "");
+  if (t.has_spread_rate()) c.Real(Field(j, "spread_rate"), t.spread_rate(), OC(0, 1), "");
+  if (t.has_virtual_origin()) c.Real(Field(j, "virtual_origin"), t.virtual_origin(), CC(-0.05, 0.05), "m");
+  if (t.has_field_length()) c.Real(Field(j, "field_length"), t.field_length(), OC(0, 1), "m");
+  if (t.has_cutoff_fraction()) c.Real(Field(j, "cutoff_fraction"), t.cutoff_fraction(), OC(0, 0.5), "");
+}
+
+void CheckAir(Checker& c, const std::string& p, const v1::Air& air) {
+  if (air.has_density()) c.Real(Field(p, "density"), air.density(), OC(0, 10), "kg/m^3");
+  if (air.has_viscosity()) c.Real(Field(p, "viscosity"), air.viscosity(), OC(0, 1e-3), "Pa s");
+}
+
+// A [min, max] pair whose upper bound is "at least the first field".
+void CheckMinMax(Checker& c, const std::string& p, const char* min_name, double min, const char* max_name,
+                 double max, double hi, const char* unit) {
+  const bool min_ok = c.Real(Field(p, min_name), min, OC(0, hi), unit);
+  Interval upper = CC(min_ok ? min : 0, hi);
+  if (min_ok) {
+    upper.lo_name = min_name;
+  } else {
+    upper.lo_closed = false;
+  }
+  c.Real(Field(p, max_name), max, upper, unit);
+}
+
+void CheckMaterial(Checker& c, const std::string& p, const v1::Material& m) {
+  if (!IsMaterialName(m.name())) {
+    c.Fail(Field(p, "name"), "must match [A-Za-z0-9_-]{1,64}, got \"" + m.name().substr(0, 80) + "\"");
+  }
+  if (m.has_density()) c.Real(Field(p, "density"), m.density(), OC(0, 25000), "kg/m^3");
+  c.Enum(Field(p, "particle_class"), m.particle_class(), v1::ParticleClass_descriptor(), /*required=*/true);
+  CheckMinMax(c, p, "mass_min", m.mass_min(), "mass_max", m.mass_max(), 1, "kg");
+  CheckMinMax(c, p, "projection_area_min", m.projection_area_min(), "projection_area_max",
+              m.projection_area_max(), 1, "m^2");
+  if (m.has_area_orientation_ratio()) {
+    c.Real(Field(p, "area_orientation_ratio"), m.area_orientation_ratio(), CC(1, 10), "");
+  }
+  if (m.has_representative_mass_count()) {
+    c.Int(Field(p, "representative_mass_count"), m.representative_mass_count(), 1, 50);
+  }
+  const std::string reps = Field(p, "representatives");
+  if (c.MaxSize(reps, m.representatives_size(), kMaxRepresentatives, "representatives")) {
+    for (int i = 0; i < m.representatives_size(); ++i) {
+      const v1::RepresentativeParticle& r = m.representatives(i);
+      const std::string rp = Index(reps, i);
+      c.Real(Field(rp, "mass"), r.mass(), OC(0, 1), "kg");
+      CheckMinMax(c, rp, "projection_area_min", r.projection_area_min(), "projection_area_max",
+                  r.projection_area_max(), 1, "m^2");
+    }
+  }
+  // The range of a curve point is not documented in scenario.proto; we require what the
+  // curve can mean: finite, non-negative speeds within the belt's range, ascending.
+  const std::string curve = Field(p, "particle_velocity_curve");
+  if (c.MaxSize(curve, m.particle_velocity_curve_size(), kMaxVelocityPoints, "points")) {
+    for (int i = 0; i < m.particle_velocity_curve_size(); ++i) {
+      const v1::VelocityPoint& pt = m.particle_velocity_curve(i);
+      const std::string pp = Index(curve, i);
+      const bool ok = c.Real(Field(pp, "belt_velocity"), pt.belt_velocity(), CC(0, 10), "m/s");
+      c.Real(Field(pp, "particle_velocity"), pt.particle_velocity(), CC(0, 10), "m/s");
+      if (ok && i > 0) {
+        const double prev = m.particle_velocity_curve(i - 1).belt_velocity();
+        if (!(prev < pt.belt_velocity())) {
+          c.Fail(Field(pp, "belt_velocity"), "points must be in ascending belt velocity, got " +
+                                                 Num(pt.belt_velocity()) + " after " + Num(prev));
+        }
+      }
+    }
+  }
+}
+
+void CheckSorting(Checker& c, const std::string& p, const v1::SortingSettings& s) {
+  c.Enum(Field(p, "model"), s.model(), v1::SortingModel_descriptor(), false);
+  c.Enum(Field(p, "valve_mode"), s.valve_mode(), v1::ValveMode_descriptor(), false);
+  if (s.has_open_lag()) c.Real(Field(p, "open_lag"), s.open_lag(), CC(0, 0.1), "s");
+  if (s.has_close_lag()) c.Real(Field(p, "close_lag"), s.close_lag(), CC(0, 0.1), "s");
+}
+
+// Search ranges of the optimiser. scenario.proto documents only their defaults; the
+// bounds here keep every candidate inside the ranges of the fields they shift.
+void CheckRange(Checker& c, const std::string& p, const v1::Range& r, const Interval& bounds, const char* unit) {
+  const bool min_ok = c.Real(Field(p, "min"), r.min(), bounds, unit);
+  const bool max_ok = c.Real(Field(p, "max"), r.max(), bounds, unit);
+  if (min_ok && max_ok && !(r.min() <= r.max())) {
+    c.Fail(p, "min must be <= max, got min " + Num(r.min()) + ", max " + Num(r.max()));
+  }
+}
+
+void CheckAdjustment(Checker& c, const std::string& p, const v1::AdjustmentRun& a, const v1::Scenario& scenario) {
+  const std::string bv = Field(p, "belt_velocities");
+  if (c.MaxSize(bv, a.belt_velocities_size(), kMaxBeltVelocities, "values")) {
+    for (int i = 0; i < a.belt_velocities_size(); ++i) c.Real(Index(bv, i), a.belt_velocities(i), OC(0, 10), "m/s");
+  }
+  if (a.has_integration()) {
+    const std::string ip = Field(p, "integration");
+    const v1::IntegrationSettings& in = a.integration();
+    c.Enum(Field(ip, "integrator"), in.integrator(), v1::Integrator_descriptor(), false);
+    if (in.has_time_step()) c.Real(Field(ip, "time_step"), in.time_step(), CC(1e-7, 1e-2), "s");
+    if (in.has_relative_tolerance()) {
+      c.Real(Field(ip, "relative_tolerance"), in.relative_tolerance(), CC(1e-13, 1e-1), "");
+    }
+    if (in.has_absolute_tolerance()) {
+      c.Real(Field(ip, "absolute_tolerance"), in.absolute_tolerance(), CC(1e-16, 1e-1), "");
+    }
+  }
+  if (a.has_genetic_algorithm()) {
+    const std::string gp = Field(p, "genetic_algorithm");
+    const v1::GeneticAlgorithm& ga = a.genetic_algorithm();
+    if (ga.has_population()) c.Int(Field(gp, "population"), ga.population(), 4, kMaxPopulation);
+    bool min_ok = true;
+    if (ga.has_min_generations()) min_ok = c.Int(Field(gp, "min_generations"), ga.min_generations(), 1, 10000);
+    if (ga.has_max_generations()) {
+      const uint32_t lo = min_ok && ga.has_min_generations() ? ga.min_generations() : kDefaultMinGenerations;
+      c.Int(Field(gp, "max_generations"), ga.max_generations(), lo, 10000, "min_generations");
+    }
+    if (ga.has_stall_generations()) c.Int(Field(gp, "stall_generations"), ga.stall_generations(), 1, 10000);
+    if (ga.has_function_tolerance()) {
+      c.Real(Field(gp, "function_tolerance"), ga.function_tolerance(), CC(0, 1), "");
+    }
+  }
+  if (a.has_weights()) {
+    const std::string wp = Field(p, "weights");
+    const v1::ObjectiveWeights& w = a.weights();
+    if (w.has_distance()) c.Real(Field(wp, "distance"), w.distance(), CC(0, 1e6), "1/m");
+    if (w.has_crossing()) c.Real(Field(wp, "crossing"), w.crossing(), CC(0, 1e6), "1/m");
+    if (w.has_angle()) c.Real(Field(wp, "angle"), w.angle(), CC(0, 1e6), "1/deg");
+    if (w.has_duration()) c.Real(Field(wp, "duration"), w.duration(), CC(0, 1e6), "1/s");
+  }
+  if (a.has_target_outlet_distance()) {
+    c.Real(Field(p, "target_outlet_distance"), a.target_outlet_distance(), OC(0, 0.5), "m");
+  }
+  if (a.has_clearance()) c.Real(Field(p, "clearance"), a.clearance(), CC(0, 0.1), "m");
+  if (a.has_opening_margin()) {
+    // [0, l_c/2): the margin is taken off both ends of the reject opening.
+    const v1::RejectContainer& rc = scenario.sorter().reject_container();
+    double lc = kDefaultOpeningLength;
+    if (rc.has_opening_length() && OC(0, 1).Contains(rc.opening_length())) lc = rc.opening_length();
+    Interval iv = CO(0, lc / 2);
+    c.Real(Field(p, "opening_margin"), a.opening_margin(), iv, "m (below reject_container.opening_length / 2)");
+  }
+  if (a.has_drag_coefficient()) c.Real(Field(p, "drag_coefficient"), a.drag_coefficient(), OC(0, 10), "");
+  if (a.has_delta_alpha_deg()) CheckRange(c, Field(p, "delta_alpha_deg"), a.delta_alpha_deg(), CC(-180, 180), "deg");
+  if (a.has_delta_beta_deg()) CheckRange(c, Field(p, "delta_beta_deg"), a.delta_beta_deg(), CC(-180, 180), "deg");
+  if (a.has_delta_x_c()) CheckRange(c, Field(p, "delta_x_c"), a.delta_x_c(), CC(-2.5, 2.5), "m");
+  if (a.has_delta_x_n()) CheckRange(c, Field(p, "delta_x_n"), a.delta_x_n(), CC(-1.5, 1.5), "m");
+  if (a.has_activation_duration()) {
+    CheckRange(c, Field(p, "activation_duration"), a.activation_duration(), OC(0, 1), "s");
+  }
+  if (a.has_activation_offset()) {
+    CheckRange(c, Field(p, "activation_offset"), a.activation_offset(), CC(0, 1), "s");
+  }
+  if (a.has_work_precision()) {
+    const std::string wp = Field(p, "work_precision");
+    const v1::WorkPrecisionStudy& s = a.work_precision();
+    if (s.has_belt_velocity()) c.Real(Field(wp, "belt_velocity"), s.belt_velocity(), OC(0, 10), "m/s");
+    if (!s.material().empty()) {
+      std::string names;
+      bool found = false;
+      for (const v1::Material& m : scenario.materials()) {
+        found = found || m.name() == s.material();
+        if (!names.empty()) names += ", ";
+        names += m.name();
+      }
+      if (!found) {
+        c.Fail(Field(wp, "material"), "must name a material of the scenario (" + names + "), got \"" +
+                                          s.material().substr(0, 80) + "\"");
+      }
+    }
+    const std::string ts = Field(wp, "time_steps");
+    if (c.MaxSize(ts, s.time_steps_size(), kMaxStudySteps, "values")) {
+      for (int i = 0; i < s.time_steps_size(); ++i) c.Real(Index(ts, i), s.time_steps(i), CC(1e-7, 1e-2), "s");
+    }
+    const std::string tol = Field(wp, "tolerances");
+    if (c.MaxSize(tol, s.tolerances_size(), kMaxStudySteps, "values")) {
+      for (int i = 0; i < s.tolerances_size(); ++i) c.Real(Index(tol, i), s.tolerances(i), CC(1e-13, 1e-1), "");
+    }
+  }
+}
+
+void CheckScenario(Checker& c, const std::string& p, const v1::Scenario& s) {
+  c.Text(Field(p, "name"), s.name(), kMaxScenarioNameChars);
+  c.Text(Field(p, "description"), s.description(), kMaxDescriptionChars);
+  if (s.has_threads()) c.Int(Field(p, "threads"), s.threads(), 0, 256);
+  if (s.has_sorter()) CheckSorter(c, Field(p, "sorter"), s.sorter());
+  if (s.has_jet()) CheckJet(c, Field(p, "jet"), s.jet());
+  if (s.has_air()) CheckAir(c, Field(p, "air"), s.air());
+  const std::string mp = Field(p, "materials");
+  if (s.materials_size() == 0) {
+    c.Fail(mp, "at least 1 material is required");
+  } else if (c.MaxSize(mp, s.materials_size(), kMaxMaterials, "materials")) {
+    std::set<std::string> names;
+    for (int i = 0; i < s.materials_size(); ++i) {
+      const std::string path = Index(mp, i);
+      CheckMaterial(c, path, s.materials(i));
+      if (IsMaterialName(s.materials(i).name()) && !names.insert(s.materials(i).name()).second) {
+        c.Fail(Field(path, "name"), "must be unique in the scenario, \"" + s.materials(i).name() + "\" repeats");
+      }
+    }
+  }
+  if (s.has_sorting()) CheckSorting(c, Field(p, "sorting"), s.sorting());
+  if (s.has_gravity()) c.Real(Field(p, "gravity"), s.gravity(), OC(0, 100), "m/s^2");
+
+  switch (s.run_case()) {
+    case v1::Scenario::kAdjustment: CheckAdjustment(c, Field(p, "adjustment"), s.adjustment(), s); break;
+    case v1::Scenario::RUN_NOT_SET: c.Fail(Field(p, "run"), "required; supported kinds: adjustment"); break;
+  }
+}
+
+void CheckSpec(Checker& c, const v1::JobSpec& spec) {
+  if (!spec.has_scenario()) {
+    c.Fail("spec.scenario", "required");
+  } else {
+    CheckScenario(c, "spec.scenario", spec.scenario());
+  }
+  c.Int("spec.priority", spec.priority(), -100, 100);
+  c.Text("spec.label", spec.label(), kMaxLabelChars);
+}
+
+}  // namespace
+
+std::string RunKindOf(const v1::Scenario& scenario) {
+  switch (scenario.run_case()) {
+    case v1::Scenario::kAdjustment: return "adjustment";
+    case v1::Scenario::RUN_NOT_SET: return "";
+  }
+  return "";
+}
+
+Status ValidateJobSpec(const v1::JobSpec& spec) {
+  Checker c;
+  CheckSpec(c, spec);
+  return c.Result();
+}
+
+Status ValidateCreateJobRequest(const v1::CreateJobRequest& request) {
+  Checker c;
+  if (!request.has_spec()) {
+    c.Fail("spec", "required");
+  } else {
+    CheckSpec(c, request.spec());
+  }
+  c.Text("request_id", request.request_id(), kMaxRequestIdChars);
+  return c.Result();
+}
+
+}  // namespace sorter::server

@@ -1,0 +1,193 @@
+#include "server/sorter_service.h"
+
+#include <google/protobuf/util/message_differencer.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <utility>
+
+#include "server/clock.h"
+#include "server/grpc_status.h"
+#include "server/job_convert.h"
+#include "server/scenario_validation.h"
+#include "server/tenant.h"
+#include "storage/result_tables.h"
+
+namespace sorter::server {
+namespace {
+
+constexpr int kDefaultPageSize = 50;
+constexpr int kMaxPageSize = 1000;
+// How often a waiting WatchJob checks whether its client is still there.
+constexpr std::chrono::milliseconds kCancelCheck(200);
+
+grpc::Status InvalidId() { return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "id: required"); }
+
+// What a watcher is told about: a change in any of these is sent, nothing else is.
+bool WatchedFieldsDiffer(const v1::Job& a, const v1::Job& b) {
+  using google::protobuf::util::MessageDifferencer;
+  return a.state() != b.state() || a.stage() != b.stage() ||
+         !MessageDifferencer::Equals(a.progress(), b.progress()) ||
+         !MessageDifferencer::Equals(a.update_time(), b.update_time());
+}
+
+// A result_file comes from our own records, but it is joined to a directory path:
+// refuse anything that could leave the results folder (DESIGN.md §6).
+bool IsPlainFileName(const std::string& name) {
+  return !name.empty() && name.find('/') == std::string::npos && name.find("..") == std::string::npos &&
+         name.find('\0') == std::string::npos;
+}
+
+std::string AbsolutePath(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(dir, ec);
+  if (ec) return dir;
+  return p.lexically_normal().string();
+}
+
+}  // namespace
+
+SorterServiceImpl::SorterServiceImpl(storage::JobStore* store, JobEvents* events, SorterServiceOptions options)
+    : store_(store),
+      events_(events),
+      options_(std::move(options)),
+      results_dir_abs_(AbsolutePath(options_.results_dir)) {}
+
+grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::CreateJobRequest* req, v1::Job* resp) {
+  // Validate before anything touches the store: a bad request queues nothing.
+  if (Status s = ValidateCreateJobRequest(*req); !s.ok()) return ToGrpcStatus(s);
+  storage::NewJob job;
+  job.tenant = TenantOf(*ctx);
+  job.request_id = req->request_id();
+  job.kind = RunKindOf(req->spec().scenario());
+  job.label = req->spec().label();
+  job.priority = req->spec().priority();
+  if (!req->spec().SerializeToString(&job.spec)) {
+    return grpc::Status(grpc::StatusCode::INTERNAL, "cannot serialize the job spec");
+  }
+  storage::JobRecord record;
+  bool created = false;
+  if (Status s = store_->Create(job, NowMicros(), &record, &created); !s.ok()) return ToGrpcStatus(s);
+  if (created) events_->Notify(record.id);
+  return ToGrpcStatus(ToApiJob(record, resp));
+}
+
+grpc::Status SorterServiceImpl::GetJob(grpc::ServerContext* ctx, const v1::GetJobRequest* req, v1::Job* resp) {
+  const std::string id = JobIdFromName(req->id());
+  if (id.empty()) return InvalidId();
+  storage::JobRecord record;
+  if (Status s = store_->Get(TenantOf(*ctx), id, &record); !s.ok()) return ToGrpcStatus(s);
+  return ToGrpcStatus(ToApiJob(record, resp));
+}
+
+grpc::Status SorterServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req,
+                                         v1::ListJobsResponse* resp) {
+  if (req->page_size() < 0 || req->page_size() > kMaxPageSize) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "page_size: must be in [0, 1000] (0 = 50), got " + std::to_string(req->page_size()));
+  }
+  storage::ListFilter filter;
+  filter.tenant = TenantOf(*ctx);
+  filter.page_size = req->page_size() == 0 ? kDefaultPageSize : req->page_size();
+  if (Status s = DecodePageToken(req->page_token(), &filter.after_seq); !s.ok()) return ToGrpcStatus(s);
+  JobFilter parsed;
+  if (Status s = ParseJobFilter(req->filter(), &parsed); !s.ok()) return ToGrpcStatus(s);
+  filter.state = parsed.state;
+  filter.kind = parsed.kind;
+
+  storage::ListPage page;
+  if (Status s = store_->List(filter, &page); !s.ok()) return ToGrpcStatus(s);
+  for (const storage::JobRecord& record : page.jobs) {
+    if (Status s = ToApiJob(record, resp->add_jobs()); !s.ok()) return ToGrpcStatus(s);
+  }
+  resp->set_next_page_token(EncodePageToken(page.next_after_seq));
+  return grpc::Status::OK;
+}
+
+grpc::Status SorterServiceImpl::CancelJob(grpc::ServerContext* ctx, const v1::CancelJobRequest* req, v1::Job* resp) {
+  const std::string id = JobIdFromName(req->id());
+  if (id.empty()) return InvalidId();
+  storage::JobRecord record;
+  if (Status s = store_->RequestCancel(TenantOf(*ctx), id, NowMicros(), &record); !s.ok()) return ToGrpcStatus(s);
+  events_->Notify(id);
+  return ToGrpcStatus(ToApiJob(record, resp));
+}
+
+grpc::Status SorterServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
+                                         grpc::ServerWriter<v1::Job>* writer) {
+  const std::string id = JobIdFromName(req->id());
+  if (id.empty()) return InvalidId();
+  const std::string tenant = TenantOf(*ctx);
+
+  // See job_events.h for why the version is taken before each read.
+  uint64_t seen = events_->Version(id);
+  storage::JobRecord record;
+  if (Status s = store_->Get(tenant, id, &record); !s.ok()) return ToGrpcStatus(s);
+  v1::Job last;
+  if (Status s = ToApiJob(record, &last); !s.ok()) return ToGrpcStatus(s);
+  if (!writer->Write(last)) return grpc::Status(grpc::StatusCode::CANCELLED, "watcher went away");
+
+  auto last_read = std::chrono::steady_clock::now();
+  while (!storage::IsTerminal(record.state)) {
+    // The sync API has no callback for a cancelled call, so waits are sliced to notice a
+    // departed client (or server shutdown) quickly; the store is read only on a change or
+    // when the fallback poll interval has passed.
+    const bool changed = events_->WaitForChange(id, seen, std::min(kCancelCheck, options_.watch_poll));
+    if (ctx->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "watch cancelled");
+    if (!changed && std::chrono::steady_clock::now() - last_read < options_.watch_poll) continue;
+    last_read = std::chrono::steady_clock::now();
+    seen = events_->Version(id);
+    if (Status s = store_->Get(tenant, id, &record); !s.ok()) return ToGrpcStatus(s);
+    v1::Job job;
+    if (Status s = ToApiJob(record, &job); !s.ok()) return ToGrpcStatus(s);
+    if (!WatchedFieldsDiffer(job, last)) continue;
+    if (!writer->Write(job)) return grpc::Status(grpc::StatusCode::CANCELLED, "watcher went away");
+    last = std::move(job);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status SorterServiceImpl::GetResults(grpc::ServerContext* ctx, const v1::GetResultsRequest* req,
+                                           v1::Results* resp) {
+  const std::string id = JobIdFromName(req->id());
+  if (id.empty()) return InvalidId();
+  storage::JobRecord record;
+  if (Status s = store_->Get(TenantOf(*ctx), id, &record); !s.ok()) return ToGrpcStatus(s);
+  if (record.state != storage::JobState::kSucceeded) {
+    const auto state = static_cast<v1::JobState>(static_cast<int>(record.state));
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                        "job " + id + " is " + v1::JobState_Name(state) + "; results exist once it SUCCEEDED");
+  }
+  if (!IsPlainFileName(record.result_file)) {
+    return grpc::Status(grpc::StatusCode::INTERNAL,
+                        "job " + id + " records an unusable result file name; refusing to read it");
+  }
+  const std::string path = options_.results_dir + "/" + record.result_file;
+  try {
+    if (Status s = storage::ReadResultFile(path, resp); !s.ok()) {
+      // The file of a SUCCEEDED job must exist and read: anything else is the server's fault.
+      const bool corrupt = s.code() == Status::Code::kCorruption;
+      return grpc::Status(corrupt ? grpc::StatusCode::DATA_LOSS : grpc::StatusCode::INTERNAL,
+                          "result file of job " + id + ": " + s.message());
+    }
+  } catch (const std::exception& e) {
+    return grpc::Status(grpc::StatusCode::DATA_LOSS, "result file of job " + id + ": " + e.what());
+  }
+  resp->set_result_path(results_dir_abs_ + "/" + record.result_file);
+  return grpc::Status::OK;
+}
+
+grpc::Status SorterServiceImpl::GetCapabilities(grpc::ServerContext* /*ctx*/, const v1::GetCapabilitiesRequest* /*req*/,
+                                                v1::Capabilities* resp) {
+  resp->set_engine_version(options_.engine_version);
+  for (const char* kind : kSupportedRunKinds) resp->add_run_kinds(kind);
+  const google::protobuf::EnumDescriptor* integrators = v1::Integrator_descriptor();
+  for (int i = 0; i < integrators->value_count(); ++i) {
+    if (integrators->value(i)->number() != 0) resp->add_integrators(integrators->value(i)->name());
+  }
+  resp->set_max_belt_velocities(kMaxBeltVelocities);
+  resp->set_max_population(kMaxPopulation);
+  return grpc::Status::OK;
+}
+
+}  // namespace sorter::server

@@ -1,0 +1,47 @@
+// sorter.v1.SorterService: the public API for clients (sync gRPC API; each call runs on a
+// thread of gRPC's pool). The class holds no state of its own beyond its options: jobs
+// live in the JobStore, change notifications go through JobEvents, so any number of
+// handler threads can run at once.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include "server/job_events.h"
+#include "sorter/v1/sorter_service.grpc.pb.h"
+#include "storage/job_store.h"
+
+namespace sorter::server {
+
+struct SorterServiceOptions {
+  std::string results_dir;              // where completed jobs' HDF5 files are (DIR/results)
+  std::string engine_version = "0.1.0";  // reported by GetCapabilities
+  // WatchJob re-reads the job at least this often even without a notification (a change
+  // made by another process sharing the database would not notify this one).
+  std::chrono::milliseconds watch_poll = std::chrono::seconds(1);
+};
+
+class SorterServiceImpl final : public v1::SorterService::Service {
+ public:
+  // `store` and `events` must outlive the service.
+  SorterServiceImpl(storage::JobStore* store, JobEvents* events, SorterServiceOptions options);
+
+  grpc::Status CreateJob(grpc::ServerContext* ctx, const v1::CreateJobRequest* req, v1::Job* resp) override;
+  grpc::Status GetJob(grpc::ServerContext* ctx, const v1::GetJobRequest* req, v1::Job* resp) override;
+  grpc::Status ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req,
+                        v1::ListJobsResponse* resp) override;
+  grpc::Status CancelJob(grpc::ServerContext* ctx, const v1::CancelJobRequest* req, v1::Job* resp) override;
+  grpc::Status WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
+                        grpc::ServerWriter<v1::Job>* writer) override;
+  grpc::Status GetResults(grpc::ServerContext* ctx, const v1::GetResultsRequest* req, v1::Results* resp) override;
+  grpc::Status GetCapabilities(grpc::ServerContext* ctx, const v1::GetCapabilitiesRequest* req,
+                               v1::Capabilities* resp) override;
+
+ private:
+  storage::JobStore* const store_;
+  JobEvents* const events_;
+  const SorterServiceOptions options_;
+  const std::string results_dir_abs_;  // absolute form of options_.results_dir, for result_path
+};
+
+}  // namespace sorter::server

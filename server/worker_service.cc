@@ -1,0 +1,312 @@
+#include "server/worker_service.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <utility>
+
+#include "server/clock.h"
+#include "server/grpc_status.h"
+#include "server/job_convert.h"
+#include "server/scenario_validation.h"
+#include "storage/result_tables.h"
+
+namespace sorter::server {
+namespace {
+
+constexpr size_t kMaxProgressDetailBytes = 1000;
+constexpr size_t kMaxErrorMessageBytes = 4000;
+// LeaseJob skips (and fails) at most this many unreadable jobs in one call.
+constexpr int kMaxLeaseSkips = 8;
+
+grpc::Status Invalid(const std::string& msg) { return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, msg); }
+
+grpc::Status RequireLeaseFields(const std::string& worker_id, const std::string& job_id, const std::string& token) {
+  if (worker_id.empty()) return Invalid("worker_id: required");
+  if (job_id.empty()) return Invalid("job_id: required");
+  if (token.empty()) return Invalid("lease_token: required");
+  return grpc::Status::OK;
+}
+
+// Job ids become file names: only [A-Za-z0-9_-] (store ids are "j" + 16 hex digits).
+bool IsSafeId(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (char c : id) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+                    c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+// Cuts at a UTF-8 character boundary: a cut inside a character would make the string
+// invalid UTF-8, which protobuf then refuses to serialize to clients.
+std::string TruncateUtf8(const std::string& s, size_t max_bytes) {
+  if (s.size() <= max_bytes) return s;
+  size_t n = max_bytes;
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+  return s.substr(0, n);
+}
+
+Status ErrnoStatus(const std::string& what) { return Status::IoError(what + ": " + std::strerror(errno)); }
+
+Status WriteAll(int fd, const std::string& data, const std::string& path) {
+  const char* p = data.data();
+  size_t left = data.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return ErrnoStatus("write " + path);
+    }
+    p += n;
+    left -= static_cast<size_t>(n);
+  }
+  return Status::Ok();
+}
+
+Status FsyncDirectory(const std::string& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return ErrnoStatus("open " + dir);
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  errno = err;
+  return rc == 0 ? Status::Ok() : ErrnoStatus("fsync " + dir);
+}
+
+// Removes a file on destruction unless released; keeps every error path of an upload
+// from leaving a partial or rejected file behind.
+class RemoveOnExit {
+ public:
+  explicit RemoveOnExit(std::string path) : path_(std::move(path)) {}
+  ~RemoveOnExit() {
+    if (!path_.empty()) ::unlink(path_.c_str());
+  }
+  RemoveOnExit(const RemoveOnExit&) = delete;
+  RemoveOnExit& operator=(const RemoveOnExit&) = delete;
+  void Release() { path_.clear(); }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+WorkerServiceImpl::WorkerServiceImpl(storage::JobStore* store, JobEvents* events, WorkerServiceOptions options)
+    : store_(store), events_(events), options_(std::move(options)) {}
+
+double WorkerServiceImpl::LeaseSeconds() const {
+  return std::chrono::duration<double>(options_.lease).count();
+}
+
+grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* /*ctx*/, const v1::LeaseJobRequest* req,
+                                         v1::LeaseJobResponse* resp) {
+  if (req->worker_id().empty()) return Invalid("worker_id: required");
+  resp->set_lease_seconds(LeaseSeconds());
+  // The store leases by priority and age only, not by kind. While adjustment is the only
+  // kind (kSupportedRunKinds), a worker that cannot run it simply gets nothing.
+  if (req->run_kinds_size() > 0) {
+    bool can_run = false;
+    for (const std::string& kind : req->run_kinds()) can_run = can_run || kind == kSupportedRunKinds[0];
+    if (!can_run) {
+      resp->set_leased(false);
+      return grpc::Status::OK;
+    }
+  }
+  const int64_t lease_us = std::chrono::duration_cast<std::chrono::microseconds>(options_.lease).count();
+  for (int skip = 0; skip <= kMaxLeaseSkips; ++skip) {
+    std::optional<storage::JobRecord> record;
+    if (Status s = store_->LeaseNext(req->worker_id(), lease_us, NowMicros(), &record); !s.ok()) {
+      return ToGrpcStatus(s);
+    }
+    if (!record.has_value()) {
+      resp->set_leased(false);
+      return grpc::Status::OK;
+    }
+    events_->Notify(record->id);
+    if (Status s = ToApiJob(*record, resp->mutable_job()); !s.ok()) {
+      // No worker could ever run a job whose spec does not parse: fail it now rather than
+      // letting it bounce between workers until its attempts run out.
+      std::cerr << "lease: " << s.ToString() << "; failing the job" << std::endl;
+      if (Status f = store_->Fail(record->id, record->lease_token, static_cast<int>(s.code()), s.message(),
+                                  NowMicros());
+          !f.ok()) {
+        std::cerr << "lease: cannot fail job " << record->id << ": " << f.ToString() << std::endl;
+      }
+      events_->Notify(record->id);
+      resp->clear_job();
+      continue;
+    }
+    resp->set_leased(true);
+    resp->set_lease_token(record->lease_token);
+    return grpc::Status::OK;
+  }
+  resp->set_leased(false);
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerServiceImpl::Heartbeat(grpc::ServerContext* /*ctx*/, const v1::HeartbeatRequest* req,
+                                          v1::HeartbeatResponse* resp) {
+  if (grpc::Status s = RequireLeaseFields(req->worker_id(), req->job_id(), req->lease_token()); !s.ok()) return s;
+  int stage = req->stage();
+  if (stage == v1::JOB_STAGE_UNSPECIFIED) {
+    // Not reported: keep the stage the job is in.
+    storage::JobRecord record;
+    if (Status s = store_->GetById(req->job_id(), &record); !s.ok()) return ToGrpcStatus(s);
+    stage = record.stage;
+  } else if (stage < v1::JOB_STAGE_PREPARING || stage > v1::JOB_STAGE_WRITING_RESULTS) {
+    return Invalid("stage: a running job reports JOB_STAGE_PREPARING, JOB_STAGE_SIMULATING or "
+                   "JOB_STAGE_WRITING_RESULTS, got " + std::to_string(stage));
+  }
+  const v1::Progress& p = req->progress();
+  if (std::isnan(p.fraction())) return Invalid("progress.fraction: must be in [0, 1], got nan");
+  storage::JobProgress progress;
+  // Rounding in a worker's bookkeeping must not cost it its lease: clamp, do not refuse.
+  progress.fraction = std::fmin(1.0, std::fmax(0.0, p.fraction()));
+  progress.detail = TruncateUtf8(p.detail(), kMaxProgressDetailBytes);
+  progress.eta_seconds = p.eta_seconds();
+  progress.step_index = p.step_index();
+  progress.step_count = p.step_count();
+
+  bool cancel_requested = false;
+  const int64_t lease_us = std::chrono::duration_cast<std::chrono::microseconds>(options_.lease).count();
+  if (Status s = store_->Heartbeat(req->job_id(), req->lease_token(), stage, progress, lease_us, NowMicros(),
+                                   &cancel_requested);
+      !s.ok()) {
+    return ToGrpcStatus(s);
+  }
+  events_->Notify(req->job_id());
+  resp->set_cancel_requested(cancel_requested);
+  resp->set_lease_seconds(LeaseSeconds());
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerServiceImpl::CompleteJob(grpc::ServerContext* /*ctx*/,
+                                            grpc::ServerReader<v1::CompleteJobChunk>* reader,
+                                            v1::CompleteJobResponse* /*resp*/) {
+  v1::CompleteJobChunk first;
+  if (!reader->Read(&first) || !first.has_header()) {
+    return Invalid("the first message of CompleteJob must be the header");
+  }
+  const v1::CompleteJobHeader& header = first.header();
+  if (grpc::Status s = RequireLeaseFields(header.worker_id(), header.job_id(), header.lease_token()); !s.ok()) {
+    return s;
+  }
+  if (!IsSafeId(header.job_id())) return grpc::Status(grpc::StatusCode::NOT_FOUND, "no job " + header.job_id());
+  if (header.file_size() == 0 || header.file_size() > options_.max_result_bytes) {
+    return Invalid("file_size: must be in [1, " + std::to_string(options_.max_result_bytes) + "] bytes, got " +
+                   std::to_string(header.file_size()));
+  }
+  // Fencing before any data is accepted; store->Complete fences again at the end.
+  storage::JobRecord record;
+  if (Status s = store_->GetById(header.job_id(), &record); !s.ok()) return ToGrpcStatus(s);
+  if (record.state != storage::JobState::kRunning || record.lease_token != header.lease_token()) {
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                        "lease on job " + header.job_id() + " is no longer held; the result was not accepted");
+  }
+
+  {
+    std::lock_guard lock(uploads_mu_);
+    if (!uploads_.insert(header.job_id()).second) {
+      return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                          "an upload for job " + header.job_id() + " is already in progress");
+    }
+  }
+  grpc::Status result = ReceiveResult(reader, header, record.attempts);
+  {
+    std::lock_guard lock(uploads_mu_);
+    uploads_.erase(header.job_id());
+  }
+  events_->Notify(header.job_id());
+  return result;
+}
+
+grpc::Status WorkerServiceImpl::ReceiveResult(grpc::ServerReader<v1::CompleteJobChunk>* reader,
+                                              const v1::CompleteJobHeader& header, int attempt) {
+  const std::string& id = header.job_id();
+  const std::string file_name = id + "-a" + std::to_string(attempt) + ".h5";
+  const std::string final_path = options_.results_dir + "/" + file_name;
+  const std::string tmp_path = final_path + ".tmp";
+
+  RemoveOnExit remove_tmp(tmp_path);
+  const int fd = ::open(tmp_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return ToGrpcStatus(ErrnoStatus("create " + tmp_path));
+  struct CloseFd {
+    int fd;
+    ~CloseFd() {
+      if (fd >= 0) ::close(fd);
+    }
+  } close_fd{fd};
+
+  uint64_t received = 0;
+  v1::CompleteJobChunk chunk;
+  while (reader->Read(&chunk)) {
+    if (chunk.has_header()) return Invalid("only the first message of CompleteJob may be a header");
+    const std::string& data = chunk.data();
+    if (data.size() > header.file_size() - received) {
+      return Invalid("upload exceeds the announced file_size of " + std::to_string(header.file_size()) + " bytes");
+    }
+    if (Status s = WriteAll(fd, data, tmp_path); !s.ok()) return ToGrpcStatus(s);
+    received += data.size();
+  }
+  if (received != header.file_size()) {
+    return Invalid("upload ended after " + std::to_string(received) + " of the announced " +
+                   std::to_string(header.file_size()) + " bytes");
+  }
+  if (::fsync(fd) != 0) return ToGrpcStatus(ErrnoStatus("fsync " + tmp_path));
+  close_fd.fd = -1;
+  if (::close(fd) != 0) return ToGrpcStatus(ErrnoStatus("close " + tmp_path));
+
+  // A SUCCEEDED job must have a file GetResults can read: check before publishing it.
+  v1::Results results;
+  Status read;
+  try {
+    read = storage::ReadResultFile(tmp_path, &results);
+  } catch (const std::exception& e) {  // the reader parses attribute text with std::stoull
+    read = Status::Corruption(e.what());
+  }
+  if (!read.ok()) return Invalid("the uploaded file is not a readable result file: " + read.message());
+  if (results.job() != "jobs/" + id) {
+    return Invalid("the uploaded file is the result of " + results.job() + ", not of jobs/" + id);
+  }
+
+  if (::rename(tmp_path.c_str(), final_path.c_str()) != 0) {
+    return ToGrpcStatus(ErrnoStatus("rename " + tmp_path + " to " + final_path));
+  }
+  remove_tmp.Release();
+  RemoveOnExit remove_final(final_path);
+  if (Status s = FsyncDirectory(options_.results_dir); !s.ok()) return ToGrpcStatus(s);
+  // Fenced: if the lease lapsed during the upload, this fails and the file goes away.
+  if (Status s = store_->Complete(id, header.lease_token(), file_name, NowMicros()); !s.ok()) {
+    return ToGrpcStatus(s);
+  }
+  remove_final.Release();
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerServiceImpl::FailJob(grpc::ServerContext* /*ctx*/, const v1::FailJobRequest* req,
+                                        v1::FailJobResponse* /*resp*/) {
+  if (grpc::Status s = RequireLeaseFields(req->worker_id(), req->job_id(), req->lease_token()); !s.ok()) return s;
+  const int64_t now = NowMicros();
+  Status s;
+  if (req->cancelled()) {
+    s = store_->AcknowledgeCancel(req->job_id(), req->lease_token(), now);
+  } else {
+    // JobError.code is a google.rpc code; the store records Status codes.
+    const Status::Code code = FromGrpcCode(req->error().code());
+    const std::string message =
+        req->error().message().empty() ? "the worker reported a failure without a message"
+                                       : TruncateUtf8(req->error().message(), kMaxErrorMessageBytes);
+    s = store_->Fail(req->job_id(), req->lease_token(), static_cast<int>(code), message, now);
+  }
+  if (!s.ok()) return ToGrpcStatus(s);
+  events_->Notify(req->job_id());
+  return grpc::Status::OK;
+}
+
+}  // namespace sorter::server
