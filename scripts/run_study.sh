@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the embedded default: installs what is missing, builds, starts sorterd
 # on an SQLite file in data/ with local workers, submits the seed's adjustment study,
-# shows its progress, prints the adjustment table and the HDF5 path, and stops the server.
+# shows its progress, prints the adjustment table and the HDF5 path, plots the table next to
+# the HDF5 file, and stops the server.
 #
 #   scripts/run_study.sh [SCENARIO.json]      (default: scenarios/seed_adjustment.json)
 set -euo pipefail
@@ -30,4 +31,11 @@ done
 [ -n "$ADDRESS" ] || { echo "sorterd did not start; see $LOG" >&2; exit 1; }
 echo "sorterd listening on $ADDRESS (data in $DATA/, log $LOG)"
 
-"$BIN/sorterctl" --server "$ADDRESS" submit "$SCENARIO" --results
+"$BIN/sorterctl" --server "$ADDRESS" submit "$SCENARIO" --results | tee "$DATA/last_study.txt"
+
+# Pictures of the table (seed Figs. 11-12) and of the integrators' work-precision.
+H5=$(sed -n 's/^HDF5: //p' "$DATA/last_study.txt" | tail -n1)
+if [ -n "$H5" ] && [ -f "$H5" ]; then
+  echo "plots:"
+  /usr/bin/python3 clients/python/plot_adjustment.py "$H5" | sed 's/^/  /'
+fi

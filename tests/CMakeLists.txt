@@ -1,6 +1,6 @@
 include(GoogleTest)
 # Each folder mirrors a source layer and builds one test executable.
-set(SORTER_TEST_DIRS storage engine worker integration)
+set(SORTER_TEST_DIRS storage engine worker integration clients_python)
 if(SORTER_WITH_SERVER)
   list(APPEND SORTER_TEST_DIRS server)
 endif()
