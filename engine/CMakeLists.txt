@@ -14,3 +14,11 @@ add_library(sorter_engine STATIC
   adjust/seed_materials.cc)
 target_include_directories(sorter_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+# DEM building blocks (issue: DEM engine). Each is its own small library so that its
+# parts can grow independently; all depend on Eigen only.
+set(SORTER_ENGINE_PARTS dem/neighbor dem/motion
+    CACHE STRING "engine parts to build (developer switch for building one alone)")
+foreach(part ${SORTER_ENGINE_PARTS})
+  add_subdirectory(${part})
+endforeach()

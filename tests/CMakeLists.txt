@@ -1,6 +1,9 @@
 include(GoogleTest)
 # Each folder mirrors a source layer and builds one test executable.
 set(SORTER_TEST_DIRS storage engine worker integration clients_python)
+foreach(part ${SORTER_ENGINE_PARTS})
+  list(APPEND SORTER_TEST_DIRS engine/${part})
+endforeach()
 if(SORTER_WITH_SERVER)
   list(APPEND SORTER_TEST_DIRS server)
 endif()

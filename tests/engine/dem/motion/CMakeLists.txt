@@ -1,0 +1,3 @@
+add_executable(dem_motion_tests rigid_body_test.cc)
+target_link_libraries(dem_motion_tests PRIVATE sorter_dem_motion GTest::gtest_main)
+gtest_discover_tests(dem_motion_tests DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,3 @@
+add_executable(dem_neighbor_tests verlet_list_test.cc)
+target_link_libraries(dem_neighbor_tests PRIVATE sorter_dem_neighbor GTest::gtest_main)
+gtest_discover_tests(dem_neighbor_tests DISCOVERY_TIMEOUT 30)
