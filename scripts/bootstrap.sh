@@ -8,10 +8,8 @@ packages=(
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc grpc-proto
   libeigen3-dev libsqlite3-dev sqlite3 libhdf5-dev hdf5-tools
   libgtest-dev libgmock-dev libbenchmark-dev
-  nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
-  libnlopt-cxx-dev libtbb-dev
-  python3 python3-grpcio python3-protobuf python3-numpy python3-h5py python3-matplotlib
-  hyperfine
+  libcli11-dev
+  python3 python3-numpy python3-h5py python3-matplotlib
 )
 
 missing=()
