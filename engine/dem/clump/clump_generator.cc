@@ -1,0 +1,208 @@
+#include "engine/dem/clump/clump_generator.h"
+
+#include <algorithm>
+#include <cassert>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "engine/dem/clump/direction_table.h"
+#include "engine/dem/clump/mass_properties.h"
+#include "engine/dem/clump/sampling.h"
+#include "engine/dem/clump/shape_data.h"
+
+namespace sorter::engine {
+
+std::vector<ClumpMaterialTarget> SeedClumpMaterials() {
+  ClumpMaterialTarget slb;
+  slb.name = "sand_lime_brick";
+  slb.density = 2565.0;
+  slb.mass_min = 1.45e-5;
+  slb.mass_max = 5.4e-4;
+  slb.area_min = 1.7e-5;
+  slb.area_max = 5.0e-5;
+  slb.max_width_ratio = 2.2;
+  ClumpMaterialTarget brick;
+  brick.name = "brick";
+  brick.density = 2541.0;
+  brick.mass_min = 1.2e-5;
+  brick.mass_max = 8.0e-4;
+  brick.area_min = 1.45e-5;
+  brick.area_max = 8.6e-5;
+  brick.max_width_ratio = 3.0;
+  return {slb, brick};
+}
+
+ClumpGeneratorConfig DefaultClumpGeneratorConfig() { return ClumpGeneratorConfig{}; }
+
+std::string ClumpLibraryFileName(const std::string& material) { return material + ".clumps"; }
+
+namespace {
+
+using clump_internal::SplitMix64;
+
+// What the file will hold: round-trip through the writer's text, so the generator checks
+// exactly the values the loader will read.
+double Quantise(double metres) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4f", metres * 1e3);
+  double mm = 0.0;
+  std::from_chars(buf, buf + std::char_traits<char>::length(buf), mm);
+  return mm * 1e-3;
+}
+
+std::uint64_t Fnv1a(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+
+// A point uniform in the unit ball (rejection from the cube: no transcendental).
+Eigen::Vector3d InUnitBall(SplitMix64* rng) {
+  while (true) {
+    const Eigen::Vector3d p(rng->Uniform(-1, 1), rng->Uniform(-1, 1), rng->Uniform(-1, 1));
+    if (p.squaredNorm() <= 1.0) return p;
+  }
+}
+
+// Steps 2 and 3 of the procedure (header), in units of the thin semi-axis c = 1.
+ClumpTemplate DrawShape(double chunkiness, double max_width_ratio, int spheres, SplitMix64* rng) {
+  const double c = 1.0;
+  const double b = c * (1.0 + chunkiness * (max_width_ratio - 1.0));
+  const double a = b * rng->Uniform(1.0, 1.5 - 0.4 * chunkiness);  // chunks rounder
+  const Eigen::Vector3d axes(a, b, c);
+  // Chunks keep fuller rims (less shrink) than flakes, which is what makes them heavy for
+  // their projection area.
+  const double shrink = 0.8 + 0.2 * chunkiness;
+  ClumpTemplate t;
+  t.offsets.push_back(Eigen::Vector3d::Zero());
+  t.radii.push_back(c * rng->Uniform(0.85, 1.0));
+  for (int s = 1; s < spheres; ++s) {
+    double best_score = -1.0;
+    Eigen::Vector3d best_p = Eigen::Vector3d::Zero();
+    double best_r = 0.0;
+    for (int k = 0; k < 24; ++k) {
+      // Centres within 0.85 of the ellipsoid, squeezed towards its mid-plane so that the
+      // spheres fill a flake rather than pile up.
+      Eigen::Vector3d q = InUnitBall(rng);
+      q.z() *= 0.5;
+      const Eigen::Vector3d p = 0.85 * q.cwiseProduct(axes);
+      // Guide profile: the ellipsoid's half-thickness c sqrt(1 - rho^2) for flakes
+      // (lens-like rims), blended towards the flatter-sided c (1 - rho^4)^(1/4) for chunks
+      // (puck-like rims, more volume behind the same projection).
+      const double rho2 = (p.x() / a) * (p.x() / a) + (p.y() / b) * (p.y() / b);
+      const double lens = std::sqrt(std::max(0.0, 1.0 - rho2));
+      const double puck = std::sqrt(std::sqrt(std::max(0.0, 1.0 - rho2 * rho2)));
+      const double half_thickness = c * ((1.0 - chunkiness) * lens + chunkiness * puck);
+      const double r =
+          std::max(0.35 * c, half_thickness - std::abs(p.z())) * rng->Uniform(shrink, 1.0);
+      double nearest = std::numeric_limits<double>::infinity();
+      bool connected = false;
+      for (int j = 0; j < t.sphere_count(); ++j) {
+        const double d = (p - t.offsets[j]).norm();
+        nearest = std::min(nearest, d);
+        connected = connected || d < r + t.radii[j] - 0.25 * std::min(r, t.radii[j]);
+      }
+      if (connected && nearest > best_score) {
+        best_score = nearest;
+        best_p = p;
+        best_r = r;
+      }
+    }
+    if (best_score < 0.0) {  // no candidate touched the clump: skip this sphere
+      continue;
+    }
+    t.offsets.push_back(best_p);
+    t.radii.push_back(best_r);
+  }
+  return t;
+}
+
+}  // namespace
+
+std::string GenerateClumpLibrary(const ClumpMaterialTarget& material,
+                                 const ClumpGeneratorConfig& config, ClumpLibrary* library) {
+  assert(config.min_spheres >= 1 && config.max_spheres <= kMaxClumpSpheres);
+  *library = ClumpLibrary{};
+  library->material = material.name;
+  library->density = material.density;
+  char line[256];
+  library->comments.push_back("Clump library of " + material.name +
+                              " (PHYSICS.md §2). DATA: do not edit by hand.");
+  std::snprintf(line, sizeof line,
+                "Generated by sorter-clump-library (tools/clump_library/main.cc), generator "
+                "version %d, seed %llu.",
+                kClumpGeneratorVersion, static_cast<unsigned long long>(config.seed));
+  library->comments.push_back(line);
+  library->comments.push_back(
+      "Regenerate: sorter-clump-library --seed " + std::to_string(config.seed) +
+      " --out data/clumps");
+  std::snprintf(line, sizeof line,
+                "Accepted when mass in [%.3g, %.3g] kg and largest projection in [%.3g, %.3g] "
+                "m^2 (seed Tab. 3, %g %% margin).",
+                material.mass_min, material.mass_max, material.area_min, material.area_max,
+                config.margin * 100.0);
+  library->comments.push_back(line);
+  library->comments.push_back("Lengths in mm; sphere lines are x y z radius in the body frame.");
+
+  SplitMix64 rng(config.seed ^ Fnv1a(material.name));
+  const DirectionTable table = DirectionTable::Icosphere(2);
+  MassPropertiesConfig mass_config;
+  mass_config.cells_per_axis = config.check_cells;
+  mass_config.replicas = 1;
+  const double lo_m = 1.0 + config.margin, hi_m = 1.0 - config.margin;
+
+  for (std::size_t k = 0; k < config.size_classes.size(); ++k) {
+    const SieveClass& cls = config.size_classes[k];
+    const int span = config.max_shapes_per_class - config.min_shapes_per_class + 1;
+    const int shapes = config.min_shapes_per_class + static_cast<int>(rng.Next() % span);
+    for (int i = 0; i < shapes; ++i) {
+      bool accepted = false;
+      for (int attempt = 0; attempt < config.max_attempts && !accepted; ++attempt) {
+        // When the top strata keep falling outside Tab. 3 (too large a projection), the
+        // strata are squeezed towards the flakes, 2 % per 50 failed attempts.
+        double squeeze = 1.0;
+        for (int f = 0; f < attempt / 50; ++f) squeeze *= 0.98;  // no libm: see header
+        const double chunkiness = squeeze * (i + rng.Uniform()) / shapes;
+        // Wider shapes need more spheres to be filled: the lower end of the sphere count
+        // rises with the chunkiness.
+        const int fewest = config.min_spheres +
+                           static_cast<int>(0.75 * chunkiness * (config.max_spheres - config.min_spheres));
+        const int spheres = fewest + static_cast<int>(rng.Next() % (config.max_spheres - fewest + 1));
+        ClumpTemplate t = DrawShape(chunkiness, material.max_width_ratio, spheres, &rng);
+        // Step 4: scale to a smallest dimension inside the class, away from its edges.
+        const double target = cls.lower + rng.Uniform(0.1, 0.9) * (cls.upper - cls.lower);
+        const double scale = target / SmallestDimension(t);
+        for (auto& o : t.offsets) {
+          o = Eigen::Vector3d(Quantise(o.x() * scale), Quantise(o.y() * scale),
+                              Quantise(o.z() * scale));
+        }
+        for (auto& r : t.radii) r = Quantise(r * scale);
+        t.material = material.name;
+        t.name = material.name + "_c" + std::to_string(k) + "_s" + std::to_string(i);
+        const double w = SmallestDimension(t);
+        if (!(w >= cls.lower && w <= cls.upper)) continue;
+        // Step 5: inside Tab. 3.
+        const double mass =
+            ComputeMassProperties(t, material.density, mass_config).volume * material.density;
+        if (mass < lo_m * material.mass_min || mass > hi_m * material.mass_max) continue;
+        const ProjectionAreas areas =
+            ComputeProjectionAreas(t, table, config.check_pixels, 1, 0);
+        const double a_max = *std::max_element(areas.area.begin(), areas.area.end());
+        if (a_max < lo_m * material.area_min || a_max > hi_m * material.area_max) continue;
+        library->templates.push_back(std::move(t));
+        library->size_class.push_back(cls);
+        accepted = true;
+      }
+      if (!accepted) {
+        return "clump generator: no " + material.name + " shape " + std::to_string(i) +
+               " of size class " + std::to_string(k) + " inside the target ranges after " +
+               std::to_string(config.max_attempts) + " attempts";
+      }
+    }
+  }
+  return ValidateClumpLibrary(*library);
+}
+
+}  // namespace sorter::engine
