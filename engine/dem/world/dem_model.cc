@@ -1,0 +1,124 @@
+#include "engine/dem/world/dem_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace sorter::engine::dem {
+namespace {
+
+std::string Format(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+}  // namespace
+
+ClumpShape SingleSphere(double radius, double density, int material) {
+  ClumpShape s;
+  s.name = "sphere";
+  s.offsets = {Eigen::Vector3d::Zero()};
+  s.radii = {radius};
+  s.mass = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  s.principal_moments = Eigen::Vector3d::Constant(0.4 * s.mass * radius * radius);
+  s.material = material;
+  return s;
+}
+
+int MaterialIndex(const DemModelConfig& config, const std::string& code) {
+  const auto it = std::find(config.materials.begin(), config.materials.end(), code);
+  return it == config.materials.end() ? -1 : static_cast<int>(it - config.materials.begin());
+}
+
+EngineError DemModel::Build(DemModelConfig config, DemModel* out) {
+  DemModel m;
+  if (EngineError e = MakeContactLaw(config.contact_models, &m.law_); !e.ok()) return e;
+  if (!(config.time_step > 0.0) || !std::isfinite(config.time_step))
+    return EngineError::Invalid("dem.time_step: must be > 0");
+  if (!(config.contact_time > 0.0)) return EngineError::Invalid("dem.contact_time: must be > 0");
+  // The stiffest contact lasts t_c (every pair is given the same duration), so it sets
+  // the step: refuse rather than run an unstable or inaccurate scene.
+  const double safe = config.contact_time / config.min_steps_per_contact;
+  if (config.time_step > safe * (1.0 + 1e-12)) {
+    return EngineError::Numerical(Format(
+        "dem.time_step = %.3g s resolves a %.3g s contact with only %.1f steps (at least %.0f needed); "
+        "use a time step of at most %.3g s",
+        config.time_step, config.contact_time, config.contact_time / config.time_step,
+        config.min_steps_per_contact, safe));
+  }
+  const int n = static_cast<int>(config.materials.size());
+  if (n == 0) return EngineError::Invalid("dem.materials: at least one is required");
+  m.pairs_.resize(static_cast<size_t>(n) * n);
+  for (int a = 0; a < n; ++a) {
+    for (int b = a; b < n; ++b) {
+      MaterialPairValues v;
+      if (EngineError e = config.pairs.Lookup(config.materials[a], config.materials[b], &v); !e.ok()) {
+        // Wall-wall pairs never touch; a missing one is fine.
+        continue;
+      }
+      ContactPairParams p;
+      p.restitution = v.restitution;
+      p.sliding_friction = v.sliding_friction;
+      p.rolling_friction = v.rolling_friction;
+      p.contact_time = config.contact_time;
+      p.poisson_ratio = config.poisson_ratio;
+      PairCoefficients c;
+      if (EngineError e = m.law_.Prepare(p, &c); !e.ok()) {
+        return EngineError::Invalid("dem.pairs (" + config.materials[a] + ", " + config.materials[b] + "): " + e.message);
+      }
+      m.pairs_[a * n + b] = c;
+      m.pairs_[b * n + a] = c;
+    }
+  }
+  // Every particle material needs a pair with every other particle material and every
+  // wall material.
+  std::vector<int> particle_materials, wall_materials;
+  for (size_t s = 0; s < config.shapes.size(); ++s) {
+    const ClumpShape& shape = config.shapes[s];
+    if (shape.material < 0 || shape.material >= n)
+      return EngineError::Invalid(Format("dem.shapes[%zu].material: no such material", s));
+    if (shape.offsets.empty() || shape.offsets.size() != shape.radii.size() || shape.offsets.size() > 20)
+      return EngineError::Invalid(Format("dem.shapes[%zu]: needs 1..20 spheres with one radius each", s));
+    if (!(shape.mass > 0.0) || !(shape.principal_moments.minCoeff() > 0.0))
+      return EngineError::Invalid(Format("dem.shapes[%zu]: mass and principal moments must be > 0", s));
+    particle_materials.push_back(shape.material);
+    m.smallest_moment_.push_back(shape.principal_moments.minCoeff());
+    for (double r : shape.radii) {
+      if (!(r > 0.0)) return EngineError::Invalid(Format("dem.shapes[%zu]: radii must be > 0", s));
+      m.largest_radius_ = std::max(m.largest_radius_, r);
+    }
+  }
+  int wall_count = 0;
+  for (const auto& p : config.walls.plates) wall_count = std::max(wall_count, p.properties.id.value + 1);
+  for (const auto& mesh : config.walls.meshes) wall_count = std::max(wall_count, mesh.properties.id.value + 1);
+  m.wall_material_.assign(wall_count, -1);
+  auto register_wall = [&](const geometry::WallProperties& w) -> EngineError {
+    const int mat = MaterialIndex(config, w.material);
+    if (mat < 0) return EngineError::Invalid("dem.walls[" + w.name + "].material: unknown material '" + w.material + "'");
+    m.wall_material_[w.id.value] = mat;
+    wall_materials.push_back(mat);
+    return EngineError::Ok();
+  };
+  for (const auto& p : config.walls.plates) {
+    if (EngineError e = register_wall(p.properties); !e.ok()) return e;
+  }
+  for (const auto& mesh : config.walls.meshes) {
+    if (EngineError e = register_wall(mesh.properties); !e.ok()) return e;
+  }
+  MaterialPairValues unused;
+  for (int a : particle_materials) {
+    for (int b : particle_materials) {
+      if (EngineError e = config.pairs.Lookup(config.materials[a], config.materials[b], &unused); !e.ok()) return e;
+    }
+    for (int b : wall_materials) {
+      if (EngineError e = config.pairs.Lookup(config.materials[a], config.materials[b], &unused); !e.ok()) return e;
+    }
+  }
+  m.config_ = std::move(config);
+  *out = std::move(m);
+  return EngineError::Ok();
+}
+
+}  // namespace sorter::engine::dem

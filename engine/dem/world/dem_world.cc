@@ -1,0 +1,301 @@
+#include "engine/dem/world/dem_world.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/dem/motion/rigid_body.h"
+#include "engine/geometry/sphere_wall_contact.h"
+
+namespace sorter::engine::dem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr uint64_t kWallBit = 0x80000000ull;
+constexpr uint32_t kMaxClumpId = (1u << 26) - 1;  // leaves the top bit of a key for walls
+
+uint64_t PairKey(uint64_t a, uint64_t b) { return a < b ? (a << 32) | b : (b << 32) | a; }
+uint64_t WallKey(uint64_t sphere, int wall, int triangle) {
+  return (sphere << 32) | kWallBit | (static_cast<uint64_t>(wall & 0x3ff) << 20) | (static_cast<uint64_t>(triangle + 1) & 0xfffff);
+}
+
+std::string Format(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+// Times one stage into the profile.
+class StageTimer {
+ public:
+  StageTimer(StepProfile* p, Stage s) : p_(p), s_(s), t0_(Clock::now()) {}
+  ~StageTimer() { p_->seconds[static_cast<size_t>(s_)] += std::chrono::duration<double>(Clock::now() - t0_).count(); }
+
+ private:
+  StepProfile* p_;
+  Stage s_;
+  Clock::time_point t0_;
+};
+
+}  // namespace
+
+const char* StageName(Stage s) {
+  switch (s) {
+    case Stage::kInsert: return "insert";
+    case Stage::kIntegrate1: return "integrate_first_half";
+    case Stage::kNeighbours: return "neighbours";
+    case Stage::kContacts: return "contacts";
+    case Stage::kIntegrate2: return "integrate_second_half";
+    case Stage::kRemove: return "remove";
+    case Stage::kCount: break;
+  }
+  return "?";
+}
+
+DemWorld::DemWorld(const DemModel& model) : model_(model), neighbours_({model.config().skin}) {}
+
+EngineError DemWorld::AddClump(int shape, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
+                               const Eigen::Quaterniond& orientation, const Eigen::Vector3d& body_rate, uint32_t* id) {
+  const auto& shapes = model_.config().shapes;
+  if (shape < 0 || shape >= static_cast<int>(shapes.size())) return EngineError::Invalid("clump shape: no such shape");
+  if (next_id_ > kMaxClumpId) return EngineError::Invalid("clumps: more than 2^26 inserted in one run");
+  if (!position.allFinite() || !velocity.allFinite() || !body_rate.allFinite())
+    return EngineError::Invalid("clump: position and velocities must be finite");
+  const geometry::Aabb& domain = model_.config().domain;
+  if (!domain.empty() && !domain.Contains(position))
+    return EngineError::Invalid(Format("clump at (%.4g, %.4g, %.4g) m: outside the domain", position.x(), position.y(),
+                                       position.z()));
+  const ClumpShape& s = shapes[shape];
+  const Eigen::Quaterniond q = orientation.normalized();
+  // Explicit particles must start apart: an initial overlap would fire them apart with
+  // energy nobody put in.
+  UpdateSpheres();
+  for (size_t k = 0; k < s.offsets.size(); ++k) {
+    const Eigen::Vector3d c = position + q * s.offsets[k];
+    for (size_t o = 0; o < sphere_centre_.size(); ++o) {
+      if ((sphere_centre_[o] - c).norm() < sphere_radius_[o] + s.radii[k]) {
+        return EngineError::Invalid(Format("clump at (%.4g, %.4g, %.4g) m overlaps clump %u", position.x(),
+                                           position.y(), position.z(), state_.id[sphere_owner_[o]]));
+      }
+    }
+    geometry::WallContact contact;
+    for (const auto& plate : model_.config().walls.plates) {
+      if (geometry::SpherePlateContact(c, s.radii[k], plate, &contact)) {
+        return EngineError::Invalid(Format("clump at (%.4g, %.4g, %.4g) m overlaps wall '%s'", position.x(),
+                                           position.y(), position.z(), plate.properties.name.c_str()));
+      }
+    }
+  }
+  const uint32_t new_id = next_id_++;
+  state_.id.push_back(new_id);
+  state_.shape.push_back(shape);
+  state_.position.push_back(position);
+  state_.velocity.push_back(velocity);
+  state_.orientation.push_back(q);
+  state_.body_rate.push_back(body_rate);
+  state_.force.push_back(s.mass * model_.config().gravity);
+  state_.torque.push_back(Eigen::Vector3d::Zero());
+  neighbours_.Invalidate();
+  if (id) *id = new_id;
+  return EngineError::Ok();
+}
+
+void DemWorld::UpdateSpheres() {
+  sphere_centre_.clear();
+  sphere_radius_.clear();
+  sphere_owner_.clear();
+  sphere_key_.clear();
+  const auto& shapes = model_.config().shapes;
+  for (size_t c = 0; c < state_.size(); ++c) {
+    const ClumpShape& s = shapes[state_.shape[c]];
+    for (size_t k = 0; k < s.offsets.size(); ++k) {
+      sphere_centre_.push_back(state_.position[c] + state_.orientation[c] * s.offsets[k]);
+      sphere_radius_.push_back(s.radii[k]);
+      sphere_owner_.push_back(static_cast<uint32_t>(c));
+      sphere_key_.push_back((static_cast<uint64_t>(state_.id[c]) << 5) | k);
+    }
+  }
+}
+
+ContactSide DemWorld::Side(uint32_t sphere) const {
+  const uint32_t c = sphere_owner_[sphere];
+  const ClumpShape& s = model_.config().shapes[state_.shape[c]];
+  ContactSide side;
+  side.centre = sphere_centre_[sphere];
+  side.radius = sphere_radius_[sphere];
+  side.com = state_.position[c];
+  side.velocity = state_.velocity[c];
+  side.omega = state_.orientation[c] * state_.body_rate[c];
+  side.mass = s.mass;
+  side.inertia = model_.SmallestMoment(state_.shape[c]);
+  return side;
+}
+
+EngineError DemWorld::Step() {
+  { StageTimer t(&profile_, Stage::kInsert); InsertStage(); }
+  { StageTimer t(&profile_, Stage::kIntegrate1); IntegrateFirstHalf(); }
+  { StageTimer t(&profile_, Stage::kNeighbours); NeighbourStage(); }
+  { StageTimer t(&profile_, Stage::kContacts); ContactStage(); }
+  { StageTimer t(&profile_, Stage::kIntegrate2); IntegrateSecondHalf(); }
+  EngineError e;
+  { StageTimer t(&profile_, Stage::kRemove); e = RemoveStage(); }
+  state_.time += model_.config().time_step;
+  ++state_.step;
+  ++profile_.steps;
+  profile_.sphere_steps += static_cast<long long>(sphere_centre_.size());
+  profile_.contacts += static_cast<long long>(history_.size());
+  return e;
+}
+
+void DemWorld::IntegrateFirstHalf() {
+  const double dt = model_.config().time_step;
+  const auto& shapes = model_.config().shapes;
+  for (size_t c = 0; c < state_.size(); ++c) {
+    const ClumpShape& s = shapes[state_.shape[c]];
+    RigidBodyState b{state_.position[c], state_.velocity[c], state_.orientation[c], state_.body_rate[c]};
+    KickHalf({s.mass, s.principal_moments}, state_.force[c], state_.torque[c], dt, &b);
+    Drift(dt, &b);
+    state_.position[c] = b.position;
+    state_.velocity[c] = b.velocity;
+    state_.orientation[c] = b.orientation;
+    state_.body_rate[c] = b.body_rate;
+  }
+}
+
+void DemWorld::NeighbourStage() {
+  UpdateSpheres();
+  neighbours_.Update(sphere_centre_, sphere_radius_, sphere_owner_);
+}
+
+void DemWorld::ContactStage() {
+  const DemModelConfig& cfg = model_.config();
+  const double dt = cfg.time_step;
+  const ContactLaw& law = model_.law();
+  for (size_t c = 0; c < state_.size(); ++c) {
+    state_.force[c] = cfg.shapes[state_.shape[c]].mass * cfg.gravity;
+    state_.torque[c].setZero();
+  }
+  next_history_.clear();
+  auto material_of = [&](uint32_t sphere) { return cfg.shapes[state_.shape[sphere_owner_[sphere]]].material; };
+
+  // Sphere-sphere, in the list's fixed order.
+  for (const SpherePair& p : neighbours_.pairs()) {
+    const ContactSide i = Side(p.i), j = Side(p.j);
+    const uint64_t key = PairKey(sphere_key_[p.i], sphere_key_[p.j]);
+    auto it = history_.find(key);
+    ContactState st = it == history_.end() ? ContactState{} : it->second;
+    const auto f = law.ComputeSphereSphere(i, j, dt, model_.Pair(material_of(p.i), material_of(p.j)), &st);
+    if (!f) continue;  // apart: the contact ends and its history with it
+    const uint32_t ci = sphere_owner_[p.i], cj = sphere_owner_[p.j];
+    state_.force[ci] += f->force_i;
+    state_.torque[ci] += f->torque_i;
+    state_.force[cj] += f->force_j;
+    state_.torque[cj] += f->torque_j;
+    next_history_.emplace(key, st);
+  }
+
+  // Sphere-wall: every sphere against every wall whose box it reaches.
+  std::vector<geometry::WallContact> mesh_contacts;
+  for (uint32_t s = 0; s < sphere_centre_.size(); ++s) {
+    const ContactSide side = Side(s);
+    const uint32_t c = sphere_owner_[s];
+    auto apply = [&](const geometry::WallContact& wc, const Eigen::Vector3d& surface_velocity) {
+      ContactWall wall;
+      wall.point = wc.point;
+      wall.normal = wc.normal;
+      wall.surface_velocity = surface_velocity;
+      const uint64_t key = WallKey(sphere_key_[s], wc.wall.value, wc.triangle);
+      auto it = history_.find(key);
+      ContactState st = it == history_.end() ? ContactState{} : it->second;
+      const auto f = law.ComputeSphereWall(side, wall, dt, model_.Pair(material_of(s), model_.WallMaterial(wc.wall.value)), &st);
+      if (!f) return;
+      state_.force[c] += f->force_i;
+      state_.torque[c] += f->torque_i;
+      next_history_.emplace(key, st);
+    };
+    geometry::WallContact wc;
+    for (const auto& plate : cfg.walls.plates) {
+      if (geometry::SpherePlateContact(side.centre, side.radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
+    }
+    for (const auto& mesh : cfg.walls.meshes) {
+      mesh_contacts.clear();
+      geometry::SphereMeshContacts(side.centre, side.radius, mesh, &mesh_contacts);
+      for (const auto& m : mesh_contacts) apply(m, mesh.properties.surface_velocity);
+    }
+  }
+  history_.swap(next_history_);
+}
+
+void DemWorld::IntegrateSecondHalf() {
+  const double dt = model_.config().time_step;
+  const auto& shapes = model_.config().shapes;
+  for (size_t c = 0; c < state_.size(); ++c) {
+    const ClumpShape& s = shapes[state_.shape[c]];
+    RigidBodyState b{state_.position[c], state_.velocity[c], state_.orientation[c], state_.body_rate[c]};
+    KickHalf({s.mass, s.principal_moments}, state_.force[c], state_.torque[c], dt, &b);
+    state_.velocity[c] = b.velocity;
+    state_.body_rate[c] = b.body_rate;
+  }
+}
+
+EngineError DemWorld::RemoveStage() {
+  for (size_t c = 0; c < state_.size(); ++c) {
+    if (!state_.position[c].allFinite() || !state_.velocity[c].allFinite() || !state_.body_rate[c].allFinite() ||
+        !state_.force[c].allFinite()) {
+      return EngineError::Numerical(Format(
+          "t = %.6f s: clump %u has a non-finite %s; the step (%.3g s) is too large for a contact or a force "
+          "diverged",
+          state_.time, state_.id[c], state_.position[c].allFinite() ? "velocity or force" : "position",
+          model_.config().time_step));
+    }
+  }
+  const geometry::Aabb& domain = model_.config().domain;
+  if (domain.empty()) return EngineError::Ok();
+  size_t keep = 0;
+  for (size_t c = 0; c < state_.size(); ++c) {
+    if (!domain.Contains(state_.position[c])) {
+      removed_.push_back({state_.id[c], state_.time, state_.position[c], state_.velocity[c]});
+      continue;
+    }
+    if (keep != c) {
+      state_.id[keep] = state_.id[c];
+      state_.shape[keep] = state_.shape[c];
+      state_.position[keep] = state_.position[c];
+      state_.velocity[keep] = state_.velocity[c];
+      state_.orientation[keep] = state_.orientation[c];
+      state_.body_rate[keep] = state_.body_rate[c];
+      state_.force[keep] = state_.force[c];
+      state_.torque[keep] = state_.torque[c];
+    }
+    ++keep;
+  }
+  if (keep != state_.size()) {
+    for (auto* v : {&state_.position, &state_.velocity, &state_.body_rate, &state_.force, &state_.torque}) v->resize(keep);
+    state_.id.resize(keep);
+    state_.shape.resize(keep);
+    state_.orientation.resize(keep);
+    neighbours_.Invalidate();
+  }
+  return EngineError::Ok();
+}
+
+double DemWorld::KineticEnergy() const {
+  double e = 0.0;
+  const auto& shapes = model_.config().shapes;
+  for (size_t c = 0; c < state_.size(); ++c) {
+    const ClumpShape& s = shapes[state_.shape[c]];
+    e += 0.5 * s.mass * state_.velocity[c].squaredNorm() +
+         0.5 * state_.body_rate[c].dot(s.principal_moments.cwiseProduct(state_.body_rate[c]));
+  }
+  return e;
+}
+
+double DemWorld::PotentialEnergy() const {
+  double e = 0.0;
+  const auto& cfg = model_.config();
+  for (size_t c = 0; c < state_.size(); ++c) e -= cfg.shapes[state_.shape[c]].mass * cfg.gravity.dot(state_.position[c]);
+  return e;
+}
+
+}  // namespace sorter::engine::dem
