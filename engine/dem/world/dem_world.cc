@@ -1,5 +1,8 @@
 #include "engine/dem/world/dem_world.h"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,7 +56,8 @@ const char* StageName(Stage s) {
   return "?";
 }
 
-DemWorld::DemWorld(const DemModel& model) : model_(model), neighbours_({model.config().skin}) {}
+DemWorld::DemWorld(const DemModel& model, int threads)
+    : model_(model), neighbours_({model.config().skin}), threads_(std::max(1, threads)) {}
 
 EngineError DemWorld::AddClump(int shape, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
                                const Eigen::Quaterniond& orientation, const Eigen::Vector3d& body_rate, uint32_t* id) {
@@ -172,57 +176,93 @@ void DemWorld::ContactStage() {
   const DemModelConfig& cfg = model_.config();
   const double dt = cfg.time_step;
   const ContactLaw& law = model_.law();
-  for (size_t c = 0; c < state_.size(); ++c) {
-    state_.force[c] = cfg.shapes[state_.shape[c]].mass * cfg.gravity;
-    state_.torque[c].setZero();
-  }
-  next_history_.clear();
+  const size_t clumps = state_.size();
+  const std::vector<SpherePair>& pairs = neighbours_.pairs();
+  const int threads = threads_;
+  thread_force_.assign(static_cast<size_t>(threads) * clumps, Eigen::Vector3d::Zero());
+  thread_torque_.assign(static_cast<size_t>(threads) * clumps, Eigen::Vector3d::Zero());
+  pair_state_.resize(pairs.size());
+  pair_active_.assign(pairs.size(), 0);
+  thread_wall_history_.resize(threads);
   auto material_of = [&](uint32_t sphere) { return cfg.shapes[state_.shape[sphere_owner_[sphere]]].material; };
 
-  // Sphere-sphere, in the list's fixed order.
-  for (const SpherePair& p : neighbours_.pairs()) {
-    const ContactSide i = Side(p.i), j = Side(p.j);
-    const uint64_t key = PairKey(sphere_key_[p.i], sphere_key_[p.j]);
-    auto it = history_.find(key);
-    ContactState st = it == history_.end() ? ContactState{} : it->second;
-    const auto f = law.ComputeSphereSphere(i, j, dt, model_.Pair(material_of(p.i), material_of(p.j)), &st);
-    if (!f) continue;  // apart: the contact ends and its history with it
-    const uint32_t ci = sphere_owner_[p.i], cj = sphere_owner_[p.j];
-    state_.force[ci] += f->force_i;
-    state_.torque[ci] += f->torque_i;
-    state_.force[cj] += f->force_j;
-    state_.torque[cj] += f->torque_j;
-    next_history_.emplace(key, st);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    Eigen::Vector3d* force = &thread_force_[static_cast<size_t>(t) * clumps];
+    Eigen::Vector3d* torque = &thread_torque_[static_cast<size_t>(t) * clumps];
+
+    // Sphere-sphere: static partition of the (deterministically ordered) pair list.
+#pragma omp for schedule(static)
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const SpherePair& p = pairs[k];
+      const ContactSide i = Side(p.i), j = Side(p.j);
+      const auto it = history_.find(PairKey(sphere_key_[p.i], sphere_key_[p.j]));
+      ContactState st = it == history_.end() ? ContactState{} : it->second;
+      const auto f = law.ComputeSphereSphere(i, j, dt, model_.Pair(material_of(p.i), material_of(p.j)), &st);
+      if (!f) continue;  // apart: the contact ends and its history with it
+      const uint32_t ci = sphere_owner_[p.i], cj = sphere_owner_[p.j];
+      force[ci] += f->force_i;
+      torque[ci] += f->torque_i;
+      force[cj] += f->force_j;
+      torque[cj] += f->torque_j;
+      pair_state_[k] = st;
+      pair_active_[k] = 1;
+    }
+
+    // Sphere-wall: every sphere against every wall.
+    auto& wall_history = thread_wall_history_[t];
+    wall_history.clear();
+    std::vector<geometry::WallContact> mesh_contacts;
+#pragma omp for schedule(static)
+    for (size_t s = 0; s < sphere_centre_.size(); ++s) {
+      const ContactSide side = Side(static_cast<uint32_t>(s));
+      const uint32_t c = sphere_owner_[s];
+      auto apply = [&](const geometry::WallContact& wc, const Eigen::Vector3d& surface_velocity) {
+        ContactWall wall;
+        wall.point = wc.point;
+        wall.normal = wc.normal;
+        wall.surface_velocity = surface_velocity;
+        const uint64_t key = WallKey(sphere_key_[s], wc.wall.value, wc.triangle);
+        const auto it = history_.find(key);
+        ContactState st = it == history_.end() ? ContactState{} : it->second;
+        const auto f = law.ComputeSphereWall(side, wall, dt,
+                                             model_.Pair(material_of(static_cast<uint32_t>(s)),
+                                                         model_.WallMaterial(wc.wall.value)),
+                                             &st);
+        if (!f) return;
+        force[c] += f->force_i;
+        torque[c] += f->torque_i;
+        wall_history.emplace_back(key, st);
+      };
+      geometry::WallContact wc;
+      for (const auto& plate : cfg.walls.plates) {
+        if (geometry::SpherePlateContact(side.centre, side.radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
+      }
+      for (const auto& mesh : cfg.walls.meshes) {
+        mesh_contacts.clear();
+        geometry::SphereMeshContacts(side.centre, side.radius, mesh, &mesh_contacts);
+        for (const auto& m : mesh_contacts) apply(m, mesh.properties.surface_velocity);
+      }
+    }
   }
 
-  // Sphere-wall: every sphere against every wall whose box it reaches.
-  std::vector<geometry::WallContact> mesh_contacts;
-  for (uint32_t s = 0; s < sphere_centre_.size(); ++s) {
-    const ContactSide side = Side(s);
-    const uint32_t c = sphere_owner_[s];
-    auto apply = [&](const geometry::WallContact& wc, const Eigen::Vector3d& surface_velocity) {
-      ContactWall wall;
-      wall.point = wc.point;
-      wall.normal = wc.normal;
-      wall.surface_velocity = surface_velocity;
-      const uint64_t key = WallKey(sphere_key_[s], wc.wall.value, wc.triangle);
-      auto it = history_.find(key);
-      ContactState st = it == history_.end() ? ContactState{} : it->second;
-      const auto f = law.ComputeSphereWall(side, wall, dt, model_.Pair(material_of(s), model_.WallMaterial(wc.wall.value)), &st);
-      if (!f) return;
-      state_.force[c] += f->force_i;
-      state_.torque[c] += f->torque_i;
-      next_history_.emplace(key, st);
-    };
-    geometry::WallContact wc;
-    for (const auto& plate : cfg.walls.plates) {
-      if (geometry::SpherePlateContact(side.centre, side.radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
+  // Reduce in thread order: the sum, and so the run, depends on the thread count only.
+  for (size_t c = 0; c < clumps; ++c) {
+    Eigen::Vector3d f = cfg.shapes[state_.shape[c]].mass * cfg.gravity, m = Eigen::Vector3d::Zero();
+    for (int t = 0; t < threads; ++t) {
+      f += thread_force_[static_cast<size_t>(t) * clumps + c];
+      m += thread_torque_[static_cast<size_t>(t) * clumps + c];
     }
-    for (const auto& mesh : cfg.walls.meshes) {
-      mesh_contacts.clear();
-      geometry::SphereMeshContacts(side.centre, side.radius, mesh, &mesh_contacts);
-      for (const auto& m : mesh_contacts) apply(m, mesh.properties.surface_velocity);
-    }
+    state_.force[c] = f;
+    state_.torque[c] = m;
+  }
+  next_history_.clear();
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    if (pair_active_[k]) next_history_.emplace(PairKey(sphere_key_[pairs[k].i], sphere_key_[pairs[k].j]), pair_state_[k]);
+  }
+  for (const auto& per_thread : thread_wall_history_) {
+    for (const auto& [key, st] : per_thread) next_history_.emplace(key, st);
   }
   history_.swap(next_history_);
 }

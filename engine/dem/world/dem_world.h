@@ -60,7 +60,9 @@ struct RemovedClump {
 
 class DemWorld {
  public:
-  explicit DemWorld(const DemModel& model);
+  // `threads` workers share the contact stage; results are bit-identical for a fixed
+  // thread count (each thread sums into its own buffer; buffers are added in thread order).
+  explicit DemWorld(const DemModel& model, int threads = 1);
 
   // Adds a clump; InvalidConfig if it would overlap a clump or a wall (explicit particles
   // must start apart) or lies outside the domain. Returns its id in *id.
@@ -102,6 +104,13 @@ class DemWorld {
   VerletList neighbours_;
   std::unordered_map<uint64_t, ContactState> history_;  // sphere pair or sphere-wall keys
   std::unordered_map<uint64_t, ContactState> next_history_;
+
+  // Contact-stage scratch, reused between steps.
+  int threads_ = 1;
+  std::vector<Eigen::Vector3d> thread_force_, thread_torque_;  // threads x clumps
+  std::vector<ContactState> pair_state_;                       // by pair
+  std::vector<char> pair_active_;
+  std::vector<std::vector<std::pair<uint64_t, ContactState>>> thread_wall_history_;
 };
 
 }  // namespace sorter::engine::dem

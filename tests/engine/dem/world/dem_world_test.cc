@@ -159,12 +159,12 @@ struct BedRun {
   std::vector<Eigen::Vector3d> final_positions;
 };
 
-BedRun SettleBed(int settle_steps, int steps_after) {
+BedRun SettleBed(int settle_steps, int steps_after, int threads = 1) {
   DemModelConfig c = Config(0.2, 0.5, 0.012, 1e-5);  // seed-like COR, friction, rolling friction
   c.walls.plates = Box(0.012);
   DemModel model;
   EXPECT_TRUE(DemModel::Build(c, &model).ok());
-  DemWorld world(model);
+  DemWorld world(model, threads);
   int placed = 0;
   for (int layer = 0; layer < 3; ++layer) {
     for (int ix = 0; ix < 4; ++ix) {
@@ -197,10 +197,12 @@ TEST(DemWorld, ASettledBedStaysAtRestWithRollingFriction) {
 }
 
 TEST(DemWorld, SameSceneSameBitsEveryRun) {
-  // Mid-pour, while everything moves and collides.
-  const BedRun a = SettleBed(8000, 100), b = SettleBed(8000, 100);
-  ASSERT_EQ(a.final_positions.size(), b.final_positions.size());
-  for (size_t k = 0; k < a.final_positions.size(); ++k) EXPECT_EQ(a.final_positions[k], b.final_positions[k]);
+  // Mid-pour, while everything moves and collides; for one and for two threads.
+  for (int threads : {1, 2}) {
+    const BedRun a = SettleBed(8000, 100, threads), b = SettleBed(8000, 100, threads);
+    ASSERT_EQ(a.final_positions.size(), b.final_positions.size());
+    for (size_t k = 0; k < a.final_positions.size(); ++k) EXPECT_EQ(a.final_positions[k], b.final_positions[k]);
+  }
 }
 
 TEST(DemModel, RefusesAStepTooLargeForTheContactNamingTheSafeStep) {
