@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
 
 #include "engine/dem/world/dem_world.h"
 
@@ -54,7 +55,7 @@ std::unique_ptr<Bed> MakeBed(int n, int threads) {
       }
     }
   }
-  for (int k = 0; k < 3000; ++k) bed->world->Step();  // let it sag into contact
+  for (int k = 0; k < 3000; ++k) bed->world->Step();  // let it sag into contact (30 ms)
   return bed;
 }
 
@@ -69,8 +70,15 @@ void BM_SettledBed(benchmark::State& state) {
   state.counters["sphere_steps/s"] =
       benchmark::Counter(static_cast<double>(bed->world->profile().sphere_steps - before), benchmark::Counter::kIsRate);
   state.counters["contacts/sphere"] = static_cast<double>(bed->world->contact_count()) / state.range(0);
+  // Where the time goes, per stage, as a share of the step.
+  const StepProfile& prof = bed->world->profile();
+  double total = 0.0;
+  for (double s : prof.seconds) total += s;
+  for (int s = 0; s < static_cast<int>(Stage::kCount); ++s) {
+    state.counters[std::string("%") + StageName(static_cast<Stage>(s))] = 100.0 * prof.seconds[s] / total;
+  }
 }
-BENCHMARK(BM_SettledBed)->Args({5000, 1})->Args({5000, 2})->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_SettledBed)->Args({5000, 1})->Args({5000, 2})->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
 
 }  // namespace
 }  // namespace sorter::engine::dem

@@ -24,6 +24,11 @@ void KickHalf(const RigidBodyInertia& inertia, const Eigen::Vector3d& force, con
   // Midpoint rule w1 = w0 + h f((w0 + w1)/2), solved by fixed-point iteration: converges
   // in a few iterations because h |w| is tiny at DEM steps.
   const Eigen::Vector3d w0 = s->body_rate;
+  const Eigen::Vector3d& j = inertia.principal_moments;
+  if (j.x() == j.y() && j.y() == j.z()) {  // a sphere: w x (J w) = 0, nothing to iterate
+    s->body_rate = w0 + (h / j.x()) * torque_body;
+    return;
+  }
   Eigen::Vector3d w1 = w0 + h * AngularAcceleration(inertia.principal_moments, w0, torque_body);
   for (int it = 0; it < kGyroIterations; ++it) {
     w1 = w0 + h * AngularAcceleration(inertia.principal_moments, 0.5 * (w0 + w1), torque_body);

@@ -57,7 +57,9 @@ const char* StageName(Stage s) {
 }
 
 DemWorld::DemWorld(const DemModel& model, int threads)
-    : model_(model), neighbours_({model.config().skin}), threads_(std::max(1, threads)) {}
+    : model_(model), neighbours_({model.config().skin}), threads_(std::max(1, threads)) {
+  for (const auto& plate : model.config().walls.plates) plate_normal_.push_back(plate.Normal());
+}
 
 EngineError DemWorld::AddClump(int shape, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
                                const Eigen::Quaterniond& orientation, const Eigen::Vector3d& body_rate, uint32_t* id) {
@@ -122,20 +124,6 @@ void DemWorld::UpdateSpheres() {
   }
 }
 
-ContactSide DemWorld::Side(uint32_t sphere) const {
-  const uint32_t c = sphere_owner_[sphere];
-  const ClumpShape& s = model_.config().shapes[state_.shape[c]];
-  ContactSide side;
-  side.centre = sphere_centre_[sphere];
-  side.radius = sphere_radius_[sphere];
-  side.com = state_.position[c];
-  side.velocity = state_.velocity[c];
-  side.omega = state_.orientation[c] * state_.body_rate[c];
-  side.mass = s.mass;
-  side.inertia = model_.SmallestMoment(state_.shape[c]);
-  return side;
-}
-
 EngineError DemWorld::Step() {
   { StageTimer t(&profile_, Stage::kInsert); InsertStage(); }
   { StageTimer t(&profile_, Stage::kIntegrate1); IntegrateFirstHalf(); }
@@ -155,7 +143,9 @@ EngineError DemWorld::Step() {
 void DemWorld::IntegrateFirstHalf() {
   const double dt = model_.config().time_step;
   const auto& shapes = model_.config().shapes;
-  for (size_t c = 0; c < state_.size(); ++c) {
+  const long long n = static_cast<long long>(state_.size());
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (long long c = 0; c < n; ++c) {
     const ClumpShape& s = shapes[state_.shape[c]];
     RigidBodyState b{state_.position[c], state_.velocity[c], state_.orientation[c], state_.body_rate[c]};
     KickHalf({s.mass, s.principal_moments}, state_.force[c], state_.torque[c], dt, &b);
@@ -170,6 +160,28 @@ void DemWorld::IntegrateFirstHalf() {
 void DemWorld::NeighbourStage() {
   UpdateSpheres();
   neighbours_.Update(sphere_centre_, sphere_radius_, sphere_owner_);
+  UpdateSides();
+}
+
+void DemWorld::UpdateSides() {
+  // Every sphere takes part in several contacts per step: build its contact view once.
+  std::vector<Eigen::Vector3d> omega(state_.size());
+  for (size_t c = 0; c < state_.size(); ++c) omega[c] = state_.orientation[c] * state_.body_rate[c];
+  sphere_side_.resize(sphere_centre_.size());
+  const auto& shapes = model_.config().shapes;
+  const long long n = static_cast<long long>(sphere_centre_.size());
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (long long s = 0; s < n; ++s) {
+    const uint32_t c = sphere_owner_[s];
+    ContactSide& side = sphere_side_[s];
+    side.centre = sphere_centre_[s];
+    side.radius = sphere_radius_[s];
+    side.com = state_.position[c];
+    side.velocity = state_.velocity[c];
+    side.omega = omega[c];
+    side.mass = shapes[state_.shape[c]].mass;
+    side.inertia = model_.SmallestMoment(state_.shape[c]);
+  }
 }
 
 void DemWorld::ContactStage() {
@@ -196,7 +208,8 @@ void DemWorld::ContactStage() {
 #pragma omp for schedule(static)
     for (size_t k = 0; k < pairs.size(); ++k) {
       const SpherePair& p = pairs[k];
-      const ContactSide i = Side(p.i), j = Side(p.j);
+      const ContactSide& i = sphere_side_[p.i];
+      const ContactSide& j = sphere_side_[p.j];
       const auto it = history_.find(PairKey(sphere_key_[p.i], sphere_key_[p.j]));
       ContactState st = it == history_.end() ? ContactState{} : it->second;
       const auto f = law.ComputeSphereSphere(i, j, dt, model_.Pair(material_of(p.i), material_of(p.j)), &st);
@@ -216,7 +229,7 @@ void DemWorld::ContactStage() {
     std::vector<geometry::WallContact> mesh_contacts;
 #pragma omp for schedule(static)
     for (size_t s = 0; s < sphere_centre_.size(); ++s) {
-      const ContactSide side = Side(static_cast<uint32_t>(s));
+      const ContactSide& side = sphere_side_[s];
       const uint32_t c = sphere_owner_[s];
       auto apply = [&](const geometry::WallContact& wc, const Eigen::Vector3d& surface_velocity) {
         ContactWall wall;
@@ -236,7 +249,10 @@ void DemWorld::ContactStage() {
         wall_history.emplace_back(key, st);
       };
       geometry::WallContact wc;
-      for (const auto& plate : cfg.walls.plates) {
+      for (size_t w = 0; w < cfg.walls.plates.size(); ++w) {
+        const geometry::Plate& plate = cfg.walls.plates[w];
+        // Farther from the plate's plane than a radius: no contact (cheap test first).
+        if (std::abs((side.centre - plate.centre).dot(plate_normal_[w])) >= side.radius) continue;
         if (geometry::SpherePlateContact(side.centre, side.radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
       }
       for (const auto& mesh : cfg.walls.meshes) {
@@ -270,7 +286,9 @@ void DemWorld::ContactStage() {
 void DemWorld::IntegrateSecondHalf() {
   const double dt = model_.config().time_step;
   const auto& shapes = model_.config().shapes;
-  for (size_t c = 0; c < state_.size(); ++c) {
+  const long long n = static_cast<long long>(state_.size());
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (long long c = 0; c < n; ++c) {
     const ClumpShape& s = shapes[state_.shape[c]];
     RigidBodyState b{state_.position[c], state_.velocity[c], state_.orientation[c], state_.body_rate[c]};
     KickHalf({s.mass, s.principal_moments}, state_.force[c], state_.torque[c], dt, &b);

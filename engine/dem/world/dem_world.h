@@ -88,7 +88,7 @@ class DemWorld {
   EngineError RemoveStage();
 
   void UpdateSpheres();
-  ContactSide Side(uint32_t sphere) const;
+  void UpdateSides();
 
   const DemModel& model_;
   DemState state_;
@@ -101,6 +101,8 @@ class DemWorld {
   std::vector<double> sphere_radius_;
   std::vector<uint32_t> sphere_owner_;    // clump index
   std::vector<uint64_t> sphere_key_;      // clump id << 5 | local index: stable across removals
+  std::vector<ContactSide> sphere_side_;  // what contacts need of each sphere, once per step
+  std::vector<Eigen::Vector3d> plate_normal_;  // by plate, from the model
   VerletList neighbours_;
   std::unordered_map<uint64_t, ContactState> history_;  // sphere pair or sphere-wall keys
   std::unordered_map<uint64_t, ContactState> next_history_;
