@@ -3,6 +3,8 @@
 // own (server_setup.h), with client stubs connected to it.
 #pragma once
 
+#include "tests/common/temp_dir.h"
+
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -38,31 +40,9 @@ namespace sorter::server::test {
   } while (0)
 
 // A fresh directory per test, removed afterwards, so tests can run in parallel.
-class TempDir {
+class TempDir : public sorter::test_util::TempDir {
  public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "sorter_server_";
-    if (info != nullptr) name += std::string(info->test_suite_name()) + "_" + info->name() + "_";
-    name += std::to_string(::getpid()) + "_" + std::to_string(std::random_device{}());
-    for (char& c : name) {
-      if (c == '/') c = '_';
-    }
-    path_ = std::filesystem::temp_directory_path() / name;
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  const std::filesystem::path& path() const { return path_; }
-  std::string File(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
+  TempDir() : sorter::test_util::TempDir("sorter_server_") {}
 };
 
 // The smallest valid adjustment job: one material, every optional field absent.

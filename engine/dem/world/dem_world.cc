@@ -140,7 +140,9 @@ EngineError DemWorld::Step() {
   return e;
 }
 
-void DemWorld::IntegrateFirstHalf() {
+void DemWorld::IntegrateFirstHalf() { Integrate(/*drift=*/true); }
+
+void DemWorld::Integrate(bool drift) {
   const double dt = model_.config().time_step;
   const auto& shapes = model_.config().shapes;
   const long long n = static_cast<long long>(state_.size());
@@ -149,10 +151,12 @@ void DemWorld::IntegrateFirstHalf() {
     const ClumpShape& s = shapes[state_.shape[c]];
     RigidBodyState b{state_.position[c], state_.velocity[c], state_.orientation[c], state_.body_rate[c]};
     KickHalf({s.mass, s.principal_moments}, state_.force[c], state_.torque[c], dt, &b);
-    Drift(dt, &b);
-    state_.position[c] = b.position;
+    if (drift) {
+      Drift(dt, &b);
+      state_.position[c] = b.position;
+      state_.orientation[c] = b.orientation;
+    }
     state_.velocity[c] = b.velocity;
-    state_.orientation[c] = b.orientation;
     state_.body_rate[c] = b.body_rate;
   }
 }
@@ -283,19 +287,7 @@ void DemWorld::ContactStage() {
   history_.swap(next_history_);
 }
 
-void DemWorld::IntegrateSecondHalf() {
-  const double dt = model_.config().time_step;
-  const auto& shapes = model_.config().shapes;
-  const long long n = static_cast<long long>(state_.size());
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (long long c = 0; c < n; ++c) {
-    const ClumpShape& s = shapes[state_.shape[c]];
-    RigidBodyState b{state_.position[c], state_.velocity[c], state_.orientation[c], state_.body_rate[c]};
-    KickHalf({s.mass, s.principal_moments}, state_.force[c], state_.torque[c], dt, &b);
-    state_.velocity[c] = b.velocity;
-    state_.body_rate[c] = b.body_rate;
-  }
-}
+void DemWorld::IntegrateSecondHalf() { Integrate(/*drift=*/false); }
 
 EngineError DemWorld::RemoveStage() {
   for (size_t c = 0; c < state_.size(); ++c) {

@@ -85,6 +85,8 @@ class DemWorld {
   void NeighbourStage();
   void ContactStage();
   void IntegrateSecondHalf();
+  // Half kick of every clump with its current force and torque, then (first half) drift.
+  void Integrate(bool drift);
   EngineError RemoveStage();
 
   void UpdateSpheres();
