@@ -51,7 +51,7 @@ std::unique_ptr<Bed> MakeBed(int n, int threads) {
       for (int iy = 0; iy < side && placed < n; ++iy) {
         const Eigen::Vector3d p(-half + 1.5 * kRadius + ix * pitch, -half + 1.5 * kRadius + iy * pitch,
                                 1.1 * kRadius + layer * pitch);
-        placed += bed->world->AddClump(0, p, {}, Eigen::Quaterniond::Identity(), {}).ok();
+        placed += bed->world->AddClump(0, p, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()).ok();
       }
     }
   }

@@ -229,11 +229,11 @@ TEST(DemWorld, RefusesInitiallyOverlappingParticles) {
   DemModel model;
   ASSERT_TRUE(DemModel::Build(c, &model).ok());
   DemWorld world(model);
-  ASSERT_TRUE(world.AddClump(0, {0, 0, 0.01}, {}, Eigen::Quaterniond::Identity(), {}).ok());
-  const EngineError e = world.AddClump(0, {0.003, 0, 0.01}, {}, Eigen::Quaterniond::Identity(), {});
+  ASSERT_TRUE(world.AddClump(0, {0, 0, 0.01}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()).ok());
+  const EngineError e = world.AddClump(0, {0.003, 0, 0.01}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
   EXPECT_EQ(e.kind, EngineErrorKind::kInvalidConfig);
   EXPECT_NE(e.message.find("overlaps clump 0"), std::string::npos) << e.message;
-  EXPECT_EQ(world.AddClump(0, {0.02, 0, 0.001}, {}, Eigen::Quaterniond::Identity(), {}).kind,
+  EXPECT_EQ(world.AddClump(0, {0.02, 0, 0.001}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()).kind,
             EngineErrorKind::kInvalidConfig);  // into the floor
   EXPECT_EQ(world.state().size(), 1u);
 }
@@ -254,7 +254,8 @@ TEST(DemWorld, TwoSphereClumpLyingOnTheFloorComesToRest) {
   DemModel model;
   ASSERT_TRUE(DemModel::Build(c, &model).ok());
   DemWorld world(model);
-  ASSERT_TRUE(world.AddClump(0, {0, 0, kRadius + 2e-3}, {}, Eigen::Quaterniond::Identity(), {}).ok());
+  const EngineError added = world.AddClump(0, {0, 0, kRadius + 2e-3}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero());
+  ASSERT_TRUE(added.ok()) << added.message;
   for (int k = 0; k < 50000; ++k) ASSERT_TRUE(world.Step().ok());
   EXPECT_LT(world.KineticEnergy(), 1e-12);
   EXPECT_NEAR(world.state().force[0].z(), 0.0, 1e-6 * two.mass * 9.81);  // floor carries the weight
