@@ -1,26 +1,28 @@
 #include "engine/adjust/seed_materials.h"
 
+#include "engine/core/seed_tab3.h"
+
 namespace sorter::engine {
 
-std::vector<MaterialSpec> SeedMaterials() {
-  MaterialSpec brick;
-  brick.name = "brick";
-  brick.density = 2541.0;
-  brick.reject = false;
-  brick.mass_min = 1.2e-5;
-  brick.mass_max = 8e-4;
-  brick.projection_area_min = 1.45e-5;
-  brick.projection_area_max = 8.6e-5;
+namespace {
 
-  MaterialSpec sand_lime;
-  sand_lime.name = "sand_lime_brick";
-  sand_lime.density = 2565.0;
-  sand_lime.reject = true;
-  sand_lime.mass_min = 1.45e-5;
-  sand_lime.mass_max = 5.4e-4;
-  sand_lime.projection_area_min = 1.7e-5;
-  sand_lime.projection_area_max = 5e-5;
-  return {brick, sand_lime};
+MaterialSpec FromTab3(const seed::Tab3Material& t, bool reject) {
+  MaterialSpec m;
+  m.name = t.name;
+  m.density = t.density;
+  m.reject = reject;
+  m.mass_min = t.mass_min;
+  m.mass_max = t.mass_max;
+  m.projection_area_min = t.area_min;
+  m.projection_area_max = t.area_max;
+  return m;
+}
+
+}  // namespace
+
+std::vector<MaterialSpec> SeedMaterials() {
+  // Seed §6.2: sand-lime brick is the reject fraction.
+  return {FromTab3(seed::kBrick, false), FromTab3(seed::kSandLimeBrick, true)};
 }
 
 }  // namespace sorter::engine

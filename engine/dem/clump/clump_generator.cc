@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "engine/core/seed_tab3.h"
 #include "engine/dem/clump/direction_table.h"
 #include "engine/dem/clump/mass_properties.h"
 #include "engine/dem/clump/sampling.h"
@@ -15,23 +16,18 @@
 namespace sorter::engine {
 
 std::vector<ClumpMaterialTarget> SeedClumpMaterials() {
-  ClumpMaterialTarget slb;
-  slb.name = "sand_lime_brick";
-  slb.density = 2565.0;
-  slb.mass_min = 1.45e-5;
-  slb.mass_max = 5.4e-4;
-  slb.area_min = 1.7e-5;
-  slb.area_max = 5.0e-5;
-  slb.max_width_ratio = 2.2;
-  ClumpMaterialTarget brick;
-  brick.name = "brick";
-  brick.density = 2541.0;
-  brick.mass_min = 1.2e-5;
-  brick.mass_max = 8.0e-4;
-  brick.area_min = 1.45e-5;
-  brick.area_max = 8.6e-5;
-  brick.max_width_ratio = 3.0;
-  return {slb, brick};
+  auto from_tab3 = [](const seed::Tab3Material& t, double max_width_ratio) {
+    ClumpMaterialTarget m;
+    m.name = t.name;
+    m.density = t.density;
+    m.mass_min = t.mass_min;
+    m.mass_max = t.mass_max;
+    m.area_min = t.area_min;
+    m.area_max = t.area_max;
+    m.max_width_ratio = max_width_ratio;
+    return m;
+  };
+  return {from_tab3(seed::kSandLimeBrick, 2.2), from_tab3(seed::kBrick, 3.0)};
 }
 
 ClumpGeneratorConfig DefaultClumpGeneratorConfig() { return ClumpGeneratorConfig{}; }
