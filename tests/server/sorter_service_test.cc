@@ -186,11 +186,8 @@ TEST(SorterService, ListFilters) {
   std::vector<std::string> ids;
   for (int i = 0; i < 5; ++i) ids.push_back(server.Create(MinimalSpec()).id());
   for (int i : {1, 3}) {
-    grpc::ClientContext ctx;
-    v1::CancelJobRequest req;
-    req.set_id(ids[i]);
     v1::Job job;
-    ASSERT_GRPC_OK(server.sorter().CancelJob(&ctx, req, &job));
+    ASSERT_GRPC_OK(server.Cancel(ids[i], &job));
   }
   auto list = [&](const std::string& filter) {
     v1::ListJobsResponse resp;
@@ -221,11 +218,8 @@ TEST(SorterService, ListFilters) {
 TEST(SorterService, CancelQueuedJob) {
   TestServer server;
   const v1::Job job = server.Create(MinimalSpec());
-  grpc::ClientContext ctx;
-  v1::CancelJobRequest req;
-  req.set_id(job.id());
   v1::Job cancelled;
-  ASSERT_GRPC_OK(server.sorter().CancelJob(&ctx, req, &cancelled));
+  ASSERT_GRPC_OK(server.Cancel(job.id(), &cancelled));
   EXPECT_EQ(cancelled.state(), v1::JOB_STATE_CANCELLED);
   EXPECT_EQ(cancelled.stage(), v1::JOB_STAGE_DONE);
   EXPECT_TRUE(cancelled.cancel_requested());
@@ -235,9 +229,8 @@ TEST(SorterService, CancelQueuedJob) {
   ASSERT_GRPC_OK(server.Lease("w1", &lease));
   EXPECT_FALSE(lease.leased());
   // Cancelling again returns the finished job unchanged.
-  grpc::ClientContext ctx2;
   v1::Job again;
-  ASSERT_GRPC_OK(server.sorter().CancelJob(&ctx2, req, &again));
+  ASSERT_GRPC_OK(server.Cancel(job.id(), &again));
   EXPECT_EQ(again.state(), v1::JOB_STATE_CANCELLED);
 }
 
@@ -264,12 +257,7 @@ TEST(SorterService, UnknownIdsAreNotFound) {
   TestServer server;
   v1::Job job;
   EXPECT_EQ(server.Get("j0000000000000000", &job).error_code(), grpc::StatusCode::NOT_FOUND);
-  {
-    grpc::ClientContext ctx;
-    v1::CancelJobRequest req;
-    req.set_id("j0000000000000000");
-    EXPECT_EQ(server.sorter().CancelJob(&ctx, req, &job).error_code(), grpc::StatusCode::NOT_FOUND);
-  }
+  EXPECT_EQ(server.Cancel("j0000000000000000", &job).error_code(), grpc::StatusCode::NOT_FOUND);
   {
     grpc::ClientContext ctx;
     v1::GetResultsRequest req;
@@ -292,11 +280,8 @@ TEST(SorterService, UnknownIdsAreNotFound) {
 TEST(SorterService, WatchOfAFinishedJobSendsItOnceAndEnds) {
   TestServer server;
   const v1::Job job = server.Create(MinimalSpec());
-  grpc::ClientContext cancel_ctx;
-  v1::CancelJobRequest cancel;
-  cancel.set_id(job.id());
   v1::Job cancelled;
-  ASSERT_GRPC_OK(server.sorter().CancelJob(&cancel_ctx, cancel, &cancelled));
+  ASSERT_GRPC_OK(server.Cancel(job.id(), &cancelled));
   grpc::ClientContext ctx;
   v1::WatchJobRequest req;
   req.set_id(job.id());

@@ -135,6 +135,12 @@ class TestServer {
     req.set_id(id);
     return sorter_->GetJob(&ctx, req, job);
   }
+  grpc::Status Cancel(const std::string& id, v1::Job* job) {
+    grpc::ClientContext ctx;
+    v1::CancelJobRequest req;
+    req.set_id(id);
+    return sorter_->CancelJob(&ctx, req, job);
+  }
   grpc::Status List(int page_size, const std::string& token, const std::string& filter,
                     v1::ListJobsResponse* resp) {
     grpc::ClientContext ctx;

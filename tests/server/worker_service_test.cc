@@ -404,11 +404,8 @@ TEST(WorkerService, CancelOfARunningJobReachesTheWorker) {
   TestServer server;
   const Leased l = CreateAndLease(server);
   {
-    grpc::ClientContext ctx;
-    v1::CancelJobRequest req;
-    req.set_id(l.job.id());
     v1::Job job;
-    ASSERT_GRPC_OK(server.sorter().CancelJob(&ctx, req, &job));
+    ASSERT_GRPC_OK(server.Cancel(l.job.id(), &job));
     EXPECT_EQ(job.state(), v1::JOB_STATE_RUNNING);
     EXPECT_TRUE(job.cancel_requested());
   }
