@@ -3,7 +3,10 @@
 add_library(sorter_server_lib STATIC
   grpc_status.cc
   tenant.cc
+  validation_checker.cc
   scenario_validation.cc
+  transport_validation.cc
+  scene_validation.cc
   job_convert.cc
   job_events.cc
   sorter_service.cc

@@ -1,5 +1,9 @@
 #include "server/scenario_validation.h"
 
+#include "server/scene_validation.h"
+#include "server/transport_validation.h"
+#include "server/validation_checker.h"
+
 #include <google/protobuf/descriptor.h>
 
 #include <charconv>
@@ -25,140 +29,6 @@ constexpr size_t kMaxLabelChars = 200;
 constexpr size_t kMaxScenarioNameChars = 200;
 constexpr size_t kMaxDescriptionChars = 4000;
 constexpr size_t kMaxRequestIdChars = 128;
-constexpr size_t kMaxMaterialNameChars = 64;
-
-// Shortest round-trip text of a double, in the notation a person would write:
-// "0.0293", "2000000", "1e-07", "nan", "-inf".
-std::string Num(double v) {
-  char buf[400];  // fixed notation of the largest finite double fits
-  const double mag = std::fabs(v);
-  const bool fixed = v == 0 || (mag >= 1e-5 && mag < 1e7);
-  const auto r = fixed ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
-                       : std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-// UTF-8 code points (proto3 strings are valid UTF-8 once parsed): "characters" in the
-// proto comments means what a user counts, not bytes.
-size_t CharCount(const std::string& s) {
-  size_t n = 0;
-  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
-  return n;
-}
-
-// A real interval; `lo_name`/`hi_name` label a bound that is another field's value.
-struct Interval {
-  double lo;
-  bool lo_closed;
-  double hi;
-  bool hi_closed;
-  std::string lo_name = {};
-
-  bool Contains(double v) const {
-    // Written so that NaN fails: every comparison with NaN is false.
-    const bool above = lo_closed ? (lo <= v) : (lo < v);
-    const bool below = hi_closed ? (v <= hi) : (v < hi);
-    return above && below;
-  }
-  std::string ToString() const {
-    const std::string low = lo_name.empty() ? Num(lo) : lo_name + " (" + Num(lo) + ")";
-    return std::string(lo_closed ? "[" : "(") + low + ", " + Num(hi) + (hi_closed ? "]" : ")");
-  }
-};
-Interval OC(double lo, double hi) { return {lo, false, hi, true}; }  // (lo, hi]
-Interval CC(double lo, double hi) { return {lo, true, hi, true}; }   // [lo, hi]
-Interval OO(double lo, double hi) { return {lo, false, hi, false}; } // (lo, hi)
-Interval CO(double lo, double hi) { return {lo, true, hi, false}; }  // [lo, hi)
-
-std::string Field(const std::string& path, const char* name) { return path + "." + name; }
-std::string Index(const std::string& path, int i) { return path + "[" + std::to_string(i) + "]"; }
-
-// Collects violations; one per field at most (the first rule a field breaks).
-class Checker {
- public:
-  void Fail(const std::string& path, const std::string& what) {
-    if (static_cast<int>(errors_.size()) < kMaxReportedViolations) {
-      errors_.push_back(path + ": " + what);
-    } else {
-      ++dropped_;
-    }
-  }
-
-  // Returns whether v is in the interval, so callers can skip dependent checks.
-  bool Real(const std::string& path, double v, const Interval& iv, const char* unit) {
-    if (iv.Contains(v)) return true;
-    std::string what = "must be in " + iv.ToString();
-    if (unit[0] != '\0') what += std::string(" ") + unit;
-    Fail(path, what + ", got " + Num(v));
-    return false;
-  }
-
-  bool Int(const std::string& path, int64_t v, int64_t lo, int64_t hi, const std::string& lo_name = "") {
-    if (lo <= v && v <= hi) return true;
-    const std::string low = lo_name.empty() ? std::to_string(lo) : lo_name + " (" + std::to_string(lo) + ")";
-    Fail(path, "must be in [" + low + ", " + std::to_string(hi) + "], got " + std::to_string(v));
-    return false;
-  }
-
-  // A proto3 enum holds any int32 from the wire; only values this build knows pass.
-  // `required`: the zero value (*_UNSPECIFIED) is refused too.
-  void Enum(const std::string& path, int value, const pb::EnumDescriptor* type, bool required) {
-    const bool known = type->FindValueByNumber(value) != nullptr;
-    if (known && (value != 0 || !required)) return;
-    std::string allowed;
-    for (int i = 0; i < type->value_count(); ++i) {
-      if (type->value(i)->number() == 0) continue;
-      if (!allowed.empty()) allowed += ", ";
-      allowed += type->value(i)->name();
-    }
-    if (!required) allowed += " (or unset for the default)";
-    if (!known) {
-      Fail(path, "unknown value " + std::to_string(value) + "; allowed: " + allowed);
-    } else {
-      Fail(path, "required; allowed: " + allowed);
-    }
-  }
-
-  // Returns whether the elements should be checked.
-  bool MaxSize(const std::string& path, int size, int max, const char* noun) {
-    if (size <= max) return true;
-    Fail(path, "at most " + std::to_string(max) + " " + noun + ", got " + std::to_string(size));
-    return false;
-  }
-
-  void Text(const std::string& path, const std::string& s, size_t max_chars) {
-    const size_t n = CharCount(s);
-    if (n <= max_chars) return;
-    Fail(path, "at most " + std::to_string(max_chars) + " characters, got " + std::to_string(n));
-  }
-
-  Status Result() const {
-    if (errors_.empty()) return Status::Ok();
-    std::string msg;
-    for (const std::string& e : errors_) {
-      if (!msg.empty()) msg += "; ";
-      msg += e;
-    }
-    if (dropped_ > 0) msg += "; ... and " + std::to_string(dropped_) + " more";
-    return Status::InvalidArgument(msg);
-  }
-
- private:
-  std::vector<std::string> errors_;
-  int dropped_ = 0;
-};
-
-// [A-Za-z0-9_-]{1,64}. Not std::regex: see tests/storage/job_store_test.cc (GCC 12
-// false positive under -fsanitize with -Werror).
-bool IsMaterialName(const std::string& s) {
-  if (s.empty() || s.size() > kMaxMaterialNameChars) return false;
-  for (char c : s) {
-    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '-';
-    if (!ok) return false;
-  }
-  return true;
-}
 
 void CheckSorter(Checker& c, const std::string& p, const v1::Sorter& s) {
   if (s.has_belt()) {
@@ -413,7 +283,11 @@ void CheckScenario(Checker& c, const std::string& p, const v1::Scenario& s) {
 
   switch (s.run_case()) {
     case v1::Scenario::kAdjustment: CheckAdjustment(c, Field(p, "adjustment"), s.adjustment(), s); break;
-    case v1::Scenario::RUN_NOT_SET: c.Fail(Field(p, "run"), "required; supported kinds: adjustment"); break;
+    case v1::Scenario::kTransport: CheckTransport(c, Field(p, "transport"), s.transport(), s); break;
+    case v1::Scenario::kScene: CheckScene(c, Field(p, "scene"), s.scene(), s); break;
+    case v1::Scenario::RUN_NOT_SET:
+      c.Fail(Field(p, "run"), "required; supported kinds: adjustment, transport, scene");
+      break;
   }
 }
 
@@ -432,6 +306,8 @@ void CheckSpec(Checker& c, const v1::JobSpec& spec) {
 std::string RunKindOf(const v1::Scenario& scenario) {
   switch (scenario.run_case()) {
     case v1::Scenario::kAdjustment: return "adjustment";
+    case v1::Scenario::kTransport: return "transport";
+    case v1::Scenario::kScene: return "scene";
     case v1::Scenario::RUN_NOT_SET: return "";
   }
   return "";

@@ -3,13 +3,11 @@
 #include <google/protobuf/util/json_util.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <ctime>
 
 #include "engine/core/version.h"
 #include "storage/result_tables.h"
-#include "worker/result_convert.h"
-#include "worker/scenario_convert.h"
+#include "worker/run_common.h"
 
 #ifndef SORTER_GIT_COMMIT
 #define SORTER_GIT_COMMIT "unknown"
@@ -33,6 +31,8 @@ std::string HostName() {
   return buf;
 }
 
+}  // namespace
+
 Status ToStatus(const engine::EngineError& e) {
   switch (e.kind) {
     case engine::EngineErrorKind::kNone: return Status::Ok();
@@ -43,45 +43,43 @@ Status ToStatus(const engine::EngineError& e) {
   return Status::Internal(e.message);
 }
 
-}  // namespace
-
-Status RunScenario(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
-                   v1::Results* results) {
-  engine::AdjustmentStudyConfig config;
-  std::string error;
-  if (!ToAdjustmentStudyConfig(scenario, &config, &error)) return Status::InvalidArgument(error);
-  if (config.threads == 0) config.threads = request.threads;
-
-  engine::AdjustmentStudyResult study;
-  if (Status s = ToStatus(engine::RunAdjustmentStudy(config, observer, &study)); !s.ok()) return s;
-
-  v1::Results out;
-  *out.mutable_adjustment() = ToAdjustmentResult(study);
-  v1::Provenance* p = out.mutable_provenance();
+void FillProvenance(uint64_t seed, int threads, double wall_time_seconds, v1::Provenance* p) {
   p->set_engine_version(engine::kEngineVersion);
   p->set_git_commit(SORTER_GIT_COMMIT);
-  p->set_seed(config.seed);
-  p->set_threads(study.threads);
-  p->set_wall_time_seconds(study.wall_time_seconds);
+  p->set_seed(seed);
+  p->set_threads(threads);
+  p->set_wall_time_seconds(wall_time_seconds);
   p->set_created_utc(UtcNow());
   p->set_host(HostName());
+}
 
-  // The file records the effective scenario: every default the run used is spelled out.
+Status WriteRunResults(const RunRequest& request, const std::string& run_kind, const v1::Scenario& effective,
+                       v1::Results* results) {
   std::string json;
   google::protobuf::util::JsonPrintOptions options;
   options.add_whitespace = true;
   options.preserve_proto_field_names = false;
-  if (!google::protobuf::util::MessageToJsonString(FromAdjustmentStudyConfig(config, scenario), &json, options).ok()) {
+  if (!google::protobuf::util::MessageToJsonString(effective, &json, options).ok()) {
     return Status::Internal("cannot print the scenario as JSON");
   }
-  if (Status s = storage::WriteResultFile(request.output_path, request.job_id, "adjustment", json, out); !s.ok()) {
+  if (Status s = storage::WriteResultFile(request.output_path, request.job_id, run_kind, json, *results); !s.ok()) {
     return s;
   }
   const size_t slash = request.output_path.find_last_of('/');
-  out.set_result_file(slash == std::string::npos ? request.output_path : request.output_path.substr(slash + 1));
-  out.set_job("jobs/" + request.job_id);
-  *results = std::move(out);
+  results->set_result_file(slash == std::string::npos ? request.output_path : request.output_path.substr(slash + 1));
+  results->set_job("jobs/" + request.job_id);
   return Status::Ok();
+}
+
+Status RunScenario(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+                   v1::Results* results) {
+  switch (scenario.run_case()) {
+    case v1::Scenario::kAdjustment: return RunAdjustmentJob(scenario, request, observer, results);
+    case v1::Scenario::kTransport: return RunTransportJob(scenario, request, observer, results);
+    case v1::Scenario::kScene: return RunSceneJob(scenario, request, observer, results);
+    case v1::Scenario::RUN_NOT_SET: break;
+  }
+  return Status::InvalidArgument("scenario.run: required; supported kinds: adjustment, transport, scene");
 }
 
 }  // namespace sorter::worker

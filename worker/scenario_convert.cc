@@ -37,6 +37,8 @@ void SetRange(v1::Range* r, engine::Range v) {
 std::string RunKindOf(const v1::Scenario& s) {
   switch (s.run_case()) {
     case v1::Scenario::kAdjustment: return "adjustment";
+    case v1::Scenario::kTransport: return "transport";
+    case v1::Scenario::kScene: return "scene";
     default: return "";
   }
 }

@@ -157,7 +157,7 @@ TEST(ScenarioValidation, UnknownEnumValueFromTheWire) {
 TEST(ScenarioValidation, RunKindRequired) {
   v1::JobSpec spec = MinimalSpec();
   spec.mutable_scenario()->clear_run();
-  ExpectInvalid(spec, {"spec.scenario.run: required; supported kinds: adjustment"});
+  ExpectInvalid(spec, {"spec.scenario.run: required; supported kinds: adjustment, transport, scene"});
   EXPECT_EQ(RunKindOf(spec.scenario()), "");
   v1::JobSpec none;
   ExpectInvalid(none, {"spec.scenario: required"});

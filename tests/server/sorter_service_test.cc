@@ -103,7 +103,7 @@ INSTANTIATE_TEST_SUITE_P(
                     {"spec.scenario.adjustment.integration.integrator", "unknown value 7",
                      "INTEGRATOR_FORWARD_EULER"}},
         InvalidCase{"NoRunKind", [](v1::JobSpec* s) { s->mutable_scenario()->clear_run(); },
-                    {"spec.scenario.run: required; supported kinds: adjustment"}}),
+                    {"spec.scenario.run: required; supported kinds: adjustment, transport, scene"}}),
     [](const ::testing::TestParamInfo<InvalidCase>& info) { return std::string(info.param.name); });
 
 TEST(SorterService, MinimalAdjustmentIsQueued) {

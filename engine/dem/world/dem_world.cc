@@ -93,17 +93,42 @@ EngineError DemWorld::AddClump(int shape, const Eigen::Vector3d& position, const
       }
     }
   }
+  const uint32_t new_id = Append({shape, position, velocity, q, body_rate});
+  if (id) *id = new_id;
+  return EngineError::Ok();
+}
+
+uint32_t DemWorld::Append(const NewClump& clump) {
   const uint32_t new_id = next_id_++;
   state_.id.push_back(new_id);
-  state_.shape.push_back(shape);
-  state_.position.push_back(position);
-  state_.velocity.push_back(velocity);
-  state_.orientation.push_back(q);
-  state_.body_rate.push_back(body_rate);
-  state_.force.push_back(s.mass * model_.config().gravity);
+  state_.shape.push_back(clump.shape);
+  state_.position.push_back(clump.position);
+  state_.velocity.push_back(clump.velocity);
+  state_.orientation.push_back(clump.orientation.normalized());
+  state_.body_rate.push_back(clump.body_rate);
+  state_.force.push_back(model_.config().shapes[clump.shape].mass * model_.config().gravity);
   state_.torque.push_back(Eigen::Vector3d::Zero());
   neighbours_.Invalidate();
-  if (id) *id = new_id;
+  return new_id;
+}
+
+EngineError DemWorld::InsertStage() {
+  const auto& shapes = model_.config().shapes;
+  const geometry::Aabb& domain = model_.config().domain;
+  for (ClumpSource* source : sources_) {
+    emitted_.clear();
+    source->Emit(state_, &emitted_);
+    for (const NewClump& c : emitted_) {
+      if (c.shape < 0 || c.shape >= static_cast<int>(shapes.size())) return EngineError::Invalid("inserted clump: no such shape");
+      if (next_id_ > kMaxClumpId) return EngineError::Invalid("clumps: more than 2^26 inserted in one run");
+      if (!c.position.allFinite() || !c.velocity.allFinite() || !c.body_rate.allFinite())
+        return EngineError::Invalid("inserted clump: position and velocities must be finite");
+      if (!domain.empty() && !domain.Contains(c.position))
+        return EngineError::Invalid(Format("inserted clump at (%.4g, %.4g, %.4g) m: outside the domain", c.position.x(),
+                                           c.position.y(), c.position.z()));
+      Append(c);
+    }
+  }
   return EngineError::Ok();
 }
 
@@ -125,7 +150,10 @@ void DemWorld::UpdateSpheres() {
 }
 
 EngineError DemWorld::Step() {
-  { StageTimer t(&profile_, Stage::kInsert); InsertStage(); }
+  {
+    StageTimer t(&profile_, Stage::kInsert);
+    if (EngineError e = InsertStage(); !e.ok()) return e;
+  }
   { StageTimer t(&profile_, Stage::kIntegrate1); IntegrateFirstHalf(); }
   { StageTimer t(&profile_, Stage::kNeighbours); NeighbourStage(); }
   { StageTimer t(&profile_, Stage::kContacts); ContactStage(); }

@@ -52,6 +52,25 @@ struct DemState {
   size_t size() const { return id.size(); }
 };
 
+// A clump a source hands to the insert stage.
+struct NewClump {
+  int shape = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();   // m, centre of mass
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();   // m/s
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d body_rate = Eigen::Vector3d::Zero();  // rad/s, body frame
+};
+
+// Something that adds clumps while the world runs (a feed inlet). Called once per step at
+// the insert stage with the state as it is; the source must place its clumps apart from
+// every clump and wall (it knows its region; a world-wide overlap test per insertion would
+// cost O(N)), the world still refuses non-finite values and positions outside the domain.
+class ClumpSource {
+ public:
+  virtual ~ClumpSource() = default;
+  virtual void Emit(const DemState& state, std::vector<NewClump>* out) = 0;
+};
+
 struct RemovedClump {
   uint32_t id;
   double time;
@@ -69,6 +88,9 @@ class DemWorld {
   EngineError AddClump(int shape, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
                        const Eigen::Quaterniond& orientation, const Eigen::Vector3d& body_rate, uint32_t* id = nullptr);
 
+  // Registers a source for the insert stage; not owned, must outlive the world.
+  void AddSource(ClumpSource* source) { sources_.push_back(source); }
+
   // One step. kNumerical (time, particle, cause) when the state turns NaN/Inf.
   EngineError Step();
 
@@ -80,7 +102,9 @@ class DemWorld {
   size_t contact_count() const { return history_.size(); }
 
  private:
-  void InsertStage() {}
+  EngineError InsertStage();
+  // Appends a clump whose placement has been checked; returns its id.
+  uint32_t Append(const NewClump& clump);
   void IntegrateFirstHalf();
   void NeighbourStage();
   void ContactStage();
@@ -97,6 +121,8 @@ class DemWorld {
   StepProfile profile_;
   std::vector<RemovedClump> removed_;
   uint32_t next_id_ = 0;
+  std::vector<ClumpSource*> sources_;
+  std::vector<NewClump> emitted_;
 
   // Spheres, rebuilt from the clumps every step.
   std::vector<Eigen::Vector3d> sphere_centre_;

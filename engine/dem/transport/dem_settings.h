@@ -1,0 +1,21 @@
+// The DEM settings every DEM run shares (transport, scene, later sorting): the contact
+// law, the contact time, the step and the material pair table. One struct so that the
+// worker maps them once and each run builds its DemModelConfig the same way.
+#pragma once
+
+#include "engine/dem/contact/contact_model_registry.h"
+#include "engine/dem/contact/material_pairs.h"
+
+namespace sorter::engine::dem {
+
+struct DemSettings {
+  ContactModelNames contact_models;             // default: corrected linear spring-dashpot, Coulomb, constant torque
+  MaterialPairTable pairs = SeedMaterialPairTable();  // default: seed Tab. 1
+  double contact_time = 5e-4;           // s, t_c of every pair (seed §3.3)
+  double time_step = 1e-5;              // s (seed: 50 steps per contact)
+  double min_steps_per_contact = 20.0;  // t_c / dt must reach this
+  double skin = 0.5e-3;                 // m, Verlet skin
+  double poisson_ratio = 0.25;          // for k_t (PHYSICS.md §3, our choice)
+};
+
+}  // namespace sorter::engine::dem

@@ -1,0 +1,1 @@
+# Transport study tests (feed inlet, edge statistics, occupancy, trend).
