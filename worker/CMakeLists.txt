@@ -3,6 +3,7 @@
 add_library(sorter_worker_lib STATIC
   scenario_convert.cc
   result_convert.cc
+  dem_settings_convert.cc
   job_runner.cc
   run_adjustment.cc
   run_transport.cc
