@@ -17,7 +17,7 @@ target_link_libraries(sorter_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 # DEM building blocks (issue: DEM engine). Each is its own small library so that its
 # parts can grow independently; all depend on Eigen only.
-set(SORTER_ENGINE_PARTS geometry dem/neighbor dem/motion dem/contact dem/clump dem/world dem/transport
+set(SORTER_ENGINE_PARTS geometry dem/neighbor dem/motion dem/contact dem/clump dem/world dem/transport dem/scene
     CACHE STRING "engine parts to build (developer switch for building one alone)")
 foreach(part ${SORTER_ENGINE_PARTS})
   add_subdirectory(${part})

@@ -17,7 +17,7 @@ add_library(sorter_server_lib STATIC
   server_setup.cc)
 target_include_directories(sorter_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_server_lib
-  PUBLIC sorter_proto grpc_health_proto sorter_storage sorter_result_tables sorter_dem_contact
+  PUBLIC sorter_proto grpc_health_proto sorter_storage sorter_result_tables sorter_snapshot_file sorter_dem_contact
          gRPC::grpc++ gRPC::grpc++_reflection Threads::Threads)
 
 # CLI11 costs seconds per translation unit (STACK.md pitfall 9): only main.cc includes it.

@@ -266,7 +266,9 @@ void CheckScenario(Checker& c, const std::string& p, const v1::Scenario& s) {
   if (s.has_jet()) CheckJet(c, Field(p, "jet"), s.jet());
   if (s.has_air()) CheckAir(c, Field(p, "air"), s.air());
   const std::string mp = Field(p, "materials");
-  if (s.materials_size() == 0) {
+  // A scene names its particle materials in its own shapes (scene.proto); every other run
+  // kind draws its particles from these.
+  if (s.materials_size() == 0 && s.run_case() != v1::Scenario::kScene) {
     c.Fail(mp, "at least 1 material is required");
   } else if (c.MaxSize(mp, s.materials_size(), kMaxMaterials, "materials")) {
     std::set<std::string> names;

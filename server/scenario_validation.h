@@ -34,9 +34,9 @@ inline constexpr int kMaxPopulation = 10000;
 inline constexpr int kMaxReportedViolations = 20;
 
 // The run kinds this server accepts, in Capabilities order.
-inline constexpr const char* kSupportedRunKinds[] = {"adjustment"};
+inline constexpr const char* kSupportedRunKinds[] = {"adjustment", "transport", "scene"};
 
-// The run kind named by the scenario's `run` oneof: "adjustment", or "" when unset.
+// The run kind named by the scenario's `run` oneof ("adjustment", "transport", "scene"), or "" when unset.
 std::string RunKindOf(const v1::Scenario& scenario);
 
 // Checks a job spec; field paths start with "spec.".

@@ -14,6 +14,7 @@
 #include "server/job_convert.h"
 #include "server/scenario_validation.h"
 #include "storage/result_tables.h"
+#include "storage/snapshot_file.h"
 
 namespace sorter::server {
 namespace {
@@ -108,11 +109,15 @@ grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* /*ctx*/, const v1:
                                          v1::LeaseJobResponse* resp) {
   if (req->worker_id().empty()) return Invalid("worker_id: required");
   resp->set_lease_seconds(LeaseSeconds());
-  // The store leases by priority and age only, not by kind. While adjustment is the only
-  // kind (kSupportedRunKinds), a worker that cannot run it simply gets nothing.
+  // The store leases by priority and age only, not by kind: every worker of this build
+  // runs every kind (worker_loop.cc advertises them all). A worker that names none of the
+  // kinds this server knows gets nothing. Leasing by kind is for mixed fleets (issue:
+  // production service).
   if (req->run_kinds_size() > 0) {
     bool can_run = false;
-    for (const std::string& kind : req->run_kinds()) can_run = can_run || kind == kSupportedRunKinds[0];
+    for (const std::string& kind : req->run_kinds()) {
+      for (const char* known : kSupportedRunKinds) can_run = can_run || kind == known;
+    }
     if (!can_run) {
       resp->set_leased(false);
       return grpc::Status::OK;
@@ -286,7 +291,20 @@ grpc::Status WorkerServiceImpl::ReceiveResult(grpc::ServerReader<v1::CompleteJob
     return ToGrpcStatus(s);
   }
   remove_final.Release();
+  WriteSnapshotIndex(final_path, file_name);
   return grpc::Status::OK;
+}
+
+void WorkerServiceImpl::WriteSnapshotIndex(const std::string& final_path, const std::string& file_name) {
+  // ParaView opens a result's particle snapshots through an XDMF index beside the file.
+  // The index is derived data: failing to write it loses nothing, so it is logged, not fatal.
+  std::vector<storage::SnapshotFrameInfo> frames;
+  std::vector<std::string> materials;
+  if (!storage::ListSnapshotFrames(final_path, &frames, &materials).ok() || frames.empty()) return;
+  const std::string xdmf = final_path.substr(0, final_path.size() - 3) + ".particles.xdmf";
+  if (Status s = storage::WriteXdmfIndex(final_path, xdmf, file_name); !s.ok()) {
+    std::cerr << "sorterd: cannot write the snapshot index " << xdmf << ": " << s.message() << "\n";
+  }
 }
 
 grpc::Status WorkerServiceImpl::FailJob(grpc::ServerContext* /*ctx*/, const v1::FailJobRequest* req,

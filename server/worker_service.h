@@ -46,6 +46,8 @@ class WorkerServiceImpl final : public v1::WorkerService::Service {
   grpc::Status FailJob(grpc::ServerContext* ctx, const v1::FailJobRequest* req, v1::FailJobResponse* resp) override;
 
  private:
+  // Writes <result>.particles.xdmf beside a stored result that carries /snapshots.
+  void WriteSnapshotIndex(const std::string& final_path, const std::string& file_name);
   // Receives, checks and publishes the file (steps 2-5 above).
   grpc::Status ReceiveResult(grpc::ServerReader<v1::CompleteJobChunk>* reader, const v1::CompleteJobHeader& header,
                              int attempt);

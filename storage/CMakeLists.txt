@@ -9,3 +9,7 @@ target_link_libraries(sorter_storage PUBLIC SQLite::SQLite3 PRIVATE hdf5::hdf5 T
 # (reads), so that both see one layout.
 add_library(sorter_result_tables STATIC result_tables.cc)
 target_link_libraries(sorter_result_tables PUBLIC sorter_storage sorter_proto)
+
+# Particle snapshots (HDF5 frames + XDMF index for ParaView), written by the worker.
+add_library(sorter_snapshot_file STATIC snapshot_file.cc)
+target_link_libraries(sorter_snapshot_file PUBLIC sorter_storage PRIVATE hdf5::hdf5 Threads::Threads)

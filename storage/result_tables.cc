@@ -28,6 +28,16 @@ const std::map<std::string, std::string>& Units() {
       {"term_distance", "m"},         {"term_crossing", "m"},         {"term_angle", "deg"}, {"deflection_angle_deg", "deg"},
       {"mass", "kg"},                 {"projection_area_min", "m^2"}, {"projection_area_max", "m^2"},
       {"time_step", "s"},             {"end_point_error", "m"},       {"wall_time_seconds", "s"},
+      // transport (transport.proto)
+      {"mass_flow", "kg/s"},          {"mass_flow_at_edge", "kg/s"},  {"mean_velocity", "m/s"},
+      {"velocity_std", "m/s"},        {"velocity_p05", "m/s"},        {"velocity_p95", "m/s"},
+      {"mean_lateral_velocity", "m/s"}, {"velocity_lo", "m/s"},       {"velocity_hi", "m/s"},
+      {"time", "s"},                  {"sphere_steps_per_second", "1/s"},
+      // scene (scene.proto); "time" is above
+      {"kinetic_energy", "J"},        {"potential_energy", "J"},      {"position_x", "m"},
+      {"position_y", "m"},            {"position_z", "m"},            {"velocity_x", "m/s"},
+      {"velocity_y", "m/s"},          {"velocity_z", "m/s"},          {"angular_velocity_x", "rad/s"},
+      {"angular_velocity_y", "rad/s"}, {"angular_velocity_z", "rad/s"}, {"simulated_time", "s"},
   };
   return units;
 }
@@ -157,6 +167,24 @@ Status WriteResultFile(const std::string& final_path, const std::string& job_id,
     RETURN_IF_ERROR(
         w.SetNumberAttribute("/adjustment/work_precision", "reference_uncertainty", wp.reference_uncertainty()));
   }
+  if (results.has_transport()) {
+    const v1::TransportResult& t = results.transport();
+    RETURN_IF_ERROR(w.WriteTable("/transport/edge", RowsToTable(v1::TransportEdgeRow::descriptor(), t.edge())));
+    RETURN_IF_ERROR(w.WriteTable("/transport/points", RowsToTable(v1::TransportPointRow::descriptor(), t.points())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/transport/histogram", RowsToTable(v1::TransportHistogramRow::descriptor(), t.histogram())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/transport/time_series", RowsToTable(v1::TransportTimeRow::descriptor(), t.time_series())));
+  }
+  if (results.has_scene()) {
+    const v1::SceneResult& sc = results.scene();
+    RETURN_IF_ERROR(w.WriteTable("/scene/samples", RowsToTable(v1::SceneSampleRow::descriptor(), sc.samples())));
+    RETURN_IF_ERROR(w.WriteTable("/scene/particles", RowsToTable(v1::SceneParticleRow::descriptor(), sc.particles())));
+    RETURN_IF_ERROR(w.WriteTable("/scene/removed", RowsToTable(v1::SceneRemovedRow::descriptor(), sc.removed())));
+    RETURN_IF_ERROR(w.SetNumberAttribute("/scene", "steps", static_cast<double>(sc.steps())));
+    RETURN_IF_ERROR(w.SetNumberAttribute("/scene", "simulated_time", sc.simulated_time()));
+    RETURN_IF_ERROR(w.SetNumberAttribute("/scene", "snapshot_frames", static_cast<double>(sc.snapshot_frames())));
+  }
   return w.Commit();
 }
 
@@ -223,6 +251,32 @@ Status ReadResultFile(const std::string& path, v1::Results* out, std::string* sc
     wp->set_particle_velocity(number);
     RETURN_IF_ERROR(r.ReadNumberAttribute("/adjustment/work_precision", "reference_uncertainty", &number));
     wp->set_reference_uncertainty(number);
+  } else if (kind == "transport") {
+    v1::TransportResult* t = results.mutable_transport();
+    Table table;
+    RETURN_IF_ERROR(r.ReadTable("/transport/edge", &table));
+    RETURN_IF_ERROR(TableToRows(table, t->mutable_edge()));
+    RETURN_IF_ERROR(r.ReadTable("/transport/points", &table));
+    RETURN_IF_ERROR(TableToRows(table, t->mutable_points()));
+    RETURN_IF_ERROR(r.ReadTable("/transport/histogram", &table));
+    RETURN_IF_ERROR(TableToRows(table, t->mutable_histogram()));
+    RETURN_IF_ERROR(r.ReadTable("/transport/time_series", &table));
+    RETURN_IF_ERROR(TableToRows(table, t->mutable_time_series()));
+  } else if (kind == "scene") {
+    v1::SceneResult* sc = results.mutable_scene();
+    Table table;
+    RETURN_IF_ERROR(r.ReadTable("/scene/samples", &table));
+    RETURN_IF_ERROR(TableToRows(table, sc->mutable_samples()));
+    RETURN_IF_ERROR(r.ReadTable("/scene/particles", &table));
+    RETURN_IF_ERROR(TableToRows(table, sc->mutable_particles()));
+    RETURN_IF_ERROR(r.ReadTable("/scene/removed", &table));
+    RETURN_IF_ERROR(TableToRows(table, sc->mutable_removed()));
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/scene", "steps", &number));
+    sc->set_steps(static_cast<int64_t>(number));
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/scene", "simulated_time", &number));
+    sc->set_simulated_time(number);
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/scene", "snapshot_frames", &number));
+    sc->set_snapshot_frames(static_cast<int64_t>(number));
   } else {
     return Status::FailedPrecondition(path + ": run kind '" + kind + "' is not known to this build");
   }

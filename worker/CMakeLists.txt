@@ -4,6 +4,8 @@ add_library(sorter_worker_lib STATIC
   scenario_convert.cc
   result_convert.cc
   dem_settings_convert.cc
+  transport_convert.cc
+  transport_result_convert.cc
   job_runner.cc
   run_adjustment.cc
   run_transport.cc
@@ -17,3 +19,7 @@ target_link_libraries(sorter-worker PRIVATE sorter_worker_lib CLI11::CLI11)
 add_executable(sorter-sim sim_main.cc)
 target_link_libraries(sorter-sim PRIVATE sorter_worker_lib CLI11::CLI11)
 set_target_properties(sorter-worker sorter-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The scene run kind (run_scene.cc) and particle snapshots (also used by transport runs).
+target_sources(sorter_worker_lib PRIVATE scene_convert.cc scene_result_convert.cc snapshot_output.cc)
+target_link_libraries(sorter_worker_lib PUBLIC sorter_dem_scene sorter_snapshot_file)

@@ -40,7 +40,7 @@ int FetchAndPrintResults(Stub& stub, const GlobalOptions& global, const std::str
       console.out << ToJson(results);
       break;
     case Format::kCsv:
-      console.out << FormatAdjustmentCsv(results.adjustment());
+      console.out << FormatResultsCsv(results);
       break;
     case Format::kTable:
       console.out << FormatResultsText(results);

@@ -3,6 +3,7 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -79,6 +80,24 @@ std::string CsvValue(const google::protobuf::Message& m, const FieldDescriptor* 
   return "";
 }
 
+// The proto field names of `d`, then one CSV line per row.
+template <class Rows>
+std::string RowsCsv(const google::protobuf::Descriptor* d, const Rows& rows) {
+  std::string out;
+  for (int i = 0; i < d->field_count(); ++i) out += (i > 0 ? "," : "") + d->field(i)->name();
+  out += '\n';
+  for (const auto& row : rows) {
+    for (int i = 0; i < d->field_count(); ++i) {
+      if (i > 0) out += ',';
+      out += CsvValue(row, d->field(i));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string Percent(double fraction) { return Fixed(100.0 * fraction, 2); }
+
 std::string Hits(const v1::AdjustmentRow& row) {
   return std::to_string(row.hits_timing()) + "/" + std::to_string(row.particle_count());
 }
@@ -143,6 +162,60 @@ std::string FormatWorkPrecisionTable(const v1::WorkPrecision& wp) {
   return out;
 }
 
+std::string FormatTransportTables(const v1::TransportResult& result) {
+  std::vector<double> flows;
+  for (const v1::TransportEdgeRow& row : result.edge()) {
+    if (std::find(flows.begin(), flows.end(), row.mass_flow()) == flows.end()) flows.push_back(row.mass_flow());
+  }
+  std::string out;
+  for (double flow : flows) {
+    TextTable table({{"v_belt [m/s]"},
+                     {"material", Align::kLeft},
+                     {"n"},
+                     {"v_mean [m/s]"},
+                     {"v_std [m/s]"},
+                     {"v_p05 [m/s]"},
+                     {"v_p95 [m/s]"},
+                     {"|v_y| [m/s]"},
+                     {"occ [%]"},
+                     {"slip [%]"}});
+    for (const v1::TransportEdgeRow& row : result.edge()) {
+      if (row.mass_flow() != flow) continue;
+      table.AddRow({Fixed(row.belt_velocity(), 2), row.material(), std::to_string(row.count()),
+                    Fixed(row.mean_velocity(), 3), Fixed(row.velocity_std(), 3), Fixed(row.velocity_p05(), 3),
+                    Fixed(row.velocity_p95(), 3), Fixed(row.mean_lateral_velocity(), 3), Percent(row.occupancy()),
+                    Percent(row.slip())});
+    }
+    if (!out.empty()) out += "\n";
+    out += "transport edge (" + General(flow * 1e3) + " g/s)\n" + table.Render();
+  }
+  if (!result.points().empty()) {
+    TextTable table({{"v_belt [m/s]"},
+                     {"m_dot [g/s]"},
+                     {"occ [%]"},
+                     {"occ_std [%]"},
+                     {"inserted"},
+                     {"crossed"},
+                     {"lost"},
+                     {"deferred"},
+                     {"peak"},
+                     {"steps"},
+                     {"wall [s]"},
+                     {"Msphere-steps/s"}});
+    for (const v1::TransportPointRow& row : result.points()) {
+      table.AddRow({Fixed(row.belt_velocity(), 2), General(row.mass_flow() * 1e3), Percent(row.occupancy()),
+                    Percent(row.occupancy_std()), std::to_string(row.inserted()), std::to_string(row.crossed()),
+                    std::to_string(row.lost()), std::to_string(row.inlet_deferred()),
+                    std::to_string(row.peak_clumps()), std::to_string(row.steps()),
+                    Fixed(row.wall_time_seconds(), 1), Fixed(row.sphere_steps_per_second() * 1e-6, 2)});
+    }
+    if (!out.empty()) out += "\n";
+    out += "transport points\n" + table.Render();
+  }
+  if (out.empty()) out = "(no transport rows)\n";
+  return out;
+}
+
 std::string FormatResultsText(const v1::Results& results) {
   std::string out = results.job();
   if (results.has_provenance()) {
@@ -157,6 +230,8 @@ std::string FormatResultsText(const v1::Results& results) {
     out += FormatAdjustmentTables(results.adjustment());
     const std::string wp = FormatWorkPrecisionTable(results.adjustment().work_precision());
     if (!wp.empty()) out += "\n" + wp;
+  } else if (results.has_transport()) {
+    out += FormatTransportTables(results.transport());
   } else {
     out += "(no result tables for this run kind)\n";
   }
@@ -185,6 +260,15 @@ std::string FormatAdjustmentCsv(const v1::AdjustmentResult& result) {
     out += '\n';
   }
   return out;
+}
+
+std::string FormatTransportEdgeCsv(const v1::TransportResult& result) {
+  return RowsCsv(v1::TransportEdgeRow::descriptor(), result.edge());
+}
+
+std::string FormatResultsCsv(const v1::Results& results) {
+  if (results.has_transport()) return FormatTransportEdgeCsv(results.transport());
+  return FormatAdjustmentCsv(results.adjustment());
 }
 
 }  // namespace sorter::cli

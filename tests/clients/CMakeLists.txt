@@ -6,3 +6,8 @@ add_executable(clients_tests
   scenario_file_test.cc)
 target_link_libraries(clients_tests PRIVATE sorterctl_lib GTest::gtest_main)
 gtest_discover_tests(clients_tests DISCOVERY_TIMEOUT 30)
+
+# sorterctl's transport tables (clients/sorterctl/result_tables_format.h).
+add_executable(transport_clients_tests transport_format_test.cc)
+target_link_libraries(transport_clients_tests PRIVATE sorterctl_lib GTest::gtest_main)
+gtest_discover_tests(transport_clients_tests DISCOVERY_TIMEOUT 30)

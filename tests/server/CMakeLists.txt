@@ -18,3 +18,16 @@ target_link_libraries(server_tests PRIVATE sorter_server_lib server_test_proto G
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 30)
 # The example scenarios in scenarios/ are validated as part of the tests.
 target_compile_definitions(server_tests PRIVATE SORTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The transport run kind: validation, and the worker's effective scenario re-validated
+# (hence the worker library too).
+add_executable(transport_validation_tests transport_validation_test.cc)
+target_link_libraries(transport_validation_tests PRIVATE sorter_server_lib sorter_worker_lib GTest::gtest_main)
+target_compile_definitions(transport_validation_tests PRIVATE SORTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(transport_validation_tests DISCOVERY_TIMEOUT 30)
+
+# The scene run kind's validation (server/scene_validation.h) on scenarios/scenes.
+add_executable(scene_validation_tests scene_validation_test.cc)
+target_link_libraries(scene_validation_tests PRIVATE sorter_server_lib GTest::gtest_main)
+target_compile_definitions(scene_validation_tests PRIVATE SORTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(scene_validation_tests DISCOVERY_TIMEOUT 30)

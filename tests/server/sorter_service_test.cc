@@ -315,8 +315,8 @@ TEST(SorterService, Capabilities) {
   v1::Capabilities caps;
   ASSERT_GRPC_OK(server.sorter().GetCapabilities(&ctx, v1::GetCapabilitiesRequest(), &caps));
   EXPECT_EQ(caps.engine_version(), "0.1.0");
-  ASSERT_EQ(caps.run_kinds_size(), 1);
-  EXPECT_EQ(caps.run_kinds(0), "adjustment");
+  EXPECT_EQ(std::vector<std::string>(caps.run_kinds().begin(), caps.run_kinds().end()),
+            (std::vector<std::string>{"adjustment", "transport", "scene"}));
   EXPECT_EQ(std::vector<std::string>(caps.integrators().begin(), caps.integrators().end()),
             (std::vector<std::string>{"INTEGRATOR_FORWARD_EULER", "INTEGRATOR_HEUN", "INTEGRATOR_RK4",
                                       "INTEGRATOR_DORMAND_PRINCE45"}));

@@ -26,9 +26,10 @@ ${builtin_entries}  };
 
 add_library(sorter_dem_transport STATIC
   builtin_clump_libraries.cc ${builtin_cc}
+  clump_shapes.cc
   feed_inlet.cc
   edge_statistics.cc
   occupancy_raster.cc
   transport_study.cc)
 target_include_directories(sorter_dem_transport PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_dem_transport PUBLIC sorter_dem_world sorter_dem_clump Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(sorter_dem_transport PUBLIC sorter_engine sorter_dem_world sorter_dem_clump Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -1,0 +1,360 @@
+#include "storage/snapshot_file.h"
+
+#include <fcntl.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <utility>
+
+namespace sorter::storage {
+namespace {
+
+constexpr int kSnapshotFormatVersion = 1;
+
+std::mutex& Mutex() {
+  static std::mutex mu;
+  return mu;
+}
+
+// Serialises HDF5 use and silences HDF5's error printing on this thread (the error
+// comes back as a Status instead).
+class Lock {
+ public:
+  Lock() : lock_(Mutex()) {
+    thread_local bool silenced = false;
+    if (!silenced) {
+      H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+      silenced = true;
+    }
+  }
+
+ private:
+  std::lock_guard<std::mutex> lock_;
+};
+
+// Owns one identifier.
+class Hid {
+ public:
+  Hid(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Hid() {
+    if (id_ >= 0) close_(id_);
+  }
+  Hid(const Hid&) = delete;
+  Hid& operator=(const Hid&) = delete;
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+Status H5Error(const std::string& what) { return Status::IoError("hdf5: " + what); }
+Status ErrnoError(const std::string& what) { return Status::IoError(what + ": " + std::strerror(errno)); }
+
+Status Fsync(const std::string& path, int flags) {
+  const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+  if (fd < 0) return ErrnoError("open " + path + " for fsync");
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  return rc == 0 ? Status::Ok() : ErrnoError("fsync " + path);
+}
+
+// fsync, rename, fsync the folder: the final name appears only complete.
+Status Publish(const std::string& tmp, const std::string& final_path) {
+  if (Status s = Fsync(tmp, O_RDONLY); !s.ok()) return s;
+  if (::rename(tmp.c_str(), final_path.c_str()) != 0) return ErrnoError("rename " + tmp + " to " + final_path);
+  std::string dir = std::filesystem::path(final_path).parent_path().string();
+  return Fsync(dir.empty() ? "." : dir, O_RDONLY | O_DIRECTORY);
+}
+
+Status WriteStringAttribute(hid_t obj, const char* name, const std::string& value) {
+  Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
+  if (!type.ok() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
+    return H5Error("string type");
+  Hid space(H5Screate(H5S_SCALAR), H5Sclose);
+  Hid attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  const char* text = value.c_str();
+  if (!attr.ok() || H5Awrite(attr.get(), type.get(), &text) < 0) return H5Error(std::string("write attribute ") + name);
+  return Status::Ok();
+}
+
+Status WriteNumberAttribute(hid_t obj, const char* name, double value) {
+  Hid space(H5Screate(H5S_SCALAR), H5Sclose);
+  Hid attr(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok() || H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0)
+    return H5Error(std::string("write attribute ") + name);
+  return Status::Ok();
+}
+
+Status ReadNumberAttribute(hid_t obj, const char* name, double* out) {
+  Hid attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok() || H5Aread(attr.get(), H5T_NATIVE_DOUBLE, out) < 0) return H5Error(std::string("read attribute ") + name);
+  return Status::Ok();
+}
+
+Status ReadStringAttribute(hid_t obj, const char* name, std::string* out) {
+  Hid attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok()) return H5Error(std::string("open attribute ") + name);
+  Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  char* text = nullptr;
+  if (H5Aread(attr.get(), type.get(), &text) < 0) return H5Error(std::string("read attribute ") + name);
+  *out = text ? text : "";
+  H5free_memory(text);
+  return Status::Ok();
+}
+
+// A rows x cols (cols 0 = 1-D) dataset, contiguous.
+Status WriteDataset(hid_t group, const char* name, hid_t file_type, hid_t mem_type, const void* data, size_t rows,
+                    size_t cols) {
+  const hsize_t dims[2] = {rows, cols};
+  Hid space(H5Screate_simple(cols == 0 ? 1 : 2, dims, nullptr), H5Sclose);
+  Hid set(H5Dcreate2(group, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  if (!set.ok()) return H5Error(std::string("create dataset ") + name);
+  if (rows > 0 && H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    return H5Error(std::string("write dataset ") + name);
+  return Status::Ok();
+}
+
+template <class T>
+Status ReadDataset(hid_t group, const char* name, hid_t mem_type, size_t values, std::vector<T>* out) {
+  Hid set(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
+  if (!set.ok()) return H5Error(std::string("open dataset ") + name);
+  Hid space(H5Dget_space(set.get()), H5Sclose);
+  if (static_cast<size_t>(H5Sget_simple_extent_npoints(space.get())) != values)
+    return Status::Corruption(std::string("dataset ") + name + " has the wrong size");
+  out->assign(values, T{});
+  if (values > 0 && H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()) < 0)
+    return H5Error(std::string("read dataset ") + name);
+  return Status::Ok();
+}
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ",") + n;
+  return s;
+}
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) out.push_back(item);
+  return out;
+}
+
+std::string FrameName(size_t index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%06zu", index);
+  return buf;
+}
+
+herr_t CollectFrame(hid_t, const char* name, const H5L_info_t*, void* data) {
+  if (std::strncmp(name, "frame_", 6) == 0) static_cast<std::vector<std::string>*>(data)->push_back(name);
+  return 0;
+}
+
+}  // namespace
+
+SnapshotFileWriter::~SnapshotFileWriter() {
+  if (file_ >= 0) {
+    Lock lock;
+    H5Fclose(file_);
+  }
+  if (!tmp_path_.empty()) ::unlink(tmp_path_.c_str());
+}
+
+Status SnapshotFileWriter::Create(const std::string& path, const std::vector<std::string>& materials) {
+  if (file_ >= 0) return Status::FailedPrecondition("snapshot file already created");
+  for (const std::string& m : materials) {
+    if (m.empty() || m.find_first_of(",\n") != std::string::npos)
+      return Status::InvalidArgument("snapshot material name \"" + m + "\": empty or with a comma");
+  }
+  Lock lock;
+  Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST) < 0 ||
+      H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI) < 0)
+    return H5Error("file access list");
+  path_ = path;
+  tmp_path_ = path + ".tmp";
+  file_ = H5Fcreate(tmp_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+  if (file_ < 0) return H5Error("create " + tmp_path_);
+  Hid group(H5Gcreate2(file_, "/snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!group.ok()) return H5Error("create /snapshots");
+  material_count_ = static_cast<int>(materials.size());
+  if (Status s = WriteStringAttribute(group.get(), "format", "sorter-snapshots"); !s.ok()) return s;
+  if (Status s = WriteNumberAttribute(group.get(), "format_version", kSnapshotFormatVersion); !s.ok()) return s;
+  return WriteStringAttribute(group.get(), "materials", Join(materials));
+}
+
+Status SnapshotFileWriter::Append(const SnapshotFrame& f) {
+  if (file_ < 0) return Status::FailedPrecondition("snapshot file is not open");
+  const size_t n = f.size();
+  if (f.centre.size() != 3 * n || f.velocity.size() != 3 * n || f.clump_id.size() != n || f.material.size() != n)
+    return Status::InvalidArgument("snapshot frame: arrays of different lengths");
+  for (int32_t m : f.material) {
+    if (m < 0 || m >= material_count_) return Status::InvalidArgument("snapshot frame: material index out of range");
+  }
+  Lock lock;
+  const std::string name = "/snapshots/" + FrameName(times_.size());
+  Hid g(H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!g.ok()) return H5Error("create " + name);
+  if (Status s = WriteNumberAttribute(g.get(), "time", f.time); !s.ok()) return s;
+  if (Status s = WriteDataset(g.get(), "centre", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.centre.data(), n, 3); !s.ok()) return s;
+  if (Status s = WriteDataset(g.get(), "radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.radius.data(), n, 0); !s.ok()) return s;
+  if (Status s = WriteDataset(g.get(), "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.velocity.data(), n, 3); !s.ok())
+    return s;
+  if (Status s = WriteDataset(g.get(), "clump_id", H5T_STD_U32LE, H5T_NATIVE_UINT32, f.clump_id.data(), n, 0); !s.ok())
+    return s;
+  if (Status s = WriteDataset(g.get(), "material", H5T_STD_I32LE, H5T_NATIVE_INT32, f.material.data(), n, 0); !s.ok())
+    return s;
+  times_.push_back(f.time);
+  return Status::Ok();
+}
+
+Status SnapshotFileWriter::Close() {
+  if (file_ < 0) return Status::FailedPrecondition("snapshot file is not open");
+  {
+    Lock lock;
+    {
+      Hid g(H5Gopen2(file_, "/snapshots", H5P_DEFAULT), H5Gclose);
+      if (Status s = WriteDataset(g.get(), "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, times_.data(), times_.size(), 0);
+          !s.ok())
+        return s;
+      if (Status s = WriteNumberAttribute(g.get(), "frame_count", static_cast<double>(times_.size())); !s.ok()) return s;
+    }
+    if (H5Fclose(file_) < 0) return H5Error("close " + tmp_path_);
+    file_ = -1;
+  }
+  if (Status s = Publish(tmp_path_, path_); !s.ok()) return s;
+  tmp_path_.clear();
+  return Status::Ok();
+}
+
+Status ListSnapshotFrames(const std::string& h5_path, std::vector<SnapshotFrameInfo>* frames,
+                          std::vector<std::string>* materials) {
+  Lock lock;
+  Hid file(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) return Status::NotFound("cannot open " + h5_path + " as HDF5");
+  Hid group(H5Gopen2(file.get(), "/snapshots", H5P_DEFAULT), H5Gclose);
+  if (!group.ok()) return Status::NotFound(h5_path + ": no /snapshots group");
+  std::string names;
+  if (Status s = ReadStringAttribute(group.get(), "materials", &names); !s.ok()) return s;
+  if (materials) *materials = Split(names);
+  std::vector<std::string> children;
+  // Frame names are zero-padded, so name order is frame order.
+  if (H5Literate(group.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, CollectFrame, &children) < 0)
+    return H5Error("list " + h5_path + ":/snapshots");
+  frames->clear();
+  for (const std::string& name : children) {
+    Hid g(H5Gopen2(group.get(), name.c_str(), H5P_DEFAULT), H5Gclose);
+    SnapshotFrameInfo info;
+    info.group = "/snapshots/" + name;
+    if (Status s = ReadNumberAttribute(g.get(), "time", &info.time); !s.ok()) return s;
+    Hid set(H5Dopen2(g.get(), "radius", H5P_DEFAULT), H5Dclose);
+    if (!set.ok()) return Status::Corruption(info.group + ": no radius dataset");
+    Hid space(H5Dget_space(set.get()), H5Sclose);
+    info.spheres = static_cast<size_t>(H5Sget_simple_extent_npoints(space.get()));
+    frames->push_back(std::move(info));
+  }
+  return Status::Ok();
+}
+
+Status ReadSnapshotFrame(const std::string& h5_path, const std::string& group, SnapshotFrame* out) {
+  Lock lock;
+  Hid file(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) return Status::NotFound("cannot open " + h5_path + " as HDF5");
+  Hid g(H5Gopen2(file.get(), group.c_str(), H5P_DEFAULT), H5Gclose);
+  if (!g.ok()) return Status::NotFound(h5_path + ": no group " + group);
+  SnapshotFrame f;
+  if (Status s = ReadNumberAttribute(g.get(), "time", &f.time); !s.ok()) return s;
+  Hid set(H5Dopen2(g.get(), "radius", H5P_DEFAULT), H5Dclose);
+  Hid space(H5Dget_space(set.get()), H5Sclose);
+  const size_t n = static_cast<size_t>(H5Sget_simple_extent_npoints(space.get()));
+  if (Status s = ReadDataset(g.get(), "radius", H5T_NATIVE_DOUBLE, n, &f.radius); !s.ok()) return s;
+  if (Status s = ReadDataset(g.get(), "centre", H5T_NATIVE_DOUBLE, 3 * n, &f.centre); !s.ok()) return s;
+  if (Status s = ReadDataset(g.get(), "velocity", H5T_NATIVE_DOUBLE, 3 * n, &f.velocity); !s.ok()) return s;
+  if (Status s = ReadDataset(g.get(), "clump_id", H5T_NATIVE_UINT32, n, &f.clump_id); !s.ok()) return s;
+  if (Status s = ReadDataset(g.get(), "material", H5T_NATIVE_INT32, n, &f.material); !s.ok()) return s;
+  *out = std::move(f);
+  return Status::Ok();
+}
+
+Status WriteXdmfIndex(const std::string& h5_path, const std::string& xdmf_path, const std::string& h5_name) {
+  std::vector<SnapshotFrameInfo> frames;
+  std::vector<std::string> materials;
+  if (Status s = ListSnapshotFrames(h5_path, &frames, &materials); !s.ok()) return s;
+  if (h5_name.find_first_of("<>&\"") != std::string::npos)
+    return Status::InvalidArgument("XDMF: HDF5 file name \"" + h5_name + "\" needs XML escaping");
+  std::ostringstream x;
+  x.precision(17);
+  x << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+    << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+    << "  <Domain>\n"
+    << "    <Information Name=\"materials\" Value=\"" << Join(materials) << "\"/>\n"
+    << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  auto item = [&](const std::string& frame, const char* name, size_t n, int cols, const char* type, int precision) {
+    x << "          <DataItem Dimensions=\"" << n << (cols > 1 ? " " + std::to_string(cols) : "") << "\" NumberType=\""
+      << type << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << h5_name << ":" << frame << "/" << name
+      << "</DataItem>\n";
+  };
+  auto attribute = [&](const std::string& frame, const char* name, const char* kind, size_t n, int cols,
+                       const char* type, int precision) {
+    x << "        <Attribute Name=\"" << name << "\" AttributeType=\"" << kind << "\" Center=\"Node\">\n";
+    item(frame, name, n, cols, type, precision);
+    x << "        </Attribute>\n";
+  };
+  for (const SnapshotFrameInfo& f : frames) {
+    const std::string name = f.group.substr(f.group.find_last_of('/') + 1);
+    // One polyvertex cell holding every sphere centre: a point cloud that ParaView draws
+    // with the Point Gaussian representation or a Glyph filter scaled by radius.
+    x << "      <Grid Name=\"" << name << "\" GridType=\"Uniform\">\n"
+      << "        <Time Value=\"" << f.time << "\"/>\n"
+      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"1\" NodesPerElement=\"" << f.spheres << "\"/>\n"
+      << "        <Geometry GeometryType=\"XYZ\">\n";
+    item(f.group, "centre", f.spheres, 3, "Float", 8);
+    x << "        </Geometry>\n";
+    attribute(f.group, "radius", "Scalar", f.spheres, 1, "Float", 8);
+    attribute(f.group, "velocity", "Vector", f.spheres, 3, "Float", 8);
+    attribute(f.group, "clump_id", "Scalar", f.spheres, 1, "UInt", 4);
+    attribute(f.group, "material", "Scalar", f.spheres, 1, "Int", 4);
+    x << "      </Grid>\n";
+  }
+  x << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+
+  const std::string tmp = xdmf_path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << x.str();
+    out.close();
+    if (!out) return ErrnoError("write " + tmp);
+  }
+  return Publish(tmp, xdmf_path);
+}
+
+Status PublishWithSnapshots(const std::string& staged_result, const std::string& snapshot_h5,
+                            const std::string& final_path) {
+  {
+    Lock lock;
+    Hid src(H5Fopen(snapshot_h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    if (!src.ok()) return Status::NotFound("cannot open " + snapshot_h5 + " as HDF5");
+    Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI);
+    const hid_t dst = H5Fopen(staged_result.c_str(), H5F_ACC_RDWR, fapl.get());
+    if (dst < 0) return H5Error("open " + staged_result + " for writing");
+    const herr_t copied = H5Ocopy(src.get(), "/snapshots", dst, "/snapshots", H5P_DEFAULT, H5P_DEFAULT);
+    const herr_t flushed = copied < 0 ? -1 : H5Fflush(dst, H5F_SCOPE_GLOBAL);
+    if (H5Fclose(dst) < 0 || copied < 0 || flushed < 0) return H5Error("copy /snapshots into " + staged_result);
+  }
+  return Publish(staged_result, final_path);
+}
+
+}  // namespace sorter::storage

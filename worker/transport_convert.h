@@ -1,0 +1,32 @@
+// sorter.v1.Scenario (run kind `transport`) <-> engine::dem::TransportStudyConfig. Absent
+// optional fields take the engine struct's defaults, so the engine stays the single source
+// of default values; the reverse direction spells every default out for the result file.
+//
+// The scenario is assumed validated (server/transport_validation.h); what is mapped here
+// is refused again with a message naming the field when it cannot be mapped at all
+// (wrong run kind, an unknown clump library, a feed naming no material).
+#pragma once
+
+#include <string>
+
+#include "engine/dem/transport/transport_study.h"
+#include "sorter/v1/scenario.pb.h"
+
+namespace sorter::worker {
+
+// Feed defaults (transport.proto): no feed entries = every scenario material in equal
+// mass shares; clump_library = the material's name; pair_code by library ("B" for brick,
+// "SB" for sand_lime_brick). Returns the feed with every field spelled out.
+v1::TransportRun EffectiveTransportFeeds(const v1::Scenario& scenario);
+
+// Each material's clump library is the built-in one; a material's explicit density (when
+// given) replaces the library's, so that mass and density agree with the scenario. The
+// belt and the walls are the pair-table codes "CB" and "SW" (seed Tab. 1).
+// threads = 0 stays 0 (the caller picks the worker's cores).
+bool ToTransportStudyConfig(const v1::Scenario& scenario, engine::dem::TransportStudyConfig* out, std::string* error);
+
+// The scenario that describes `config` completely. `original` supplies what the config
+// does not carry (name, description, the other sorter parts, the material records).
+v1::Scenario FromTransportStudyConfig(const engine::dem::TransportStudyConfig& config, const v1::Scenario& original);
+
+}  // namespace sorter::worker
