@@ -2,5 +2,9 @@
 add_executable(adjustment_bench adjustment_bench.cc)
 target_link_libraries(adjustment_bench PRIVATE sorter_engine benchmark::benchmark)
 
+# DEM throughput on a settled bed (dem_bed.h), and our side of the LAMMPS comparison
+# (scripts/bench_dem_vs_lammps.sh).
 add_executable(dem_bench dem_bench.cc)
 target_link_libraries(dem_bench PRIVATE sorter_dem_world benchmark::benchmark)
+add_executable(dem_bed_driver dem_bed_driver.cc)
+target_link_libraries(dem_bed_driver PRIVATE sorter_dem_world)

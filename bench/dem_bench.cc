@@ -1,86 +1,68 @@
-// DEM throughput on a settled dense bed (the baseline the LAMMPS comparison of the DEM
-// issue will be measured against): sphere-steps per second at 1 and 2 threads.
+// DEM throughput on a settled dense bed (bench/dem_bed.h): sphere-steps per second at 5k,
+// 20k and 50k spheres, 1 and 2 threads. Each bed is settled once (on two threads,
+// untimed; the bigger beds are tiles of the 5k one) and then timed at both thread counts; the side-by-side comparison
+// with LAMMPS is scripts/bench_dem_vs_lammps.sh.
 //
-//   build/bench/dem_bench
+//   build/bench/dem_bench [--benchmark_filter=50000]
 #include <benchmark/benchmark.h>
 
-#include <cmath>
+#include <map>
 #include <string>
 
-#include "engine/dem/world/dem_world.h"
+#include "bench/dem_bed.h"
 
-namespace sorter::engine::dem {
+namespace sorter::bench {
 namespace {
 
-constexpr double kRadius = 2.25e-3;
-
-// A bed of about n spheres poured into an open box and settled.
-struct Bed {
-  DemModel model;
-  std::unique_ptr<DemWorld> world;
-};
-
-std::unique_ptr<Bed> MakeBed(int n, int threads) {
-  auto bed = std::make_unique<Bed>();
-  DemModelConfig c;
-  c.materials = {"P", "W"};
-  c.shapes = {SingleSphere(kRadius, 2541.0, 0)};
-  c.pairs.Set("P", "P", {0.2, 0.5, 0.0});
-  c.pairs.Set("P", "W", {0.2, 0.5, 0.0});
-  const int side = static_cast<int>(std::ceil(std::sqrt(n / 10.0)));
-  const double half = 0.5 * side * 2.1 * kRadius + 1e-3;
-  auto add = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& u, const Eigen::Vector3d& v, double hv) {
-    geometry::WallProperties p;
-    p.id = geometry::WallId{static_cast<int>(c.walls.plates.size())};
-    p.name = "wall";
-    p.material = "W";
-    c.walls.plates.push_back(geometry::MakePlate(centre, u, v, half, hv, geometry::PlateSides::kOneSided, p));
-  };
-  const double height = 0.1;
-  add({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, half);
-  add({-half, 0, height}, {0, 1, 0}, {0, 0, 1}, height);
-  add({half, 0, height}, {0, 0, 1}, {0, 1, 0}, height);
-  add({0, -half, height}, {0, 0, 1}, {1, 0, 0}, height);
-  add({0, half, height}, {1, 0, 0}, {0, 0, 1}, height);
-  if (!DemModel::Build(c, &bed->model).ok()) return nullptr;
-  bed->world = std::make_unique<DemWorld>(bed->model, threads);
-  const double pitch = 2.05 * kRadius;
-  int placed = 0;
-  for (int layer = 0; placed < n; ++layer) {
-    for (int ix = 0; ix < side && placed < n; ++ix) {
-      for (int iy = 0; iy < side && placed < n; ++iy) {
-        const Eigen::Vector3d p(-half + 1.5 * kRadius + ix * pitch, -half + 1.5 * kRadius + iy * pitch,
-                                1.1 * kRadius + layer * pitch);
-        placed += bed->world->AddClump(0, p, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()).ok();
-      }
-    }
+// Poured once (the 5000-sphere tile), tiled for the bigger beds; kept for all runs.
+Bed* SettledBed(int n) {
+  static std::vector<engine::dem::NewClump> tile;
+  static std::map<int, std::unique_ptr<Bed>> beds;
+  auto& bed = beds[n];
+  if (bed) return bed.get();
+  const BedSpec spec = SpecFor(n);
+  if (tile.empty()) {
+    auto poured = PourTile(spec, 2);
+    if (!poured) return nullptr;
+    tile = Clumps(poured->world->state());
+    if (spec.tiles_x * spec.tiles_y == 1) bed = std::move(poured);
   }
-  for (int k = 0; k < 3000; ++k) bed->world->Step();  // let it sag into contact (30 ms)
-  return bed;
+  if (!bed) bed = TileBed(tile, spec, 2);
+  return bed.get();
 }
 
 void BM_SettledBed(benchmark::State& state) {
-  auto bed = MakeBed(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  Bed* bed = SettledBed(static_cast<int>(state.range(0)));
   if (!bed) {
-    state.SkipWithError("model");
+    state.SkipWithError("bed: model or settling failed");
     return;
   }
-  const long long before = bed->world->profile().sphere_steps;
-  for (auto _ : state) bed->world->Step();
+  engine::dem::DemWorld& world = *bed->world;
+  world.SetThreads(static_cast<int>(state.range(1)));
+  world.Step();  // the new thread count's work split
+  const engine::dem::StepProfile before = world.profile();
+  for (auto _ : state) world.Step();
+  const engine::dem::StepProfile& prof = world.profile();
   state.counters["sphere_steps/s"] =
-      benchmark::Counter(static_cast<double>(bed->world->profile().sphere_steps - before), benchmark::Counter::kIsRate);
-  state.counters["contacts/sphere"] = static_cast<double>(bed->world->contact_count()) / state.range(0);
-  // Where the time goes, per stage, as a share of the step.
-  const StepProfile& prof = bed->world->profile();
+      benchmark::Counter(static_cast<double>(prof.sphere_steps - before.sphere_steps), benchmark::Counter::kIsRate);
+  state.counters["contacts/sphere"] = static_cast<double>(world.contact_count()) / state.range(0);
+  state.counters["settle_steps"] = bed->settle_steps;
+  // Where the time goes, per stage, as a share of the timed steps.
   double total = 0.0;
-  for (double s : prof.seconds) total += s;
-  for (int s = 0; s < static_cast<int>(Stage::kCount); ++s) {
-    state.counters[std::string("%") + StageName(static_cast<Stage>(s))] = 100.0 * prof.seconds[s] / total;
+  for (size_t s = 0; s < prof.seconds.size(); ++s) total += prof.seconds[s] - before.seconds[s];
+  for (int s = 0; s < static_cast<int>(engine::dem::Stage::kCount); ++s) {
+    state.counters[std::string("%") + engine::dem::StageName(static_cast<engine::dem::Stage>(s))] =
+        100.0 * (prof.seconds[s] - before.seconds[s]) / total;
   }
 }
-BENCHMARK(BM_SettledBed)->Args({5000, 1})->Args({5000, 2})->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(BM_SettledBed)
+    ->ArgsProduct({{5000, 20000, 50000}, {1, 2}})
+    ->ArgNames({"spheres", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
 }  // namespace
-}  // namespace sorter::engine::dem
+}  // namespace sorter::bench
 
 BENCHMARK_MAIN();

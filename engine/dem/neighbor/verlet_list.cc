@@ -1,5 +1,7 @@
 #include "engine/dem/neighbor/verlet_list.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -21,10 +23,12 @@ bool VerletList::Update(std::span<const Eigen::Vector3d> centres, std::span<cons
 
 bool VerletList::NeedsRebuild(std::span<const Eigen::Vector3d> centres) const {
   const double limit2 = 0.25 * config_.skin * config_.skin;
-  for (size_t k = 0; k < centres.size(); ++k) {
-    if ((centres[k] - reference_[k]).squaredNorm() > limit2) return true;
-  }
-  return false;
+  const long long n = static_cast<long long>(centres.size());
+  bool moved = false;
+  // Runs every step over every sphere: worth both cores for big scenes.
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(|| : moved) if (n > 4096)
+  for (long long k = 0; k < n; ++k) moved = moved || (centres[k] - reference_[k]).squaredNorm() > limit2;
+  return moved;
 }
 
 void VerletList::Rebuild(std::span<const Eigen::Vector3d> centres, std::span<const double> radii,
@@ -34,6 +38,7 @@ void VerletList::Rebuild(std::span<const Eigen::Vector3d> centres, std::span<con
   reference_.assign(centres.begin(), centres.end());
   pairs_.clear();
   const size_t n = centres.size();
+  offsets_.assign(n + 1, 0);
   if (n < 2) return;
 
   double r_max = 0.0;
@@ -63,7 +68,7 @@ void VerletList::Rebuild(std::span<const Eigen::Vector3d> centres, std::span<con
   };
   auto index = [&](int x, int y, int z) { return (static_cast<size_t>(z) * dims[1] + y) * dims[0] + x; };
 
-  // Counting sort of spheres by cell.
+  // Counting sort of spheres by cell; within a cell in index order.
   cell_of_.resize(n);
   cell_start_.assign(cells + 1, 0);
   for (size_t k = 0; k < n; ++k) {
@@ -77,32 +82,47 @@ void VerletList::Rebuild(std::span<const Eigen::Vector3d> centres, std::span<con
     for (size_t k = 0; k < n; ++k) sorted_[fill[cell_of_[k]]++] = static_cast<uint32_t>(k);
   }
 
-  // Half shell: the cell itself and 13 neighbours "after" it.
-  static constexpr int kShell[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
-                                        {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
-                                        {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
-  auto try_pair = [&](uint32_t a, uint32_t b) {
-    if (owners[a] == owners[b]) return;
-    if (!Close(centres[a], centres[b], radii[a] + radii[b] + config_.skin)) return;
-    pairs_.push_back(a < b ? SpherePair{a, b} : SpherePair{b, a});
-  };
-  for (int z = 0; z < dims[2]; ++z) {
-    for (int y = 0; y < dims[1]; ++y) {
-      for (int x = 0; x < dims[0]; ++x) {
-        const size_t c = index(x, y, z);
-        for (uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-          for (uint32_t t = s + 1; t < cell_start_[c + 1]; ++t) try_pair(sorted_[s], sorted_[t]);
-        }
-        for (const auto& o : kShell) {
-          const int nx = x + o[0], ny = y + o[1], nz = z + o[2];
-          if (nx < 0 || ny < 0 || nz < 0 || nx >= dims[0] || ny >= dims[1] || nz >= dims[2]) continue;
-          const size_t d = index(nx, ny, nz);
-          for (uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-            for (uint32_t t = cell_start_[d]; t < cell_start_[d + 1]; ++t) try_pair(sorted_[s], sorted_[t]);
+  // Rows: every thread takes a contiguous range of spheres i and finds, in the 27 cells
+  // around i, the partners j > i, sorted. Rows are then concatenated in thread order, so
+  // the list is the same for any thread count.
+  const int threads = static_cast<int>(std::min<size_t>(threads_, 1 + n / 2048));
+  thread_pairs_.resize(threads);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    for (int part = t; part < threads; part += nt) {
+      std::vector<SpherePair>& out = thread_pairs_[part];
+      out.clear();
+      const size_t begin = n * part / threads, end = n * (part + 1) / threads;
+      for (size_t a = begin; a < end; ++a) {
+        const uint32_t c = cell_of_[a];
+        const int x = static_cast<int>(c % dims[0]), y = static_cast<int>(c / dims[0] % dims[1]),
+                  z = static_cast<int>(c / (static_cast<size_t>(dims[0]) * dims[1]));
+        const size_t row = out.size();
+        for (int nz = std::max(z - 1, 0); nz <= std::min(z + 1, dims[2] - 1); ++nz) {
+          for (int ny = std::max(y - 1, 0); ny <= std::min(y + 1, dims[1] - 1); ++ny) {
+            for (int nx = std::max(x - 1, 0); nx <= std::min(x + 1, dims[0] - 1); ++nx) {
+              const size_t d = index(nx, ny, nz);
+              for (uint32_t s = cell_start_[d]; s < cell_start_[d + 1]; ++s) {
+                const uint32_t b = sorted_[s];
+                if (b <= a || owners[a] == owners[b]) continue;
+                if (Close(centres[a], centres[b], radii[a] + radii[b] + config_.skin)) {
+                  out.push_back({static_cast<uint32_t>(a), b});
+                }
+              }
+            }
           }
         }
+        std::sort(out.begin() + row, out.end(), [](const SpherePair& p, const SpherePair& q) { return p.j < q.j; });
+        offsets_[a + 1] = static_cast<uint32_t>(out.size() - row);
       }
     }
+  }
+  for (size_t k = 0; k < n; ++k) offsets_[k + 1] += offsets_[k];
+  pairs_.resize(offsets_[n]);
+  for (int part = 0; part < threads; ++part) {
+    const size_t begin = n * part / threads;
+    std::copy(thread_pairs_[part].begin(), thread_pairs_[part].end(), pairs_.begin() + offsets_[begin]);
   }
 }
 

@@ -5,10 +5,14 @@
 // on each other by skin/2 each is the worst case), so it is rebuilt only then, or when
 // the set of spheres changed. Building bins the spheres into cubic cells of edge
 // 2 r_max + skin over the bounding box of the spheres, sorted by cell (counting sort),
-// and pairs each cell with itself and its 13 forward neighbours (half shell), so every
-// pair is visited once. Cost is linear in the number of spheres and independent of the
-// domain's size, and the order of the pairs depends only on the positions (no hashing,
-// no threads), which keeps runs bit-reproducible.
+// and looks for the partners j > i of each sphere i in the 27 cells around it. Cost is
+// linear in the number of spheres and independent of the domain's size.
+//
+// The pairs come sorted by (i, j), as a half list in compressed rows: the partners of i
+// are pairs()[offsets()[i] .. offsets()[i + 1]). The order depends only on the positions
+// (no hashing, and threads fill disjoint rows), so runs are bit-reproducible for any
+// thread count, and a caller that numbers its spheres by a stable key in the same order
+// can carry per-pair data across rebuilds by a sorted merge.
 //
 // Spheres of the same owner (one clump) never pair: a clump's spheres do not interact.
 #pragma once
@@ -39,8 +43,13 @@ class VerletList {
               std::span<const uint32_t> owners);
   // The next Update rebuilds (e.g. after spheres were inserted or removed).
   void Invalidate() { valid_ = false; }
+  // Workers for the displacement check and the rebuild (OpenMP); the result does not
+  // depend on it. Default 1.
+  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
 
   const std::vector<SpherePair>& pairs() const { return pairs_; }
+  // Row starts, one per sphere plus one: the pairs of sphere i are [offsets[i], offsets[i+1]).
+  const std::vector<uint32_t>& offsets() const { return offsets_; }
   long long rebuilds() const { return rebuilds_; }
   double skin() const { return config_.skin; }
 
@@ -50,12 +59,15 @@ class VerletList {
                std::span<const uint32_t> owners);
 
   NeighborConfig config_;
+  int threads_ = 1;
   bool valid_ = false;
   long long rebuilds_ = 0;
   std::vector<Eigen::Vector3d> reference_;  // centres at the last build
   std::vector<SpherePair> pairs_;
+  std::vector<uint32_t> offsets_;
   // Scratch kept between builds to avoid reallocation.
   std::vector<uint32_t> cell_of_, cell_start_, sorted_;
+  std::vector<std::vector<SpherePair>> thread_pairs_;
 };
 
 // All pairs by brute force, for tests and for tiny scenes.

@@ -1,6 +1,6 @@
 #include "engine/dem/scene/scene_shapes.h"
 
-#include "engine/dem/clump/mass_properties.h"
+#include "engine/dem/transport/clump_shapes.h"
 #include "engine/dem/transport/builtin_clump_libraries.h"
 
 namespace sorter::engine::dem {
@@ -27,25 +27,7 @@ std::string ResolveLibraryTemplate(const std::string& reference, ClumpTemplate* 
 
 ClumpShape MakeClumpShape(const ClumpTemplate& spheres, double density, int material,
                           Eigen::Quaterniond* body_to_given) {
-  if (spheres.sphere_count() == 1) {
-    // Exact: no sampling error for the validation cases (drop test, incline).
-    ClumpShape s = SingleSphere(spheres.radii[0], density, material);
-    s.name = spheres.name;
-    *body_to_given = Eigen::Quaterniond::Identity();
-    return s;
-  }
-  const MassProperties props = ComputeMassProperties(spheres, density, DefaultMassPropertiesConfig());
-  const ClumpTemplate principal = ToPrincipalFrame(spheres, props);
-  ClumpShape s;
-  s.name = spheres.name;
-  s.offsets = principal.offsets;
-  s.radii = principal.radii;
-  s.mass = props.mass;
-  s.principal_moments = props.principal_moments;
-  s.material = material;
-  // given = axes * body + centre (mass_properties.h), so axes rotates body into given.
-  *body_to_given = Eigen::Quaterniond(props.principal_axes).normalized();
-  return s;
+  return ShapeFromTemplate(spheres, density, material, body_to_given);
 }
 
 }  // namespace sorter::engine::dem

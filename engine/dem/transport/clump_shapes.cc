@@ -6,7 +6,14 @@
 
 namespace sorter::engine::dem {
 
-ClumpShape ShapeFromTemplate(const ClumpTemplate& clump, double density, int material) {
+ClumpShape ShapeFromTemplate(const ClumpTemplate& clump, double density, int material,
+                             Eigen::Quaterniond* body_to_given) {
+  if (clump.sphere_count() == 1) {
+    ClumpShape s = SingleSphere(clump.radii[0], density, material);
+    s.name = clump.name;
+    if (body_to_given) *body_to_given = Eigen::Quaterniond::Identity();
+    return s;
+  }
   const MassProperties props = ComputeMassProperties(clump, density, DefaultMassPropertiesConfig());
   const ClumpTemplate principal = ToPrincipalFrame(clump, props);
   ClumpShape s;
@@ -16,6 +23,8 @@ ClumpShape ShapeFromTemplate(const ClumpTemplate& clump, double density, int mat
   s.mass = props.mass;
   s.principal_moments = props.principal_moments;
   s.material = material;
+  // given = axes * body + centre (mass_properties.h), so the axes rotate body into given.
+  if (body_to_given) *body_to_given = Eigen::Quaterniond(props.principal_axes).normalized();
   return s;
 }
 

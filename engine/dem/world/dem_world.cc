@@ -3,25 +3,20 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
+#include "engine/dem/contact/tangential_coulomb.h"
 #include "engine/dem/motion/rigid_body.h"
-#include "engine/geometry/sphere_wall_contact.h"
 
 namespace sorter::engine::dem {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr uint64_t kWallBit = 0x80000000ull;
-constexpr uint32_t kMaxClumpId = (1u << 26) - 1;  // leaves the top bit of a key for walls
-
-uint64_t PairKey(uint64_t a, uint64_t b) { return a < b ? (a << 32) | b : (b << 32) | a; }
-uint64_t WallKey(uint64_t sphere, int wall, int triangle) {
-  return (sphere << 32) | kWallBit | (static_cast<uint64_t>(wall & 0x3ff) << 20) | (static_cast<uint64_t>(triangle + 1) & 0xfffff);
-}
+constexpr uint32_t kMaxClumpId = (1u << 26) - 1;  // keys: 26 bits of clump id, 5 of sphere
 
 std::string Format(const char* fmt, auto... args) {
   char buf[512];
@@ -57,8 +52,37 @@ const char* StageName(Stage s) {
 }
 
 DemWorld::DemWorld(const DemModel& model, int threads)
-    : model_(model), neighbours_({model.config().skin}), threads_(std::max(1, threads)) {
+    : model_(model), threads_(std::max(1, threads)), neighbours_({model.config().skin}) {
   for (const auto& plate : model.config().walls.plates) plate_normal_.push_back(plate.Normal());
+  neighbours_.set_threads(threads_);
+  // The fused kernel covers the models it was written against (their names); any other
+  // combination takes the sub-model calls.
+  const ContactLaw& law = model.law();
+  const std::string_view rolling = law.rolling().name();
+  fused_ = law.normal().name() == "linear_spring_dashpot" && law.tangential().name() == "coulomb_spring" &&
+           (rolling == "none" || rolling == "constant_torque");
+  const int m = model.material_count();
+  pair_constants_.resize(static_cast<size_t>(m) * m);
+  for (int a = 0; a < m; ++a) {
+    for (int b = 0; b < m; ++b) {
+      const PairCoefficients& c = model.Pair(a, b);
+      PairConstants& k = pair_constants_[static_cast<size_t>(a) * m + b];
+      k.k_n_per_mass = c.k_n_per_mass;
+      k.gamma_n_per_mass = c.gamma_n_per_mass;
+      k.k_t_ratio = TangentialStiffnessRatio(c.params.poisson_ratio);
+      k.damping_ratio = c.params.tangential_damping_ratio;
+      k.mu = c.params.sliding_friction;
+      k.mu_r = c.params.rolling_friction;
+      // Constant torque with mu_r = 0 gives a zero torque (up to the sign of zero): skip it.
+      k.rolling = rolling != "none" && c.params.rolling_friction != 0.0;
+    }
+  }
+}
+
+void DemWorld::SetThreads(int threads) {
+  threads_ = std::max(1, threads);
+  neighbours_.set_threads(threads_);
+  partition_valid_ = false;
 }
 
 EngineError DemWorld::AddClump(int shape, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
@@ -75,12 +99,16 @@ EngineError DemWorld::AddClump(int shape, const Eigen::Vector3d& position, const
   const ClumpShape& s = shapes[shape];
   const Eigen::Quaterniond q = orientation.normalized();
   // Explicit particles must start apart: an initial overlap would fire them apart with
-  // energy nobody put in.
-  UpdateSpheres();
+  // energy nobody put in. O(spheres) per call; Append keeps the centres current, so
+  // building a bed clump by clump does not recompute them every time.
+  UpdateSpheres(/*sides=*/false);
   for (size_t k = 0; k < s.offsets.size(); ++k) {
     const Eigen::Vector3d c = position + q * s.offsets[k];
     for (size_t o = 0; o < sphere_centre_.size(); ++o) {
-      if ((sphere_centre_[o] - c).norm() < sphere_radius_[o] + s.radii[k]) {
+      const Eigen::Vector3d d = sphere_centre_[o] - c;
+      const double reach = sphere_radius_[o] + s.radii[k];
+      if (std::abs(d.x()) >= reach) continue;  // |d| >= |d_x| holds in floating point too
+      if (d.norm() < reach) {
         return EngineError::Invalid(Format("clump at (%.4g, %.4g, %.4g) m overlaps clump %u", position.x(),
                                            position.y(), position.z(), state_.id[sphere_owner_[o]]));
       }
@@ -100,15 +128,30 @@ EngineError DemWorld::AddClump(int shape, const Eigen::Vector3d& position, const
 
 uint32_t DemWorld::Append(const NewClump& clump) {
   const uint32_t new_id = next_id_++;
+  const ClumpShape& shape = model_.config().shapes[clump.shape];
   state_.id.push_back(new_id);
   state_.shape.push_back(clump.shape);
   state_.position.push_back(clump.position);
   state_.velocity.push_back(clump.velocity);
   state_.orientation.push_back(clump.orientation.normalized());
   state_.body_rate.push_back(clump.body_rate);
-  state_.force.push_back(model_.config().shapes[clump.shape].mass * model_.config().gravity);
+  state_.force.push_back(shape.mass * model_.config().gravity);
   state_.torque.push_back(Eigen::Vector3d::Zero());
   neighbours_.Invalidate();
+  if (layout_valid_ && centres_valid_) {
+    // Extend the sphere arrays in place (the new clump is last, its keys the largest).
+    const size_t c = state_.size() - 1;
+    for (size_t k = 0; k < shape.offsets.size(); ++k) {
+      sphere_owner_.push_back(static_cast<uint32_t>(c));
+      sphere_key_.push_back((static_cast<uint64_t>(new_id) << 5) | k);
+      sphere_radius_.push_back(shape.radii[k]);
+      sphere_material_.push_back(static_cast<uint16_t>(shape.material));
+      sphere_centre_.push_back(state_.position[c] + state_.orientation[c] * shape.offsets[k]);
+    }
+    clump_sphere_.push_back(static_cast<uint32_t>(sphere_owner_.size()));
+  } else {
+    layout_valid_ = false;
+  }
   return new_id;
 }
 
@@ -132,21 +175,67 @@ EngineError DemWorld::InsertStage() {
   return EngineError::Ok();
 }
 
-void DemWorld::UpdateSpheres() {
-  sphere_centre_.clear();
-  sphere_radius_.clear();
-  sphere_owner_.clear();
-  sphere_key_.clear();
+void DemWorld::UpdateSphereLayout() {
   const auto& shapes = model_.config().shapes;
-  for (size_t c = 0; c < state_.size(); ++c) {
+  const size_t clumps = state_.size();
+  clump_sphere_.resize(clumps + 1);
+  clump_sphere_[0] = 0;
+  for (size_t c = 0; c < clumps; ++c) {
+    clump_sphere_[c + 1] = clump_sphere_[c] + static_cast<uint32_t>(shapes[state_.shape[c]].offsets.size());
+  }
+  const size_t n = clump_sphere_[clumps];
+  sphere_owner_.resize(n);
+  sphere_key_.resize(n);
+  sphere_radius_.resize(n);
+  sphere_material_.resize(n);
+  for (size_t c = 0; c < clumps; ++c) {
     const ClumpShape& s = shapes[state_.shape[c]];
     for (size_t k = 0; k < s.offsets.size(); ++k) {
-      sphere_centre_.push_back(state_.position[c] + state_.orientation[c] * s.offsets[k]);
-      sphere_radius_.push_back(s.radii[k]);
-      sphere_owner_.push_back(static_cast<uint32_t>(c));
-      sphere_key_.push_back((static_cast<uint64_t>(state_.id[c]) << 5) | k);
+      const size_t sp = clump_sphere_[c] + k;
+      sphere_owner_[sp] = static_cast<uint32_t>(c);
+      sphere_key_[sp] = (static_cast<uint64_t>(state_.id[c]) << 5) | k;
+      sphere_radius_[sp] = s.radii[k];
+      sphere_material_[sp] = static_cast<uint16_t>(s.material);
+      // Ids are handed out in order and removal keeps the order: the history merge relies on it.
+      assert(sp == 0 || sphere_key_[sp - 1] < sphere_key_[sp]);
     }
   }
+  layout_valid_ = true;
+  centres_valid_ = false;
+}
+
+void DemWorld::UpdateSpheres(bool sides) {
+  if (!layout_valid_) UpdateSphereLayout();
+  if (centres_valid_ && !sides) return;
+  const auto& shapes = model_.config().shapes;
+  const size_t n = sphere_owner_.size();
+  sphere_centre_.resize(n);
+  if (sides) sphere_side_.resize(n);
+  const long long clumps = static_cast<long long>(state_.size());
+#pragma omp parallel for num_threads(threads_) schedule(static) if (clumps > 2048)
+  for (long long c = 0; c < clumps; ++c) {
+    const ClumpShape& s = shapes[state_.shape[c]];
+    const Eigen::Vector3d& x = state_.position[c];
+    const Eigen::Quaterniond& q = state_.orientation[c];
+    const Eigen::Vector3d omega = sides ? Eigen::Vector3d(q * state_.body_rate[c]) : Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < s.offsets.size(); ++k) {
+      const size_t sp = clump_sphere_[c] + k;
+      // A sphere at the centre of mass (every single sphere) needs no rotation: x + q 0 = x
+      // (up to the sign of a zero coordinate).
+      const Eigen::Vector3d& o = s.offsets[k];
+      sphere_centre_[sp] = (o.x() == 0.0 && o.y() == 0.0 && o.z() == 0.0) ? x : Eigen::Vector3d(x + q * o);
+      if (!sides) continue;
+      ContactSide& side = sphere_side_[sp];
+      side.centre = sphere_centre_[sp];
+      side.radius = s.radii[k];
+      side.com = x;
+      side.velocity = state_.velocity[c];
+      side.omega = omega;
+      side.mass = s.mass;
+      side.inertia = model_.SmallestMoment(state_.shape[c]);
+    }
+  }
+  centres_valid_ = true;
 }
 
 EngineError DemWorld::Step() {
@@ -158,25 +247,56 @@ EngineError DemWorld::Step() {
   { StageTimer t(&profile_, Stage::kNeighbours); NeighbourStage(); }
   { StageTimer t(&profile_, Stage::kContacts); ContactStage(); }
   { StageTimer t(&profile_, Stage::kIntegrate2); IntegrateSecondHalf(); }
+  const size_t spheres = sphere_side_.size();
   EngineError e;
   { StageTimer t(&profile_, Stage::kRemove); e = RemoveStage(); }
   state_.time += model_.config().time_step;
   ++state_.step;
   ++profile_.steps;
-  profile_.sphere_steps += static_cast<long long>(sphere_centre_.size());
-  profile_.contacts += static_cast<long long>(history_.size());
+  profile_.sphere_steps += static_cast<long long>(spheres);
+  profile_.contacts += static_cast<long long>(contact_count_);
   return e;
 }
 
 void DemWorld::IntegrateFirstHalf() { Integrate(/*drift=*/true); }
 
+// KickHalf and Drift (rigid_body.cc) for a body of isotropic inertia (every single
+// sphere), inlined: the same expressions in the same order, so the same bits, without the
+// calls and the state copies. IF YOU CHANGE rigid_body.cc, CHANGE THIS TOO.
+static inline void KickDriftIsotropic(double mass, double moment, const Eigen::Vector3d& force,
+                                      const Eigen::Vector3d& torque, double dt, bool drift, Eigen::Vector3d* position,
+                                      Eigen::Vector3d* velocity, Eigen::Quaterniond* orientation,
+                                      Eigen::Vector3d* body_rate) {
+  const double h = 0.5 * dt;
+  *velocity += (h / mass) * force;
+  const Eigen::Vector3d torque_body = orientation->conjugate() * torque;
+  *body_rate = *body_rate + (h / moment) * torque_body;
+  if (!drift) return;
+  *position += dt * *velocity;
+  const double rate = body_rate->norm();
+  if (rate > 0.0) {
+    const double half = 0.5 * rate * dt;
+    const Eigen::Vector3d axis = *body_rate / rate;
+    const Eigen::Quaterniond dq(std::cos(half), std::sin(half) * axis.x(), std::sin(half) * axis.y(),
+                                std::sin(half) * axis.z());
+    *orientation = *orientation * dq;
+  }
+  orientation->normalize();
+}
+
 void DemWorld::Integrate(bool drift) {
   const double dt = model_.config().time_step;
   const auto& shapes = model_.config().shapes;
   const long long n = static_cast<long long>(state_.size());
-#pragma omp parallel for num_threads(threads_) schedule(static)
+#pragma omp parallel for num_threads(threads_) schedule(static) if (n > 1024)
   for (long long c = 0; c < n; ++c) {
     const ClumpShape& s = shapes[state_.shape[c]];
+    const Eigen::Vector3d& j = s.principal_moments;
+    if (j.x() == j.y() && j.y() == j.z()) {
+      KickDriftIsotropic(s.mass, j.x(), state_.force[c], state_.torque[c], dt, drift, &state_.position[c],
+                         &state_.velocity[c], &state_.orientation[c], &state_.body_rate[c]);
+      continue;
+    }
     RigidBodyState b{state_.position[c], state_.velocity[c], state_.orientation[c], state_.body_rate[c]};
     KickHalf({s.mass, s.principal_moments}, state_.force[c], state_.torque[c], dt, &b);
     if (drift) {
@@ -187,149 +307,41 @@ void DemWorld::Integrate(bool drift) {
     state_.velocity[c] = b.velocity;
     state_.body_rate[c] = b.body_rate;
   }
+  if (drift) centres_valid_ = false;
 }
 
 void DemWorld::NeighbourStage() {
-  UpdateSpheres();
-  neighbours_.Update(sphere_centre_, sphere_radius_, sphere_owner_);
-  UpdateSides();
-}
-
-void DemWorld::UpdateSides() {
-  // Every sphere takes part in several contacts per step: build its contact view once.
-  std::vector<Eigen::Vector3d> omega(state_.size());
-  for (size_t c = 0; c < state_.size(); ++c) omega[c] = state_.orientation[c] * state_.body_rate[c];
-  sphere_side_.resize(sphere_centre_.size());
-  const auto& shapes = model_.config().shapes;
-  const long long n = static_cast<long long>(sphere_centre_.size());
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (long long s = 0; s < n; ++s) {
-    const uint32_t c = sphere_owner_[s];
-    ContactSide& side = sphere_side_[s];
-    side.centre = sphere_centre_[s];
-    side.radius = sphere_radius_[s];
-    side.com = state_.position[c];
-    side.velocity = state_.velocity[c];
-    side.omega = omega[c];
-    side.mass = shapes[state_.shape[c]].mass;
-    side.inertia = model_.SmallestMoment(state_.shape[c]);
-  }
-}
-
-void DemWorld::ContactStage() {
-  const DemModelConfig& cfg = model_.config();
-  const double dt = cfg.time_step;
-  const ContactLaw& law = model_.law();
-  const size_t clumps = state_.size();
-  const std::vector<SpherePair>& pairs = neighbours_.pairs();
-  const int threads = threads_;
-  thread_force_.assign(static_cast<size_t>(threads) * clumps, Eigen::Vector3d::Zero());
-  thread_torque_.assign(static_cast<size_t>(threads) * clumps, Eigen::Vector3d::Zero());
-  pair_state_.resize(pairs.size());
-  pair_active_.assign(pairs.size(), 0);
-  thread_wall_history_.resize(threads);
-  auto material_of = [&](uint32_t sphere) { return cfg.shapes[state_.shape[sphere_owner_[sphere]]].material; };
-
-#pragma omp parallel num_threads(threads)
-  {
-    const int t = omp_get_thread_num();
-    Eigen::Vector3d* force = &thread_force_[static_cast<size_t>(t) * clumps];
-    Eigen::Vector3d* torque = &thread_torque_[static_cast<size_t>(t) * clumps];
-
-    // Sphere-sphere: static partition of the (deterministically ordered) pair list.
-#pragma omp for schedule(static)
-    for (size_t k = 0; k < pairs.size(); ++k) {
-      const SpherePair& p = pairs[k];
-      const ContactSide& i = sphere_side_[p.i];
-      const ContactSide& j = sphere_side_[p.j];
-      const auto it = history_.find(PairKey(sphere_key_[p.i], sphere_key_[p.j]));
-      ContactState st = it == history_.end() ? ContactState{} : it->second;
-      const auto f = law.ComputeSphereSphere(i, j, dt, model_.Pair(material_of(p.i), material_of(p.j)), &st);
-      if (!f) continue;  // apart: the contact ends and its history with it
-      const uint32_t ci = sphere_owner_[p.i], cj = sphere_owner_[p.j];
-      force[ci] += f->force_i;
-      torque[ci] += f->torque_i;
-      force[cj] += f->force_j;
-      torque[cj] += f->torque_j;
-      pair_state_[k] = st;
-      pair_active_[k] = 1;
-    }
-
-    // Sphere-wall: every sphere against every wall.
-    auto& wall_history = thread_wall_history_[t];
-    wall_history.clear();
-    std::vector<geometry::WallContact> mesh_contacts;
-#pragma omp for schedule(static)
-    for (size_t s = 0; s < sphere_centre_.size(); ++s) {
-      const ContactSide& side = sphere_side_[s];
-      const uint32_t c = sphere_owner_[s];
-      auto apply = [&](const geometry::WallContact& wc, const Eigen::Vector3d& surface_velocity) {
-        ContactWall wall;
-        wall.point = wc.point;
-        wall.normal = wc.normal;
-        wall.surface_velocity = surface_velocity;
-        const uint64_t key = WallKey(sphere_key_[s], wc.wall.value, wc.triangle);
-        const auto it = history_.find(key);
-        ContactState st = it == history_.end() ? ContactState{} : it->second;
-        const auto f = law.ComputeSphereWall(side, wall, dt,
-                                             model_.Pair(material_of(static_cast<uint32_t>(s)),
-                                                         model_.WallMaterial(wc.wall.value)),
-                                             &st);
-        if (!f) return;
-        force[c] += f->force_i;
-        torque[c] += f->torque_i;
-        wall_history.emplace_back(key, st);
-      };
-      geometry::WallContact wc;
-      for (size_t w = 0; w < cfg.walls.plates.size(); ++w) {
-        const geometry::Plate& plate = cfg.walls.plates[w];
-        // Farther from the plate's plane than a radius: no contact (cheap test first).
-        if (std::abs((side.centre - plate.centre).dot(plate_normal_[w])) >= side.radius) continue;
-        if (geometry::SpherePlateContact(side.centre, side.radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
-      }
-      for (const auto& mesh : cfg.walls.meshes) {
-        mesh_contacts.clear();
-        geometry::SphereMeshContacts(side.centre, side.radius, mesh, &mesh_contacts);
-        for (const auto& m : mesh_contacts) apply(m, mesh.properties.surface_velocity);
-      }
-    }
-  }
-
-  // Reduce in thread order: the sum, and so the run, depends on the thread count only.
-  for (size_t c = 0; c < clumps; ++c) {
-    Eigen::Vector3d f = cfg.shapes[state_.shape[c]].mass * cfg.gravity, m = Eigen::Vector3d::Zero();
-    for (int t = 0; t < threads; ++t) {
-      f += thread_force_[static_cast<size_t>(t) * clumps + c];
-      m += thread_torque_[static_cast<size_t>(t) * clumps + c];
-    }
-    state_.force[c] = f;
-    state_.torque[c] = m;
-  }
-  next_history_.clear();
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    if (pair_active_[k]) next_history_.emplace(PairKey(sphere_key_[pairs[k].i], sphere_key_[pairs[k].j]), pair_state_[k]);
-  }
-  for (const auto& per_thread : thread_wall_history_) {
-    for (const auto& [key, st] : per_thread) next_history_.emplace(key, st);
-  }
-  history_.swap(next_history_);
+  UpdateSpheres(/*sides=*/true);
+  if (neighbours_.Update(sphere_centre_, sphere_radius_, sphere_owner_)) TransferPairHistory();
+  if (!partition_valid_) PartitionSpheres();
 }
 
 void DemWorld::IntegrateSecondHalf() { Integrate(/*drift=*/false); }
 
 EngineError DemWorld::RemoveStage() {
-  for (size_t c = 0; c < state_.size(); ++c) {
+  const geometry::Aabb& domain = model_.config().domain;
+  const long long n = static_cast<long long>(state_.size());
+  long long first_bad = n;
+  bool outside = false;
+#pragma omp parallel for num_threads(threads_) schedule(static) if (n > 4096) reduction(min : first_bad) \
+    reduction(|| : outside)
+  for (long long c = 0; c < n; ++c) {
     if (!state_.position[c].allFinite() || !state_.velocity[c].allFinite() || !state_.body_rate[c].allFinite() ||
         !state_.force[c].allFinite()) {
-      return EngineError::Numerical(Format(
-          "t = %.6f s: clump %u has a non-finite %s; the step (%.3g s) is too large for a contact or a force "
-          "diverged",
-          state_.time, state_.id[c], state_.position[c].allFinite() ? "velocity or force" : "position",
-          model_.config().time_step));
+      first_bad = std::min(first_bad, c);
+    } else if (!domain.empty() && !domain.Contains(state_.position[c])) {
+      outside = true;
     }
   }
-  const geometry::Aabb& domain = model_.config().domain;
-  if (domain.empty()) return EngineError::Ok();
+  if (first_bad < n) {
+    const size_t c = static_cast<size_t>(first_bad);
+    return EngineError::Numerical(Format(
+        "t = %.6f s: clump %u has a non-finite %s; the step (%.3g s) is too large for a contact or a force "
+        "diverged",
+        state_.time, state_.id[c], state_.position[c].allFinite() ? "velocity or force" : "position",
+        model_.config().time_step));
+  }
+  if (!outside) return EngineError::Ok();
   size_t keep = 0;
   for (size_t c = 0; c < state_.size(); ++c) {
     if (!domain.Contains(state_.position[c])) {
@@ -348,13 +360,12 @@ EngineError DemWorld::RemoveStage() {
     }
     ++keep;
   }
-  if (keep != state_.size()) {
-    for (auto* v : {&state_.position, &state_.velocity, &state_.body_rate, &state_.force, &state_.torque}) v->resize(keep);
-    state_.id.resize(keep);
-    state_.shape.resize(keep);
-    state_.orientation.resize(keep);
-    neighbours_.Invalidate();
-  }
+  for (auto* v : {&state_.position, &state_.velocity, &state_.body_rate, &state_.force, &state_.torque}) v->resize(keep);
+  state_.id.resize(keep);
+  state_.shape.resize(keep);
+  state_.orientation.resize(keep);
+  neighbours_.Invalidate();
+  layout_valid_ = false;
   return EngineError::Ok();
 }
 

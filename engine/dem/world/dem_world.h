@@ -9,21 +9,29 @@
 //   kRemove       NaN/Inf guard; clumps leaving the domain are removed as lost
 //
 // Each stage is one function, timed into StepProfile. Contact forces see the half-step
-// velocities, as in LAMMPS's velocity Verlet. Contact history (the tangential spring, the
-// rolling spring) is kept per contact, keyed by the stable ids of the two spheres (or the
-// sphere and the wall feature), so removing clumps does not shift it onto other contacts.
-// Forces are summed in the fixed order of the pair list, so a run is bit-reproducible.
+// velocities, as in LAMMPS's velocity Verlet.
+//
+// Contact history (the tangential spring, the rolling spring) belongs to a contact, named
+// by the stable keys of its two spheres (clump id << 5 | sphere) or of the sphere and the
+// wall feature, so removing clumps does not shift it onto other contacts. It is stored in
+// arrays: one slot per pair of the Verlet list (handed to the new list by a sorted merge
+// on the pair key once per rebuild; sphere keys grow with the sphere index, so the list's
+// (i, j) order is key order) and a key-sorted list of sphere-wall contacts.
+//
+// Determinism: every thread owns a fixed range of spheres (cut by the pair counts of the
+// current list) and sums into its own force buffer, in pair order; buffers are added in
+// thread order. So a run is bit-reproducible for a fixed thread count.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "engine/dem/neighbor/verlet_list.h"
 #include "engine/dem/world/dem_model.h"
+#include "engine/geometry/sphere_wall_contact.h"
 
 namespace sorter::engine::dem {
 
@@ -79,8 +87,7 @@ struct RemovedClump {
 
 class DemWorld {
  public:
-  // `threads` workers share the contact stage; results are bit-identical for a fixed
-  // thread count (each thread sums into its own buffer; buffers are added in thread order).
+  // `threads` workers share the step; results are bit-identical for a fixed thread count.
   explicit DemWorld(const DemModel& model, int threads = 1);
 
   // Adds a clump; InvalidConfig if it would overlap a clump or a wall (explicit particles
@@ -94,14 +101,41 @@ class DemWorld {
   // One step. kNumerical (time, particle, cause) when the state turns NaN/Inf.
   EngineError Step();
 
+  // Changes the number of workers from the next step on (a benchmark times one settled
+  // bed at several thread counts). The run stays reproducible for the same sequence of
+  // thread counts; it is not bit-identical to a run at the new count from the start.
+  void SetThreads(int threads);
+  int threads() const { return threads_; }
+
   const DemState& state() const { return state_; }
   const StepProfile& profile() const { return profile_; }
   const std::vector<RemovedClump>& removed() const { return removed_; }
   double KineticEnergy() const;
   double PotentialEnergy() const;   // gravity, relative to the origin
-  size_t contact_count() const { return history_.size(); }
+  // Contacts (sphere-sphere and sphere-wall) that carried a force in the last step.
+  size_t contact_count() const { return contact_count_; }
 
  private:
+  // Constants of one material pair for the fused sphere-sphere kernel.
+  struct PairConstants {
+    double k_n_per_mass = 0.0, gamma_n_per_mass = 0.0;  // from the normal model's Prepare
+    double k_t_ratio = 0.0;                              // k_t / k_n
+    double damping_ratio = 0.0, mu = 0.0, mu_r = 0.0;
+    bool rolling = false;                                // the rolling model must be called
+  };
+  // One sphere-wall contact's history, kept sorted by sphere key.
+  struct WallHistory {
+    uint64_t sphere_key;
+    uint32_t feature;  // wall id << 20 | (triangle + 1)
+    ContactState state;
+  };
+  // What one thread produced in the contact stage.
+  struct ThreadScratch {
+    std::vector<WallHistory> wall_out;
+    std::vector<geometry::WallContact> mesh_contacts;
+    size_t contacts = 0;
+  };
+
   EngineError InsertStage();
   // Appends a clump whose placement has been checked; returns its id.
   uint32_t Append(const NewClump& clump);
@@ -113,8 +147,18 @@ class DemWorld {
   void Integrate(bool drift);
   EngineError RemoveStage();
 
-  void UpdateSpheres();
-  void UpdateSides();
+  // Sphere owner, key and radius: rebuilt only when clumps were added or removed.
+  void UpdateSphereLayout();
+  // Sphere centres (and, with sides, the contact view of every sphere) from the clumps.
+  void UpdateSpheres(bool sides);
+  // After a Verlet rebuild: history to the new pairs, work split between threads.
+  void TransferPairHistory();
+  void PartitionSpheres();
+  template <bool kFused>
+  void ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
+                    ThreadScratch* scratch);
+  void WallContacts(size_t s, const WallHistory*& cursor, const WallHistory* last, Eigen::Vector3d* force,
+                    Eigen::Vector3d* torque, ThreadScratch* scratch) const;
 
   const DemModel& model_;
   DemState state_;
@@ -123,24 +167,45 @@ class DemWorld {
   uint32_t next_id_ = 0;
   std::vector<ClumpSource*> sources_;
   std::vector<NewClump> emitted_;
+  int threads_ = 1;
+  size_t contact_count_ = 0;
 
-  // Spheres, rebuilt from the clumps every step.
-  std::vector<Eigen::Vector3d> sphere_centre_;
-  std::vector<double> sphere_radius_;
+  // Spheres. Layout (owner, key, radius, ...) changes only with the set of clumps; the
+  // centres and sides are refreshed every step.
+  bool layout_valid_ = false;
+  bool centres_valid_ = false;  // centres match the clumps (AddClump's overlap test)
+  std::vector<uint32_t> clump_sphere_;    // first sphere of each clump, plus one entry
   std::vector<uint32_t> sphere_owner_;    // clump index
-  std::vector<uint64_t> sphere_key_;      // clump id << 5 | local index: stable across removals
+  std::vector<uint64_t> sphere_key_;      // clump id << 5 | local index: grows with the index
+  std::vector<double> sphere_radius_;
+  std::vector<uint16_t> sphere_material_;
+  std::vector<Eigen::Vector3d> sphere_centre_;
   std::vector<ContactSide> sphere_side_;  // what contacts need of each sphere, once per step
   std::vector<Eigen::Vector3d> plate_normal_;  // by plate, from the model
   VerletList neighbours_;
-  std::unordered_map<uint64_t, ContactState> history_;  // sphere pair or sphere-wall keys
-  std::unordered_map<uint64_t, ContactState> next_history_;
 
-  // Contact-stage scratch, reused between steps.
-  int threads_ = 1;
-  std::vector<Eigen::Vector3d> thread_force_, thread_torque_;  // threads x clumps
-  std::vector<ContactState> pair_state_;                       // by pair
-  std::vector<char> pair_active_;
-  std::vector<std::vector<std::pair<uint64_t, ContactState>>> thread_wall_history_;
+  // Law: the fused kernel (linear spring-dashpot, Coulomb spring, no or constant-torque
+  // rolling) or the general sub-model calls.
+  bool fused_ = false;
+  std::vector<PairConstants> pair_constants_;  // by material pair
+
+  // Pair history, one slot per Verlet pair, meaningful only while the pair touches. The
+  // tangential spring apart from the rolling part: the fused kernel streams only xi.
+  struct RollingHistory {
+    Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+    double angle = 0.0;
+  };
+  std::vector<uint64_t> pair_key_, old_pair_key_;
+  std::vector<uint8_t> pair_touching_, old_pair_touching_;
+  std::vector<Eigen::Vector3d> pair_xi_, old_pair_xi_;
+  std::vector<RollingHistory> pair_rolling_, old_pair_rolling_;  // general law only
+  std::vector<WallHistory> wall_history_, next_wall_history_;
+
+  // Contact-stage work split and scratch, reused between steps.
+  bool partition_valid_ = false;
+  std::vector<size_t> part_begin_;                 // threads + 1 sphere boundaries
+  std::vector<Eigen::Vector3d> thread_force_, thread_torque_;  // (threads - 1) x clumps
+  std::vector<ThreadScratch> scratch_;
 };
 
 }  // namespace sorter::engine::dem

@@ -1,0 +1,349 @@
+// The contact stage of DemWorld (dem_world.h): history carried with the Verlet list, the
+// work split between threads, the fused sphere-sphere kernel and the wall contacts.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/dem/contact/tangential_coulomb.h"
+#include "engine/dem/world/dem_world.h"
+
+namespace sorter::engine::dem {
+namespace {
+
+// Sphere keys grow with the sphere index, so for a pair i < j this is also key order.
+uint64_t PairKey(uint64_t key_i, uint64_t key_j) { return (key_i << 32) | key_j; }
+uint32_t WallFeature(int wall, int triangle) {
+  return (static_cast<uint32_t>(wall & 0x3ff) << 20) | (static_cast<uint32_t>(triangle + 1) & 0xfffff);
+}
+
+// RotateIntoTangentPlane (tangential_coulomb.cc), inlined: same expressions, same bits.
+inline Eigen::Vector3d RotateXi(const Eigen::Vector3d& xi, const Eigen::Vector3d& n) {
+  const double len2 = xi.squaredNorm();
+  if (len2 == 0.0) return xi;
+  const Eigen::Vector3d proj = xi - xi.dot(n) * n;
+  const double proj2 = proj.squaredNorm();
+  if (proj2 == 0.0) return Eigen::Vector3d::Zero();
+  return proj * std::sqrt(len2 / proj2);
+}
+
+struct PairForce {
+  Eigen::Vector3d force;     // on i; j gets -force
+  Eigen::Vector3d torque_i;  // about i's com
+  Eigen::Vector3d torque_j;  // about j's com
+};
+
+}  // namespace
+
+// ContactLaw::ComputeSphereSphere for the linear spring-dashpot normal and the Coulomb
+// spring tangential model, inlined: the same expressions in the same order as
+// SphereSphereGeometry (contact_geometry.cc), LinearSpringDashpotNormal::Compute
+// (normal_linear.cc), CoulombSpringTangential::Compute (tangential_coulomb.cc) and
+// ContactLaw::Compute (contact_law.cc), so the forces are bit-identical to the sub-model
+// calls (checked against them while writing it). It leaves out what these models do not
+// read (the rolling inertias unless the rolling model is called) and the call overhead.
+// IF YOU CHANGE ONE OF THOSE MODELS, CHANGE THIS TOO (or drop it from fused_).
+static inline bool FusedSphereSphere(const ContactSide& i, const ContactSide& j, double dt, const ContactLaw& law,
+                                     const PairCoefficients& coef, bool rolling, double k_n_per_mass,
+                                     double gamma_n_per_mass, double k_t_ratio, double damping_ratio, double mu,
+                                     Eigen::Vector3d* xi_io, PairForce* out) {
+  const Eigen::Vector3d d = i.centre - j.centre;
+  const double dist = d.norm();
+  const double delta = i.radius + j.radius - dist;
+  if (delta <= 0.0) return false;
+  const Eigen::Vector3d n = d / dist;
+  const Eigen::Vector3d contact_point = i.centre - (i.radius - 0.5 * delta) * n;
+  const Eigen::Vector3d lever_i = contact_point - i.com;
+  const Eigen::Vector3d lever_j = contact_point - j.com;
+  const Eigen::Vector3d vel_j_at_c = j.velocity + j.omega.cross(lever_j);
+  const Eigen::Vector3d vel_i_at_c = i.velocity + i.omega.cross(lever_i);
+  const Eigen::Vector3d v_rel = vel_i_at_c - vel_j_at_c;
+  const double v_n = v_rel.dot(n);
+  const Eigen::Vector3d v_t = v_rel - v_n * n;
+  const double m_eff = i.mass * j.mass / (i.mass + j.mass);
+
+  NormalResult normal;
+  normal.k_n = m_eff * k_n_per_mass;
+  normal.gamma_n = m_eff * gamma_n_per_mass;
+  normal.force = std::max(0.0, normal.k_n * delta - normal.gamma_n * v_n);
+
+  TangentialResult tangential;
+  tangential.k_t = normal.k_n * k_t_ratio;
+  const double gamma_t = damping_ratio > 0.0 ? damping_ratio * 2.0 * std::sqrt(m_eff * tangential.k_t) : 0.0;
+  Eigen::Vector3d xi = RotateXi(*xi_io, n);
+  xi += v_t * dt;
+  Eigen::Vector3d f = -tangential.k_t * xi - gamma_t * v_t;
+  const double cap = mu * normal.force;
+  const double f2 = f.squaredNorm();
+  if (f2 > cap * cap) {
+    f *= cap / std::sqrt(f2);
+    tangential.sliding = true;
+    xi = tangential.k_t > 0.0 ? Eigen::Vector3d(-(f + gamma_t * v_t) / tangential.k_t) : Eigen::Vector3d::Zero();
+  }
+  *xi_io = xi;
+  tangential.force = f;
+
+  const Eigen::Vector3d force = normal.force * n + f;
+  out->force = force;
+  out->torque_i = lever_i.cross(force);
+  out->torque_j = lever_j.cross(-force);
+  if (rolling) {
+    ContactGeometry g;
+    g.n = n;
+    g.delta = delta;
+    g.contact_point = contact_point;
+    g.lever_i = lever_i;
+    g.lever_j = lever_j;
+    g.v_rel = v_rel;
+    g.v_n = v_n;
+    g.v_t = v_t;
+    g.omega_rel = i.omega - j.omega;
+    g.m_eff = m_eff;
+    g.r_eff = i.radius * j.radius / (i.radius + j.radius);
+    g.inertia_eff = i.inertia * j.inertia / (i.inertia + j.inertia);
+    const double ci = i.inertia + i.mass * i.radius * i.radius;
+    const double cj = j.inertia + j.mass * j.radius * j.radius;
+    g.inertia_contact = ci * cj / (ci + cj);
+    g.dt = dt;
+    g.wall = false;
+    ContactState state;
+    state.xi = xi;
+    const Eigen::Vector3d t = law.rolling().Compute(g, coef, normal, tangential, &state);
+    out->torque_i += t;
+    out->torque_j -= t;
+  }
+  return true;
+}
+
+void DemWorld::TransferPairHistory() {
+  // The old and the new list are both sorted by pair key: each thread takes a slice of
+  // the new list, finds where it starts in the old one, and walks both.
+  pair_key_.swap(old_pair_key_);
+  pair_touching_.swap(old_pair_touching_);
+  pair_xi_.swap(old_pair_xi_);
+  pair_rolling_.swap(old_pair_rolling_);
+  const std::vector<SpherePair>& pairs = neighbours_.pairs();
+  const size_t count = pairs.size();
+  pair_key_.resize(count);
+  pair_touching_.resize(count);
+  pair_xi_.resize(count);
+  if (!fused_) pair_rolling_.resize(count);
+#pragma omp parallel num_threads(threads_) if (count > 8192)
+  {
+    const size_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const size_t begin = count * t / nt, end = count * (t + 1) / nt;
+    for (size_t k = begin; k < end; ++k) pair_key_[k] = PairKey(sphere_key_[pairs[k].i], sphere_key_[pairs[k].j]);
+    size_t o = begin < end ? std::lower_bound(old_pair_key_.begin(), old_pair_key_.end(), pair_key_[begin]) -
+                                 old_pair_key_.begin()
+                           : 0;
+    for (size_t k = begin; k < end; ++k) {
+      while (o < old_pair_key_.size() && old_pair_key_[o] < pair_key_[k]) ++o;
+      const bool carried = o < old_pair_key_.size() && old_pair_key_[o] == pair_key_[k] && old_pair_touching_[o];
+      pair_touching_[k] = carried;
+      if (!carried) continue;
+      pair_xi_[k] = old_pair_xi_[o];
+      if (!fused_) pair_rolling_[k] = old_pair_rolling_[o];
+    }
+  }
+  partition_valid_ = false;
+}
+
+void DemWorld::PartitionSpheres() {
+  // Cut the spheres into contiguous ranges of about equal work, a pair or a sphere (its
+  // wall tests) counting one unit. Depends only on the list: deterministic.
+  const std::vector<uint32_t>& offsets = neighbours_.offsets();
+  const size_t n = sphere_side_.size();
+  part_begin_.assign(threads_ + 1, n);
+  part_begin_[0] = 0;
+  const double total = static_cast<double>(offsets[n]) + static_cast<double>(n);
+  for (int t = 1; t < threads_; ++t) {
+    const double target = total * t / threads_;
+    size_t lo = 0, hi = n;  // the first sphere whose cost reaches the target
+    while (lo < hi) {
+      const size_t mid = (lo + hi) / 2;
+      if (static_cast<double>(offsets[mid]) + static_cast<double>(mid) < target) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    part_begin_[t] = std::max(lo, part_begin_[t - 1]);
+  }
+  partition_valid_ = true;
+}
+
+void DemWorld::ContactStage() {
+  const DemModelConfig& cfg = model_.config();
+  const size_t clumps = state_.size();
+  const int parts = threads_;
+  thread_force_.resize(static_cast<size_t>(parts - 1) * clumps);
+  thread_torque_.resize(static_cast<size_t>(parts - 1) * clumps);
+  scratch_.resize(parts);
+  // Gravity and zeroed buffers, then every part sums its contacts into its own buffer
+  // (part 0 straight into the state), then the buffers are added in part order.
+  auto gravity = [&](size_t c) {
+    state_.force[c] = cfg.shapes[state_.shape[c]].mass * cfg.gravity;
+    state_.torque[c] = Eigen::Vector3d::Zero();
+    for (int p = 1; p < parts; ++p) {
+      thread_force_[(p - 1) * clumps + c] = Eigen::Vector3d::Zero();
+      thread_torque_[(p - 1) * clumps + c] = Eigen::Vector3d::Zero();
+    }
+  };
+  auto run_part = [&](int p) {
+    Eigen::Vector3d* force = p == 0 ? state_.force.data() : &thread_force_[(p - 1) * clumps];
+    Eigen::Vector3d* torque = p == 0 ? state_.torque.data() : &thread_torque_[(p - 1) * clumps];
+    if (fused_) {
+      ContactRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
+    } else {
+      ContactRange<false>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
+    }
+  };
+  if (parts == 1) {
+    for (size_t c = 0; c < clumps; ++c) gravity(c);
+    run_part(0);
+  } else {
+#pragma omp parallel num_threads(parts)
+    {
+#pragma omp for schedule(static)
+      for (size_t c = 0; c < clumps; ++c) gravity(c);
+      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+      for (int p = t; p < parts; p += nt) run_part(p);
+#pragma omp barrier
+#pragma omp for schedule(static)
+      for (size_t c = 0; c < clumps; ++c) {
+        for (int p = 1; p < parts; ++p) {
+          state_.force[c] += thread_force_[(p - 1) * clumps + c];
+          state_.torque[c] += thread_torque_[(p - 1) * clumps + c];
+        }
+      }
+    }
+  }
+  // The parts' wall contacts, in part order, are in sphere order: key-sorted.
+  next_wall_history_.clear();
+  contact_count_ = 0;
+  for (const ThreadScratch& s : scratch_) {
+    next_wall_history_.insert(next_wall_history_.end(), s.wall_out.begin(), s.wall_out.end());
+    contact_count_ += s.contacts;
+  }
+  wall_history_.swap(next_wall_history_);
+}
+
+template <bool kFused>
+void DemWorld::ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
+                            ThreadScratch* scratch) {
+  const double dt = model_.config().time_step;
+  const ContactLaw& law = model_.law();
+  const std::vector<SpherePair>& pairs = neighbours_.pairs();
+  const std::vector<uint32_t>& offsets = neighbours_.offsets();
+  const size_t materials = static_cast<size_t>(model_.material_count());
+  scratch->wall_out.clear();
+  scratch->contacts = 0;
+  const WallHistory* last = wall_history_.data() + wall_history_.size();
+  const WallHistory* cursor =
+      begin < end ? std::lower_bound(static_cast<const WallHistory*>(wall_history_.data()), last, sphere_key_[begin],
+                                     [](const WallHistory& h, uint64_t key) { return h.sphere_key < key; })
+                  : last;
+  size_t contacts = 0;
+  for (size_t a = begin; a < end; ++a) {
+    const ContactSide& si = sphere_side_[a];
+    const uint32_t ci = sphere_owner_[a];
+    const size_t row = sphere_material_[a] * materials;
+    for (uint32_t k = offsets[a]; k < offsets[a + 1]; ++k) {
+      const uint32_t b = pairs[k].j;
+      const ContactSide& sj = sphere_side_[b];
+      // Cheap rejection: clearly apart by more than any rounding of the exact test.
+      const double reach = si.radius + sj.radius;
+      if ((si.centre - sj.centre).squaredNorm() > reach * reach * (1.0 + 1e-9)) {
+        pair_touching_[k] = 0;
+        continue;
+      }
+      const PairCoefficients& coef = model_.Pair(sphere_material_[a], sphere_material_[b]);
+      const uint32_t cj = sphere_owner_[b];
+      if constexpr (kFused) {
+        const PairConstants& pc = pair_constants_[row + sphere_material_[b]];
+        Eigen::Vector3d xi = pair_touching_[k] ? pair_xi_[k] : Eigen::Vector3d::Zero();
+        PairForce f;
+        if (!FusedSphereSphere(si, sj, dt, law, coef, pc.rolling, pc.k_n_per_mass, pc.gamma_n_per_mass, pc.k_t_ratio,
+                               pc.damping_ratio, pc.mu, &xi, &f)) {
+          pair_touching_[k] = 0;
+          continue;
+        }
+        pair_xi_[k] = xi;
+        force[ci] += f.force;
+        torque[ci] += f.torque_i;
+        force[cj] += -f.force;
+        torque[cj] += f.torque_j;
+      } else {
+        ContactState st;
+        if (pair_touching_[k]) {
+          st.xi = pair_xi_[k];
+          st.rolling_torque = pair_rolling_[k].torque;
+          st.rolling_angle = pair_rolling_[k].angle;
+        }
+        const auto f = law.ComputeSphereSphere(si, sj, dt, coef, &st);
+        if (!f) {
+          pair_touching_[k] = 0;
+          continue;
+        }
+        pair_xi_[k] = st.xi;
+        pair_rolling_[k] = {st.rolling_torque, st.rolling_angle};
+        force[ci] += f->force_i;
+        torque[ci] += f->torque_i;
+        force[cj] += f->force_j;
+        torque[cj] += f->torque_j;
+      }
+      pair_touching_[k] = 1;
+      ++contacts;
+    }
+    WallContacts(a, cursor, last, force, torque, scratch);
+  }
+  scratch->contacts += contacts;
+}
+
+void DemWorld::WallContacts(size_t s, const WallHistory*& cursor, const WallHistory* last, Eigen::Vector3d* force,
+                            Eigen::Vector3d* torque, ThreadScratch* scratch) const {
+  const DemModelConfig& cfg = model_.config();
+  const ContactSide& side = sphere_side_[s];
+  const uint32_t c = sphere_owner_[s];
+  const uint64_t key = sphere_key_[s];
+  // This sphere's wall contacts of the last step (the history is sorted by sphere key).
+  while (cursor != last && cursor->sphere_key < key) ++cursor;
+  const WallHistory* mine = cursor;
+  while (cursor != last && cursor->sphere_key == key) ++cursor;
+  const WallHistory* mine_end = cursor;
+  auto apply = [&](const geometry::WallContact& wc, const Eigen::Vector3d& surface_velocity) {
+    const uint32_t feature = WallFeature(wc.wall.value, wc.triangle);
+    ContactState st;
+    for (const WallHistory* h = mine; h != mine_end; ++h) {
+      if (h->feature == feature) {
+        st = h->state;
+        break;
+      }
+    }
+    ContactWall wall;
+    wall.point = wc.point;
+    wall.normal = wc.normal;
+    wall.surface_velocity = surface_velocity;
+    const auto f = model_.law().ComputeSphereWall(
+        side, wall, cfg.time_step, model_.Pair(sphere_material_[s], model_.WallMaterial(wc.wall.value)), &st);
+    if (!f) return;
+    force[c] += f->force_i;
+    torque[c] += f->torque_i;
+    scratch->wall_out.push_back({key, feature, st});
+    ++scratch->contacts;
+  };
+  geometry::WallContact wc;
+  for (size_t w = 0; w < cfg.walls.plates.size(); ++w) {
+    const geometry::Plate& plate = cfg.walls.plates[w];
+    // Farther from the plate's plane than a radius: no contact (cheap test first).
+    if (std::abs((side.centre - plate.centre).dot(plate_normal_[w])) >= side.radius) continue;
+    if (geometry::SpherePlateContact(side.centre, side.radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
+  }
+  for (const auto& mesh : cfg.walls.meshes) {
+    scratch->mesh_contacts.clear();
+    geometry::SphereMeshContacts(side.centre, side.radius, mesh, &scratch->mesh_contacts);
+    for (const auto& m : scratch->mesh_contacts) apply(m, mesh.properties.surface_velocity);
+  }
+}
+
+}  // namespace sorter::engine::dem
