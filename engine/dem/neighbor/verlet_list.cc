@@ -21,6 +21,13 @@ bool VerletList::Update(std::span<const Eigen::Vector3d> centres, std::span<cons
   return true;
 }
 
+bool VerletList::Update(std::span<const Eigen::Vector3d> centres, std::span<const double> radii,
+                        std::span<const uint32_t> owners, bool moved) {
+  if (!moved && CanCheck(centres.size())) return false;
+  Rebuild(centres, radii, owners);
+  return true;
+}
+
 bool VerletList::NeedsRebuild(std::span<const Eigen::Vector3d> centres) const {
   const double limit2 = 0.25 * config_.skin * config_.skin;
   const long long n = static_cast<long long>(centres.size());
@@ -77,10 +84,8 @@ void VerletList::Rebuild(std::span<const Eigen::Vector3d> centres, std::span<con
   }
   for (size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
-  {
-    std::vector<uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (size_t k = 0; k < n; ++k) sorted_[fill[cell_of_[k]]++] = static_cast<uint32_t>(k);
-  }
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (size_t k = 0; k < n; ++k) sorted_[fill_[cell_of_[k]]++] = static_cast<uint32_t>(k);
 
   // Rows: every thread takes a contiguous range of spheres i and finds, in the 27 cells
   // around i, the partners j > i, sorted. Rows are then concatenated in thread order, so

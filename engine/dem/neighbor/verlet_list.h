@@ -41,6 +41,17 @@ class VerletList {
   // when it rebuilt. All spans have one entry per sphere.
   bool Update(std::span<const Eigen::Vector3d> centres, std::span<const double> radii,
               std::span<const uint32_t> owners);
+  // The same, with the displacement check done by the caller (fused into its own pass
+  // over the spheres): `moved` is true when MovedTooFar held for some sphere, or when the
+  // caller could not check (CanCheck false).
+  bool Update(std::span<const Eigen::Vector3d> centres, std::span<const double> radii,
+              std::span<const uint32_t> owners, bool moved);
+  // Whether a caller's displacement check over n spheres is meaningful.
+  bool CanCheck(size_t n) const { return valid_ && reference_.size() == n; }
+  // Sphere k at centre c has moved far enough since the build to need a rebuild.
+  bool MovedTooFar(size_t k, const Eigen::Vector3d& c) const {
+    return (c - reference_[k]).squaredNorm() > 0.25 * config_.skin * config_.skin;
+  }
   // The next Update rebuilds (e.g. after spheres were inserted or removed).
   void Invalidate() { valid_ = false; }
   // Workers for the displacement check and the rebuild (OpenMP); the result does not
@@ -66,7 +77,7 @@ class VerletList {
   std::vector<SpherePair> pairs_;
   std::vector<uint32_t> offsets_;
   // Scratch kept between builds to avoid reallocation.
-  std::vector<uint32_t> cell_of_, cell_start_, sorted_;
+  std::vector<uint32_t> cell_of_, cell_start_, sorted_, fill_;
   std::vector<std::vector<SpherePair>> thread_pairs_;
 };
 

@@ -54,7 +54,11 @@ const char* StageName(Stage s) {
 DemWorld::DemWorld(const DemModel& model, int threads)
     : model_(model), threads_(std::max(1, threads)), neighbours_({model.config().skin}) {
   for (const auto& plate : model.config().walls.plates) plate_normal_.push_back(plate.Normal());
-  neighbours_.set_threads(threads_);
+  for (const ClumpShape& s : model.config().shapes) {
+    const Eigen::Vector3d& j = s.principal_moments;
+    point_sphere_.push_back(s.offsets.size() == 1 && s.offsets[0] == Eigen::Vector3d::Zero() && j.x() == j.y() &&
+                            j.y() == j.z());
+  }
   // The fused kernel covers the models it was written against (their names); any other
   // combination takes the sub-model calls.
   const ContactLaw& law = model.law();
@@ -77,11 +81,30 @@ DemWorld::DemWorld(const DemModel& model, int threads)
       k.rolling = rolling != "none" && c.params.rolling_friction != 0.0;
     }
   }
+  const auto& shapes = model.config().shapes;
+  if (shapes.size() <= 256) {
+    shape_kernel_.resize(shapes.size() * shapes.size());
+    for (size_t a = 0; a < shapes.size(); ++a) {
+      for (size_t b = 0; b < shapes.size(); ++b) {
+        shape_kernel_[a * shapes.size() + b] =
+            MakePairKernel(shapes[a].mass, shapes[b].mass,
+                           pair_constants_[static_cast<size_t>(shapes[a].material) * m + shapes[b].material]);
+      }
+    }
+  }
 }
 
 void DemWorld::SetThreads(int threads) {
   threads_ = std::max(1, threads);
-  neighbours_.set_threads(threads_);
+  partition_valid_ = false;
+}
+
+void DemWorld::SelectStepThreads() {
+  const size_t spheres = sphere_owner_.size();
+  const int t = static_cast<int>(std::min<size_t>(threads_, std::max<size_t>(1, spheres / kSpheresPerThread)));
+  if (t == step_threads_) return;
+  step_threads_ = t;
+  neighbours_.set_threads(t);
   partition_valid_ = false;
 }
 
@@ -133,8 +156,16 @@ uint32_t DemWorld::Append(const NewClump& clump) {
   state_.shape.push_back(clump.shape);
   state_.position.push_back(clump.position);
   state_.velocity.push_back(clump.velocity);
-  state_.orientation.push_back(clump.orientation.normalized());
-  state_.body_rate.push_back(clump.body_rate);
+  if (point_sphere_[clump.shape]) {
+    // A point sphere's body frame is kept the world frame (Integrate): exact, since its
+    // inertia is isotropic and its orientation moves no sphere.
+    const Eigen::Quaterniond q = clump.orientation.normalized();
+    state_.orientation.push_back(Eigen::Quaterniond::Identity());
+    state_.body_rate.push_back(q * clump.body_rate);
+  } else {
+    state_.orientation.push_back(clump.orientation.normalized());
+    state_.body_rate.push_back(clump.body_rate);
+  }
   state_.force.push_back(shape.mass * model_.config().gravity);
   state_.torque.push_back(Eigen::Vector3d::Zero());
   neighbours_.Invalidate();
@@ -204,20 +235,25 @@ void DemWorld::UpdateSphereLayout() {
   centres_valid_ = false;
 }
 
-void DemWorld::UpdateSpheres(bool sides) {
+bool DemWorld::UpdateSpheres(bool sides) {
   if (!layout_valid_) UpdateSphereLayout();
-  if (centres_valid_ && !sides) return;
+  if (centres_valid_ && !sides) return true;
   const auto& shapes = model_.config().shapes;
   const size_t n = sphere_owner_.size();
   sphere_centre_.resize(n);
   if (sides) sphere_side_.resize(n);
   const long long clumps = static_cast<long long>(state_.size());
-#pragma omp parallel for num_threads(threads_) schedule(static) if (clumps > 2048)
+  // With sides (the neighbour stage), the Verlet list's displacement check in the same pass.
+  const bool check = sides && neighbours_.CanCheck(n);
+  bool moved = !check;
+#pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1) reduction(|| : moved)
   for (long long c = 0; c < clumps; ++c) {
     const ClumpShape& s = shapes[state_.shape[c]];
     const Eigen::Vector3d& x = state_.position[c];
     const Eigen::Quaterniond& q = state_.orientation[c];
-    const Eigen::Vector3d omega = sides ? Eigen::Vector3d(q * state_.body_rate[c]) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d omega = !sides                         ? Eigen::Vector3d::Zero()
+                                  : point_sphere_[state_.shape[c]] ? state_.body_rate[c]
+                                                                   : Eigen::Vector3d(q * state_.body_rate[c]);
     for (size_t k = 0; k < s.offsets.size(); ++k) {
       const size_t sp = clump_sphere_[c] + k;
       // A sphere at the centre of mass (every single sphere) needs no rotation: x + q 0 = x
@@ -225,6 +261,7 @@ void DemWorld::UpdateSpheres(bool sides) {
       const Eigen::Vector3d& o = s.offsets[k];
       sphere_centre_[sp] = (o.x() == 0.0 && o.y() == 0.0 && o.z() == 0.0) ? x : Eigen::Vector3d(x + q * o);
       if (!sides) continue;
+      if (check && !moved) moved = neighbours_.MovedTooFar(sp, sphere_centre_[sp]);
       ContactSide& side = sphere_side_[sp];
       side.centre = sphere_centre_[sp];
       side.radius = s.radii[k];
@@ -236,12 +273,15 @@ void DemWorld::UpdateSpheres(bool sides) {
     }
   }
   centres_valid_ = true;
+  return moved;
 }
 
 EngineError DemWorld::Step() {
   {
     StageTimer t(&profile_, Stage::kInsert);
     if (EngineError e = InsertStage(); !e.ok()) return e;
+    if (!layout_valid_) UpdateSphereLayout();
+    SelectStepThreads();
   }
   { StageTimer t(&profile_, Stage::kIntegrate1); IntegrateFirstHalf(); }
   { StageTimer t(&profile_, Stage::kNeighbours); NeighbourStage(); }
@@ -260,41 +300,21 @@ EngineError DemWorld::Step() {
 
 void DemWorld::IntegrateFirstHalf() { Integrate(/*drift=*/true); }
 
-// KickHalf and Drift (rigid_body.cc) for a body of isotropic inertia (every single
-// sphere), inlined: the same expressions in the same order, so the same bits, without the
-// calls and the state copies. IF YOU CHANGE rigid_body.cc, CHANGE THIS TOO.
-static inline void KickDriftIsotropic(double mass, double moment, const Eigen::Vector3d& force,
-                                      const Eigen::Vector3d& torque, double dt, bool drift, Eigen::Vector3d* position,
-                                      Eigen::Vector3d* velocity, Eigen::Quaterniond* orientation,
-                                      Eigen::Vector3d* body_rate) {
-  const double h = 0.5 * dt;
-  *velocity += (h / mass) * force;
-  const Eigen::Vector3d torque_body = orientation->conjugate() * torque;
-  *body_rate = *body_rate + (h / moment) * torque_body;
-  if (!drift) return;
-  *position += dt * *velocity;
-  const double rate = body_rate->norm();
-  if (rate > 0.0) {
-    const double half = 0.5 * rate * dt;
-    const Eigen::Vector3d axis = *body_rate / rate;
-    const Eigen::Quaterniond dq(std::cos(half), std::sin(half) * axis.x(), std::sin(half) * axis.y(),
-                                std::sin(half) * axis.z());
-    *orientation = *orientation * dq;
-  }
-  orientation->normalize();
-}
-
 void DemWorld::Integrate(bool drift) {
   const double dt = model_.config().time_step;
+  const double h = 0.5 * dt;
   const auto& shapes = model_.config().shapes;
   const long long n = static_cast<long long>(state_.size());
-#pragma omp parallel for num_threads(threads_) schedule(static) if (n > 1024)
+#pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1)
   for (long long c = 0; c < n; ++c) {
-    const ClumpShape& s = shapes[state_.shape[c]];
-    const Eigen::Vector3d& j = s.principal_moments;
-    if (j.x() == j.y() && j.y() == j.z()) {
-      KickDriftIsotropic(s.mass, j.x(), state_.force[c], state_.torque[c], dt, drift, &state_.position[c],
-                         &state_.velocity[c], &state_.orientation[c], &state_.body_rate[c]);
+    const int shape = state_.shape[c];
+    const ClumpShape& s = shapes[shape];
+    if (point_sphere_[shape]) {
+      // One sphere at the centre of mass, isotropic inertia: J dw/dt = T in any frame and
+      // the orientation (kept the identity, Append) touches no force. No quaternion work.
+      state_.velocity[c] += (h / s.mass) * state_.force[c];
+      state_.body_rate[c] += (h / s.principal_moments.x()) * state_.torque[c];
+      if (drift) state_.position[c] += dt * state_.velocity[c];
       continue;
     }
     RigidBodyState b{state_.position[c], state_.velocity[c], state_.orientation[c], state_.body_rate[c]};
@@ -311,8 +331,8 @@ void DemWorld::Integrate(bool drift) {
 }
 
 void DemWorld::NeighbourStage() {
-  UpdateSpheres(/*sides=*/true);
-  if (neighbours_.Update(sphere_centre_, sphere_radius_, sphere_owner_)) TransferPairHistory();
+  const bool moved = UpdateSpheres(/*sides=*/true);
+  if (neighbours_.Update(sphere_centre_, sphere_radius_, sphere_owner_, moved)) TransferPairHistory();
   if (!partition_valid_) PartitionSpheres();
 }
 
@@ -323,7 +343,7 @@ EngineError DemWorld::RemoveStage() {
   const long long n = static_cast<long long>(state_.size());
   long long first_bad = n;
   bool outside = false;
-#pragma omp parallel for num_threads(threads_) schedule(static) if (n > 4096) reduction(min : first_bad) \
+#pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1) reduction(min : first_bad) \
     reduction(|| : outside)
   for (long long c = 0; c < n; ++c) {
     if (!state_.position[c].allFinite() || !state_.velocity[c].allFinite() || !state_.body_rate[c].allFinite() ||

@@ -2,7 +2,8 @@
 // (STYLE.md 2, Box2D's b2World_Step):
 //
 //   kInsert       new clumps enter (feed inlets; explicit AddClump between steps)
-//   kIntegrate1   half kick with last step's forces, drift (velocity Verlet, quaternions)
+//   kIntegrate1   half kick with last step's forces, drift (velocity Verlet, quaternions;
+//                 single spheres of isotropic inertia skip all rotation work, see point_sphere_)
 //   kNeighbours   sphere centres from the clumps; Verlet list update
 //   kContacts     gravity, sphere-sphere and sphere-wall contact forces and torques
 //   kIntegrate2   half kick with the new forces
@@ -20,7 +21,9 @@
 //
 // Determinism: every thread owns a fixed range of spheres (cut by the pair counts of the
 // current list) and sums into its own force buffer, in pair order; buffers are added in
-// thread order. So a run is bit-reproducible for a fixed thread count.
+// thread order. So a run is bit-reproducible for a fixed thread count. The number of
+// threads a step actually uses follows from the sphere count (SetThreads); every stage
+// runs in at most one parallel region (the contact stage with one barrier inside).
 #pragma once
 
 #include <Eigen/Core>
@@ -104,6 +107,15 @@ class DemWorld {
   // Changes the number of workers from the next step on (a benchmark times one settled
   // bed at several thread counts). The run stays reproducible for the same sequence of
   // thread counts; it is not bit-identical to a run at the new count from the start.
+  //
+  // `threads` is an upper bound: each step (after its insert stage) runs on
+  //   min(threads, max(1, spheres / kSpheresPerThread))
+  // workers, spheres being the world's sphere count at that point. A fork/join and its
+  // barriers cost more than a small scene's work, so small scenes run on one thread. The
+  // count depends only on the (deterministic) state, so a run stays bit-identical for the
+  // same configured thread count; scenes below 2 kSpheresPerThread spheres are
+  // bit-identical to one thread, whatever is configured.
+  static constexpr size_t kSpheresPerThread = 4000;
   void SetThreads(int threads);
   int threads() const { return threads_; }
 
@@ -123,6 +135,13 @@ class DemWorld {
     double damping_ratio = 0.0, mu = 0.0, mu_r = 0.0;
     bool rolling = false;                                // the rolling model must be called
   };
+  // Everything of a sphere-sphere contact that depends only on the two clumps' shapes
+  // (their masses and materials), for the fused kernel.
+  struct PairKernel {
+    double m_eff = 0.0, k_n = 0.0, gamma_n = 0.0, k_t = 0.0, gamma_t = 0.0, mu = 0.0;
+    bool rolling = false;
+  };
+  static PairKernel MakePairKernel(double mass_i, double mass_j, const PairConstants& pc);
   // One sphere-wall contact's history, kept sorted by sphere key.
   struct WallHistory {
     uint64_t sphere_key;
@@ -150,7 +169,11 @@ class DemWorld {
   // Sphere owner, key and radius: rebuilt only when clumps were added or removed.
   void UpdateSphereLayout();
   // Sphere centres (and, with sides, the contact view of every sphere) from the clumps.
-  void UpdateSpheres(bool sides);
+  // With sides, also the Verlet list's displacement check: returns whether the list must
+  // be rebuilt (VerletList::Update's `moved`).
+  bool UpdateSpheres(bool sides);
+  // step_threads_ from the sphere count (see SetThreads).
+  void SelectStepThreads();
   // After a Verlet rebuild: history to the new pairs, work split between threads.
   void TransferPairHistory();
   void PartitionSpheres();
@@ -168,7 +191,11 @@ class DemWorld {
   std::vector<ClumpSource*> sources_;
   std::vector<NewClump> emitted_;
   int threads_ = 1;
+  int step_threads_ = 1;  // workers of the current step (see SetThreads)
   size_t contact_count_ = 0;
+  // By shape: one sphere at the centre of mass with isotropic inertia. Its clumps keep the
+  // identity orientation, so body_rate is also the world rate, and skip all rotation work.
+  std::vector<uint8_t> point_sphere_;
 
   // Spheres. Layout (owner, key, radius, ...) changes only with the set of clumps; the
   // centres and sides are refreshed every step.
@@ -188,6 +215,9 @@ class DemWorld {
   // rolling) or the general sub-model calls.
   bool fused_ = false;
   std::vector<PairConstants> pair_constants_;  // by material pair
+  // By pair of shapes (shape_i * shapes + shape_j); empty when there are too many shapes,
+  // then the kernel builds the entry per contact (the same bits).
+  std::vector<PairKernel> shape_kernel_;
 
   // Pair history, one slot per Verlet pair, meaningful only while the pair touches. The
   // tangential spring apart from the rolling part: the fused kernel streams only xi.

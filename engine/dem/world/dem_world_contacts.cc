@@ -40,13 +40,47 @@ struct PairForce {
 // SphereSphereGeometry (contact_geometry.cc), LinearSpringDashpotNormal::Compute
 // (normal_linear.cc), CoulombSpringTangential::Compute (tangential_coulomb.cc) and
 // ContactLaw::Compute (contact_law.cc), so the forces are bit-identical to the sub-model
-// calls (checked against them while writing it). It leaves out what these models do not
-// read (the rolling inertias unless the rolling model is called) and the call overhead.
+// calls (checked against them while writing it); the constants that depend only on the
+// two shapes (m_eff, k_n, gamma_n, k_t, gamma_t) come precomputed by MakePairKernel with
+// the same expressions. It leaves out what these models do not read (the rolling
+// inertias unless the rolling model is called) and the call overhead.
 // IF YOU CHANGE ONE OF THOSE MODELS, CHANGE THIS TOO (or drop it from fused_).
-static inline bool FusedSphereSphere(const ContactSide& i, const ContactSide& j, double dt, const ContactLaw& law,
-                                     const PairCoefficients& coef, bool rolling, double k_n_per_mass,
-                                     double gamma_n_per_mass, double k_t_ratio, double damping_ratio, double mu,
-                                     Eigen::Vector3d* xi_io, PairForce* out) {
+[[gnu::noinline]] static void FusedRolling(const ContactSide& i, const ContactSide& j, double dt, const ContactLaw& law,
+                                           const PairCoefficients& coef, const NormalResult& normal,
+                                           const TangentialResult& tangential, const Eigen::Vector3d& n, double delta,
+                                           const Eigen::Vector3d& contact_point, const Eigen::Vector3d& lever_i,
+                                           const Eigen::Vector3d& lever_j, const Eigen::Vector3d& v_rel, double v_n,
+                                           const Eigen::Vector3d& v_t, double m_eff, const Eigen::Vector3d& xi,
+                                           PairForce* out) {
+  ContactGeometry g;
+  g.n = n;
+  g.delta = delta;
+  g.contact_point = contact_point;
+  g.lever_i = lever_i;
+  g.lever_j = lever_j;
+  g.v_rel = v_rel;
+  g.v_n = v_n;
+  g.v_t = v_t;
+  g.omega_rel = i.omega - j.omega;
+  g.m_eff = m_eff;
+  g.r_eff = i.radius * j.radius / (i.radius + j.radius);
+  g.inertia_eff = i.inertia * j.inertia / (i.inertia + j.inertia);
+  const double ci = i.inertia + i.mass * i.radius * i.radius;
+  const double cj = j.inertia + j.mass * j.radius * j.radius;
+  g.inertia_contact = ci * cj / (ci + cj);
+  g.dt = dt;
+  g.wall = false;
+  ContactState state;
+  state.xi = xi;
+  const Eigen::Vector3d t = law.rolling().Compute(g, coef, normal, tangential, &state);
+  out->torque_i += t;
+  out->torque_j -= t;
+}
+
+[[gnu::always_inline]] static inline bool FusedSphereSphere(const ContactSide& i, const ContactSide& j, double dt, const ContactLaw& law,
+                                     const PairCoefficients& coef, double m_eff, double k_n, double gamma_n,
+                                     double k_t, double gamma_t, double mu, bool rolling, Eigen::Vector3d* xi_io,
+                                     PairForce* out) {
   const Eigen::Vector3d d = i.centre - j.centre;
   const double dist = d.norm();
   const double delta = i.radius + j.radius - dist;
@@ -60,16 +94,14 @@ static inline bool FusedSphereSphere(const ContactSide& i, const ContactSide& j,
   const Eigen::Vector3d v_rel = vel_i_at_c - vel_j_at_c;
   const double v_n = v_rel.dot(n);
   const Eigen::Vector3d v_t = v_rel - v_n * n;
-  const double m_eff = i.mass * j.mass / (i.mass + j.mass);
-
+  // m_eff, k_n, gamma_n, k_t, gamma_t: by pair of shapes, the same expressions (MakePairKernel).
   NormalResult normal;
-  normal.k_n = m_eff * k_n_per_mass;
-  normal.gamma_n = m_eff * gamma_n_per_mass;
+  normal.k_n = k_n;
+  normal.gamma_n = gamma_n;
   normal.force = std::max(0.0, normal.k_n * delta - normal.gamma_n * v_n);
 
   TangentialResult tangential;
-  tangential.k_t = normal.k_n * k_t_ratio;
-  const double gamma_t = damping_ratio > 0.0 ? damping_ratio * 2.0 * std::sqrt(m_eff * tangential.k_t) : 0.0;
+  tangential.k_t = k_t;
   Eigen::Vector3d xi = RotateXi(*xi_io, n);
   xi += v_t * dt;
   Eigen::Vector3d f = -tangential.k_t * xi - gamma_t * v_t;
@@ -88,31 +120,23 @@ static inline bool FusedSphereSphere(const ContactSide& i, const ContactSide& j,
   out->torque_i = lever_i.cross(force);
   out->torque_j = lever_j.cross(-force);
   if (rolling) {
-    ContactGeometry g;
-    g.n = n;
-    g.delta = delta;
-    g.contact_point = contact_point;
-    g.lever_i = lever_i;
-    g.lever_j = lever_j;
-    g.v_rel = v_rel;
-    g.v_n = v_n;
-    g.v_t = v_t;
-    g.omega_rel = i.omega - j.omega;
-    g.m_eff = m_eff;
-    g.r_eff = i.radius * j.radius / (i.radius + j.radius);
-    g.inertia_eff = i.inertia * j.inertia / (i.inertia + j.inertia);
-    const double ci = i.inertia + i.mass * i.radius * i.radius;
-    const double cj = j.inertia + j.mass * j.radius * j.radius;
-    g.inertia_contact = ci * cj / (ci + cj);
-    g.dt = dt;
-    g.wall = false;
-    ContactState state;
-    state.xi = xi;
-    const Eigen::Vector3d t = law.rolling().Compute(g, coef, normal, tangential, &state);
-    out->torque_i += t;
-    out->torque_j -= t;
+    FusedRolling(i, j, dt, law, coef, normal, tangential, n, delta, contact_point, lever_i, lever_j, v_rel, v_n, v_t,
+                 m_eff, xi, out);
   }
   return true;
+}
+
+DemWorld::PairKernel DemWorld::MakePairKernel(double mass_i, double mass_j, const PairConstants& pc) {
+  // The expressions (and order) of the normal and tangential models' Prepare/Compute.
+  PairKernel k;
+  k.m_eff = mass_i * mass_j / (mass_i + mass_j);
+  k.k_n = k.m_eff * pc.k_n_per_mass;
+  k.gamma_n = k.m_eff * pc.gamma_n_per_mass;
+  k.k_t = k.k_n * pc.k_t_ratio;
+  k.gamma_t = pc.damping_ratio > 0.0 ? pc.damping_ratio * 2.0 * std::sqrt(k.m_eff * k.k_t) : 0.0;
+  k.mu = pc.mu;
+  k.rolling = pc.rolling;
+  return k;
 }
 
 void DemWorld::TransferPairHistory() {
@@ -128,7 +152,7 @@ void DemWorld::TransferPairHistory() {
   pair_touching_.resize(count);
   pair_xi_.resize(count);
   if (!fused_) pair_rolling_.resize(count);
-#pragma omp parallel num_threads(threads_) if (count > 8192)
+#pragma omp parallel num_threads(step_threads_) if (step_threads_ > 1 && count > 8192)
   {
     const size_t t = omp_get_thread_num(), nt = omp_get_num_threads();
     const size_t begin = count * t / nt, end = count * (t + 1) / nt;
@@ -153,11 +177,12 @@ void DemWorld::PartitionSpheres() {
   // wall tests) counting one unit. Depends only on the list: deterministic.
   const std::vector<uint32_t>& offsets = neighbours_.offsets();
   const size_t n = sphere_side_.size();
-  part_begin_.assign(threads_ + 1, n);
+  const int parts = step_threads_;
+  part_begin_.assign(parts + 1, n);
   part_begin_[0] = 0;
   const double total = static_cast<double>(offsets[n]) + static_cast<double>(n);
-  for (int t = 1; t < threads_; ++t) {
-    const double target = total * t / threads_;
+  for (int t = 1; t < parts; ++t) {
+    const double target = total * t / parts;
     size_t lo = 0, hi = n;  // the first sphere whose cost reaches the target
     while (lo < hi) {
       const size_t mid = (lo + hi) / 2;
@@ -175,23 +200,21 @@ void DemWorld::PartitionSpheres() {
 void DemWorld::ContactStage() {
   const DemModelConfig& cfg = model_.config();
   const size_t clumps = state_.size();
-  const int parts = threads_;
+  const int parts = step_threads_;
   thread_force_.resize(static_cast<size_t>(parts - 1) * clumps);
   thread_torque_.resize(static_cast<size_t>(parts - 1) * clumps);
   scratch_.resize(parts);
-  // Gravity and zeroed buffers, then every part sums its contacts into its own buffer
-  // (part 0 straight into the state), then the buffers are added in part order.
-  auto gravity = [&](size_t c) {
-    state_.force[c] = cfg.shapes[state_.shape[c]].mass * cfg.gravity;
-    state_.torque[c] = Eigen::Vector3d::Zero();
-    for (int p = 1; p < parts; ++p) {
-      thread_force_[(p - 1) * clumps + c] = Eigen::Vector3d::Zero();
-      thread_torque_[(p - 1) * clumps + c] = Eigen::Vector3d::Zero();
-    }
-  };
+  // Every part zeroes its own buffer (part 0: the state, with gravity) and sums its
+  // contacts into it; after the one barrier the buffers are added in part order.
   auto run_part = [&](int p) {
     Eigen::Vector3d* force = p == 0 ? state_.force.data() : &thread_force_[(p - 1) * clumps];
     Eigen::Vector3d* torque = p == 0 ? state_.torque.data() : &thread_torque_[(p - 1) * clumps];
+    if (p == 0) {
+      for (size_t c = 0; c < clumps; ++c) force[c] = cfg.shapes[state_.shape[c]].mass * cfg.gravity;
+    } else {
+      std::fill(force, force + clumps, Eigen::Vector3d::Zero());
+    }
+    std::fill(torque, torque + clumps, Eigen::Vector3d::Zero());
     if (fused_) {
       ContactRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
     } else {
@@ -199,17 +222,14 @@ void DemWorld::ContactStage() {
     }
   };
   if (parts == 1) {
-    for (size_t c = 0; c < clumps; ++c) gravity(c);
     run_part(0);
   } else {
 #pragma omp parallel num_threads(parts)
     {
-#pragma omp for schedule(static)
-      for (size_t c = 0; c < clumps; ++c) gravity(c);
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       for (int p = t; p < parts; p += nt) run_part(p);
 #pragma omp barrier
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
       for (size_t c = 0; c < clumps; ++c) {
         for (int p = 1; p < parts; ++p) {
           state_.force[c] += thread_force_[(p - 1) * clumps + c];
@@ -236,6 +256,7 @@ void DemWorld::ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
   const std::vector<SpherePair>& pairs = neighbours_.pairs();
   const std::vector<uint32_t>& offsets = neighbours_.offsets();
   const size_t materials = static_cast<size_t>(model_.material_count());
+  const size_t shape_count = model_.config().shapes.size();
   scratch->wall_out.clear();
   scratch->contacts = 0;
   const WallHistory* last = wall_history_.data() + wall_history_.size();
@@ -248,6 +269,7 @@ void DemWorld::ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
     const ContactSide& si = sphere_side_[a];
     const uint32_t ci = sphere_owner_[a];
     const size_t row = sphere_material_[a] * materials;
+    const size_t shape_row = static_cast<size_t>(state_.shape[ci]) * shape_count;
     for (uint32_t k = offsets[a]; k < offsets[a + 1]; ++k) {
       const uint32_t b = pairs[k].j;
       const ContactSide& sj = sphere_side_[b];
@@ -260,11 +282,18 @@ void DemWorld::ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
       const PairCoefficients& coef = model_.Pair(sphere_material_[a], sphere_material_[b]);
       const uint32_t cj = sphere_owner_[b];
       if constexpr (kFused) {
-        const PairConstants& pc = pair_constants_[row + sphere_material_[b]];
+        PairKernel local;
+        const PairKernel* kc;
+        if (!shape_kernel_.empty()) {
+          kc = &shape_kernel_[shape_row + state_.shape[cj]];
+        } else {
+          local = MakePairKernel(si.mass, sj.mass, pair_constants_[row + sphere_material_[b]]);
+          kc = &local;
+        }
         Eigen::Vector3d xi = pair_touching_[k] ? pair_xi_[k] : Eigen::Vector3d::Zero();
         PairForce f;
-        if (!FusedSphereSphere(si, sj, dt, law, coef, pc.rolling, pc.k_n_per_mass, pc.gamma_n_per_mass, pc.k_t_ratio,
-                               pc.damping_ratio, pc.mu, &xi, &f)) {
+        if (!FusedSphereSphere(si, sj, dt, law, coef, kc->m_eff, kc->k_n, kc->gamma_n, kc->k_t, kc->gamma_t, kc->mu,
+                               kc->rolling, &xi, &f)) {
           pair_touching_[k] = 0;
           continue;
         }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "engine/geometry/plate.h"
@@ -203,6 +204,55 @@ TEST(DemWorld, SameSceneSameBitsEveryRun) {
     ASSERT_EQ(a.final_positions.size(), b.final_positions.size());
     for (size_t k = 0; k < a.final_positions.size(); ++k) EXPECT_EQ(a.final_positions[k], b.final_positions[k]);
   }
+}
+
+// A scene big enough that the contact stage really runs on two threads (a step uses
+// min(threads, spheres / kSpheresPerThread) of them): a lattice of colliding spheres.
+std::vector<Eigen::Vector3d> CollidingLattice(int threads, int steps, double* kinetic) {
+  // Gravity (no walls: the lattice falls as a whole) makes the force sums start from
+  // non-zero values, so a different summation order shows in the last bits.
+  DemModelConfig c = Config(0.5, 0.5, 0.012, 1e-5);
+  DemModel model;
+  EXPECT_TRUE(DemModel::Build(c, &model).ok());
+  DemWorld world(model, threads);
+  const int side = 22;  // 10648 spheres > 2 * kSpheresPerThread
+  static_assert(22 * 22 * 22 > 2 * DemWorld::kSpheresPerThread);
+  const double pitch = 2.0 * kRadius * 1.02;
+  for (int i = 0; i < side; ++i) {
+    for (int j = 0; j < side; ++j) {
+      for (int k = 0; k < side; ++k) {
+        // Neighbours approach at up to 0.2 m/s: every sphere is in contact within 10 steps.
+        const double sign = ((i + j + k) % 2 == 0) ? 1.0 : -1.0;
+        const Eigen::Vector3d v = 0.1 * sign * Eigen::Vector3d(1.0, 0.5, -0.25);
+        EXPECT_TRUE(world.AddClump(0, pitch * Eigen::Vector3d(i, j, k), v, Eigen::Quaterniond::Identity(),
+                                   Eigen::Vector3d::Zero()).ok());
+      }
+    }
+  }
+  for (int s = 0; s < steps; ++s) EXPECT_TRUE(world.Step().ok());
+  // Kinetic energy relative to the falling lattice: what the collisions act on.
+  const auto& v = world.state().velocity;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& x : v) mean += x / static_cast<double>(v.size());
+  *kinetic = 0.0;
+  for (const auto& x : v) *kinetic += 0.5 * model.config().shapes[0].mass * (x - mean).squaredNorm();
+  return world.state().position;
+}
+
+TEST(DemWorld, TwoThreadsOnALargeSceneSameBitsEveryRunAndTheSamePhysicsAsOne) {
+  double ke_a = 0.0, ke_b = 0.0, ke_one = 0.0;
+  const auto a = CollidingLattice(2, 600, &ke_a), b = CollidingLattice(2, 600, &ke_b);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "sphere " << k;
+  // One thread sums the same forces in another order: round-off apart, not physics apart.
+  const auto one = CollidingLattice(1, 600, &ke_one);
+  double worst = 0.0;
+  for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - one[k]).norm());
+  std::printf("largest 1- vs 2-thread difference %.3g m, relative kinetic energy %.6g J\n", worst, ke_a);
+  EXPECT_LT(worst, 1e-9) << "m";
+  EXPECT_NEAR(ke_a, ke_one, 1e-9 * ke_one);
+  // The spheres must have collided: e = 0.5 takes energy out of their relative motion.
+  EXPECT_LT(ke_a, 0.9 * 0.5 * 10648 * SingleSphere(kRadius, kDensity, 0).mass * 0.1 * 0.1 * 1.3125);
 }
 
 TEST(DemModel, RefusesAStepTooLargeForTheContactNamingTheSafeStep) {
