@@ -1,9 +1,10 @@
 add_library(sorter_storage STATIC
   status.cc
   sqlite_job_store.cc
+  hdf5_handle.cc
   result_file.cc)
 target_include_directories(sorter_storage PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_storage PUBLIC SQLite::SQLite3 PRIVATE hdf5::hdf5 Threads::Threads)
+target_link_libraries(sorter_storage PUBLIC SQLite::SQLite3 hdf5::hdf5 PRIVATE Threads::Threads)
 
 # Result files in terms of the API messages; shared by the worker (writes) and the server
 # (reads), so that both see one layout.

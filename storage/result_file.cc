@@ -1,7 +1,8 @@
-// HDF5 result files through the C API. Every HDF5 call happens under one process-wide
-// mutex: a serial (non-thread-safe) HDF5 build corrupts its global state under concurrent
-// calls, and on a thread-safe build the mutex only duplicates HDF5's own global lock.
+// HDF5 result files through the C API. Every HDF5 call happens under the process-wide
+// Hdf5Lock (hdf5_handle.h).
 #include "storage/result_file.h"
+
+#include "storage/hdf5_handle.h"
 
 #include <fcntl.h>
 #include <hdf5.h>
@@ -44,27 +45,6 @@ const TextColumn* Table::FindText(const std::string& name) const {
 
 namespace {
 
-std::mutex& Hdf5Mutex() {
-  static std::mutex mu;
-  return mu;
-}
-
-// Held around every block of HDF5 calls. Silencing is per thread because a thread-safe
-// HDF5 build (Debian's is one) keeps a separate error stack, with printing on, per thread.
-class Hdf5Lock {
- public:
-  Hdf5Lock() : lock_(Hdf5Mutex()) {
-    thread_local bool silenced = false;
-    if (!silenced) {
-      H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-      silenced = true;
-    }
-  }
-
- private:
-  std::lock_guard<std::mutex> lock_;
-};
-
 herr_t InnermostError(unsigned n, const H5E_error2_t* err, void* data) {
   // Walking upward, entry 0 is the most specific failure (e.g. "truncated file: eof = ...").
   if (n == 0 && err->desc != nullptr) *static_cast<std::string*>(data) = err->desc;
@@ -83,37 +63,6 @@ Status H5Error(const std::string& what) {
 Status ErrnoError(const std::string& what) {
   return Status::IoError(what + ": " + std::strerror(errno));
 }
-
-// Owns one HDF5 identifier and closes it with the matching H5?close.
-class Hid {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Hid() = default;
-  Hid(hid_t id, Closer close) : id_(id), close_(close) {}
-  ~Hid() { Reset(); }
-  Hid(Hid&& o) noexcept : id_(std::exchange(o.id_, -1)), close_(o.close_) {}
-  Hid& operator=(Hid&& o) noexcept {
-    if (this != &o) {
-      Reset();
-      id_ = std::exchange(o.id_, -1);
-      close_ = o.close_;
-    }
-    return *this;
-  }
-  Hid(const Hid&) = delete;
-  Hid& operator=(const Hid&) = delete;
-
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-  void Reset() {
-    if (id_ >= 0 && close_ != nullptr) close_(id_);
-    id_ = -1;
-  }
-
- private:
-  hid_t id_ = -1;
-  Closer close_ = nullptr;
-};
 
 // Splits "/a/b" into {"a", "b"}; "/" gives {}. Rejects relative paths and empty parts so
 // that "a//b" or "/a/" cannot silently name something else.

@@ -1,5 +1,7 @@
 #include "storage/snapshot_file.h"
 
+#include "storage/hdf5_handle.h"
+
 #include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -17,44 +19,6 @@ namespace sorter::storage {
 namespace {
 
 constexpr int kSnapshotFormatVersion = 1;
-
-std::mutex& Mutex() {
-  static std::mutex mu;
-  return mu;
-}
-
-// Serialises HDF5 use and silences HDF5's error printing on this thread (the error
-// comes back as a Status instead).
-class Lock {
- public:
-  Lock() : lock_(Mutex()) {
-    thread_local bool silenced = false;
-    if (!silenced) {
-      H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-      silenced = true;
-    }
-  }
-
- private:
-  std::lock_guard<std::mutex> lock_;
-};
-
-// Owns one identifier.
-class Hid {
- public:
-  Hid(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  ~Hid() {
-    if (id_ >= 0) close_(id_);
-  }
-  Hid(const Hid&) = delete;
-  Hid& operator=(const Hid&) = delete;
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
 
 Status H5Error(const std::string& what) { return Status::IoError("hdf5: " + what); }
 Status ErrnoError(const std::string& what) { return Status::IoError(what + ": " + std::strerror(errno)); }
@@ -166,7 +130,7 @@ herr_t CollectFrame(hid_t, const char* name, const H5L_info_t*, void* data) {
 
 SnapshotFileWriter::~SnapshotFileWriter() {
   if (file_ >= 0) {
-    Lock lock;
+    Hdf5Lock lock;
     H5Fclose(file_);
   }
   if (!tmp_path_.empty()) ::unlink(tmp_path_.c_str());
@@ -178,7 +142,7 @@ Status SnapshotFileWriter::Create(const std::string& path, const std::vector<std
     if (m.empty() || m.find_first_of(",\n") != std::string::npos)
       return Status::InvalidArgument("snapshot material name \"" + m + "\": empty or with a comma");
   }
-  Lock lock;
+  Hdf5Lock lock;
   Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   if (H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST) < 0 ||
       H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI) < 0)
@@ -203,7 +167,7 @@ Status SnapshotFileWriter::Append(const SnapshotFrame& f) {
   for (int32_t m : f.material) {
     if (m < 0 || m >= material_count_) return Status::InvalidArgument("snapshot frame: material index out of range");
   }
-  Lock lock;
+  Hdf5Lock lock;
   const std::string name = "/snapshots/" + FrameName(times_.size());
   Hid g(H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
   if (!g.ok()) return H5Error("create " + name);
@@ -223,7 +187,7 @@ Status SnapshotFileWriter::Append(const SnapshotFrame& f) {
 Status SnapshotFileWriter::Close() {
   if (file_ < 0) return Status::FailedPrecondition("snapshot file is not open");
   {
-    Lock lock;
+    Hdf5Lock lock;
     {
       Hid g(H5Gopen2(file_, "/snapshots", H5P_DEFAULT), H5Gclose);
       if (Status s = WriteDataset(g.get(), "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, times_.data(), times_.size(), 0);
@@ -241,7 +205,7 @@ Status SnapshotFileWriter::Close() {
 
 Status ListSnapshotFrames(const std::string& h5_path, std::vector<SnapshotFrameInfo>* frames,
                           std::vector<std::string>* materials) {
-  Lock lock;
+  Hdf5Lock lock;
   Hid file(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) return Status::NotFound("cannot open " + h5_path + " as HDF5");
   Hid group(H5Gopen2(file.get(), "/snapshots", H5P_DEFAULT), H5Gclose);
@@ -269,7 +233,7 @@ Status ListSnapshotFrames(const std::string& h5_path, std::vector<SnapshotFrameI
 }
 
 Status ReadSnapshotFrame(const std::string& h5_path, const std::string& group, SnapshotFrame* out) {
-  Lock lock;
+  Hdf5Lock lock;
   Hid file(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) return Status::NotFound("cannot open " + h5_path + " as HDF5");
   Hid g(H5Gopen2(file.get(), group.c_str(), H5P_DEFAULT), H5Gclose);
@@ -343,7 +307,7 @@ Status WriteXdmfIndex(const std::string& h5_path, const std::string& xdmf_path, 
 Status PublishWithSnapshots(const std::string& staged_result, const std::string& snapshot_h5,
                             const std::string& final_path) {
   {
-    Lock lock;
+    Hdf5Lock lock;
     Hid src(H5Fopen(snapshot_h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
     if (!src.ok()) return Status::NotFound("cannot open " + snapshot_h5 + " as HDF5");
     Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
