@@ -82,6 +82,14 @@ DemWorld::DemWorld(const DemModel& model, int threads)
     }
   }
   const auto& shapes = model.config().shapes;
+  const double h = 0.5 * model.config().time_step;
+  for (size_t a = 0; a < shapes.size(); ++a) {
+    shape_kick_v_.push_back(h / shapes[a].mass);
+    shape_kick_w_.push_back(h / shapes[a].principal_moments.x());
+    shape_weight_.push_back(shapes[a].mass * model.config().gravity);
+    shape_mass_.push_back(shapes[a].mass);
+    shape_inertia_.push_back(model.SmallestMoment(static_cast<int>(a)));
+  }
   if (shapes.size() <= 256) {
     shape_kernel_.resize(shapes.size() * shapes.size());
     for (size_t a = 0; a < shapes.size(); ++a) {
@@ -241,15 +249,34 @@ bool DemWorld::UpdateSpheres(bool sides) {
   const auto& shapes = model_.config().shapes;
   const size_t n = sphere_owner_.size();
   sphere_centre_.resize(n);
-  if (sides) sphere_side_.resize(n);
+  if (sides) {
+    sphere_hot_.resize(n);
+    sphere_kin_.resize(n);
+  }
   const long long clumps = static_cast<long long>(state_.size());
   // With sides (the neighbour stage), the Verlet list's displacement check in the same pass.
   const bool check = sides && neighbours_.CanCheck(n);
   bool moved = !check;
 #pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1) reduction(|| : moved)
   for (long long c = 0; c < clumps; ++c) {
-    const ClumpShape& s = shapes[state_.shape[c]];
+    const int shape = state_.shape[c];
     const Eigen::Vector3d& x = state_.position[c];
+    if (point_sphere_[shape]) {
+      // One sphere at the centre of mass: centre = com = x, omega = body_rate (the world rate).
+      const size_t sp = clump_sphere_[c];
+      sphere_centre_[sp] = x;
+      if (!sides) continue;
+      if (check && !moved) moved = neighbours_.MovedTooFar(sp, x);
+      sphere_hot_[sp] = {x, sphere_radius_[sp]};
+      SphereKin& kin = sphere_kin_[sp];
+      kin.velocity = state_.velocity[c];
+      kin.omega = state_.body_rate[c];
+      kin.com = x;
+      kin.owner = static_cast<uint32_t>(c);
+      kin.shape = static_cast<uint32_t>(shape);
+      continue;
+    }
+    const ClumpShape& s = shapes[shape];
     const Eigen::Quaterniond& q = state_.orientation[c];
     const Eigen::Vector3d omega = !sides                         ? Eigen::Vector3d::Zero()
                                   : point_sphere_[state_.shape[c]] ? state_.body_rate[c]
@@ -262,14 +289,15 @@ bool DemWorld::UpdateSpheres(bool sides) {
       sphere_centre_[sp] = (o.x() == 0.0 && o.y() == 0.0 && o.z() == 0.0) ? x : Eigen::Vector3d(x + q * o);
       if (!sides) continue;
       if (check && !moved) moved = neighbours_.MovedTooFar(sp, sphere_centre_[sp]);
-      ContactSide& side = sphere_side_[sp];
-      side.centre = sphere_centre_[sp];
-      side.radius = s.radii[k];
-      side.com = x;
-      side.velocity = state_.velocity[c];
-      side.omega = omega;
-      side.mass = s.mass;
-      side.inertia = model_.SmallestMoment(state_.shape[c]);
+      SphereHot& hot = sphere_hot_[sp];
+      hot.centre = sphere_centre_[sp];
+      hot.radius = s.radii[k];
+      SphereKin& kin = sphere_kin_[sp];
+      kin.velocity = state_.velocity[c];
+      kin.omega = omega;
+      kin.com = x;
+      kin.owner = static_cast<uint32_t>(c);
+      kin.shape = static_cast<uint32_t>(state_.shape[c]);
     }
   }
   centres_valid_ = true;
@@ -287,7 +315,7 @@ EngineError DemWorld::Step() {
   { StageTimer t(&profile_, Stage::kNeighbours); NeighbourStage(); }
   { StageTimer t(&profile_, Stage::kContacts); ContactStage(); }
   { StageTimer t(&profile_, Stage::kIntegrate2); IntegrateSecondHalf(); }
-  const size_t spheres = sphere_side_.size();
+  const size_t spheres = sphere_hot_.size();
   EngineError e;
   { StageTimer t(&profile_, Stage::kRemove); e = RemoveStage(); }
   state_.time += model_.config().time_step;
@@ -302,21 +330,42 @@ void DemWorld::IntegrateFirstHalf() { Integrate(/*drift=*/true); }
 
 void DemWorld::Integrate(bool drift) {
   const double dt = model_.config().time_step;
-  const double h = 0.5 * dt;
   const auto& shapes = model_.config().shapes;
   const long long n = static_cast<long long>(state_.size());
-#pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1)
+  // The second half kick also does the remove stage's checks on the state it leaves (the
+  // same tests on the same values, one pass less).
+  const geometry::Aabb& domain = model_.config().domain;
+  const bool check = !drift;
+  long long first_bad = n;
+  bool outside = false;
+  // 0: fine, 1: non-finite, 2: outside the domain. (A lambda capturing the reduction
+  // variables would see the shared ones, not the threads' copies.)
+  auto check_clump = [this, &domain](long long c) {
+    if (!state_.position[c].allFinite() || !state_.velocity[c].allFinite() || !state_.body_rate[c].allFinite() ||
+        !state_.force[c].allFinite()) {
+      return 1;
+    }
+    return !domain.empty() && !domain.Contains(state_.position[c]) ? 2 : 0;
+  };
+#pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1) reduction(min : first_bad) \
+    reduction(|| : outside)
   for (long long c = 0; c < n; ++c) {
     const int shape = state_.shape[c];
-    const ClumpShape& s = shapes[shape];
     if (point_sphere_[shape]) {
       // One sphere at the centre of mass, isotropic inertia: J dw/dt = T in any frame and
       // the orientation (kept the identity, Append) touches no force. No quaternion work.
-      state_.velocity[c] += (h / s.mass) * state_.force[c];
-      state_.body_rate[c] += (h / s.principal_moments.x()) * state_.torque[c];
+      // (h / mass and h / J come precomputed by shape, the same expressions.)
+      state_.velocity[c] += shape_kick_v_[shape] * state_.force[c];
+      state_.body_rate[c] += shape_kick_w_[shape] * state_.torque[c];
       if (drift) state_.position[c] += dt * state_.velocity[c];
+      if (check) {
+        const int r = check_clump(c);
+        if (r == 1) first_bad = std::min(first_bad, c);
+        if (r == 2) outside = true;
+      }
       continue;
     }
+    const ClumpShape& s = shapes[shape];
     RigidBodyState b{state_.position[c], state_.velocity[c], state_.orientation[c], state_.body_rate[c]};
     KickHalf({s.mass, s.principal_moments}, state_.force[c], state_.torque[c], dt, &b);
     if (drift) {
@@ -326,8 +375,17 @@ void DemWorld::Integrate(bool drift) {
     }
     state_.velocity[c] = b.velocity;
     state_.body_rate[c] = b.body_rate;
+    if (check) {
+      const int r = check_clump(c);
+      if (r == 1) first_bad = std::min(first_bad, c);
+      if (r == 2) outside = true;
+    }
   }
   if (drift) centres_valid_ = false;
+  if (check) {
+    first_bad_ = first_bad;
+    outside_ = outside;
+  }
 }
 
 void DemWorld::NeighbourStage() {
@@ -341,18 +399,9 @@ void DemWorld::IntegrateSecondHalf() { Integrate(/*drift=*/false); }
 EngineError DemWorld::RemoveStage() {
   const geometry::Aabb& domain = model_.config().domain;
   const long long n = static_cast<long long>(state_.size());
-  long long first_bad = n;
-  bool outside = false;
-#pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1) reduction(min : first_bad) \
-    reduction(|| : outside)
-  for (long long c = 0; c < n; ++c) {
-    if (!state_.position[c].allFinite() || !state_.velocity[c].allFinite() || !state_.body_rate[c].allFinite() ||
-        !state_.force[c].allFinite()) {
-      first_bad = std::min(first_bad, c);
-    } else if (!domain.empty() && !domain.Contains(state_.position[c])) {
-      outside = true;
-    }
-  }
+  // first_bad_ and outside_ come from the second half kick (Integrate) of this step.
+  const long long first_bad = first_bad_;
+  const bool outside = outside_;
   if (first_bad < n) {
     const size_t c = static_cast<size_t>(first_bad);
     return EngineError::Numerical(Format(

@@ -182,6 +182,8 @@ class DemWorld {
                     ThreadScratch* scratch);
   void WallContacts(size_t s, const WallHistory*& cursor, const WallHistory* last, Eigen::Vector3d* force,
                     Eigen::Vector3d* torque, ThreadScratch* scratch) const;
+  // Sphere-sphere contacts of row a of the Verlet list with the fused kernel.
+  void FusedRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torque, size_t* contacts);
 
   const DemModel& model_;
   DemState state_;
@@ -207,7 +209,28 @@ class DemWorld {
   std::vector<double> sphere_radius_;
   std::vector<uint16_t> sphere_material_;
   std::vector<Eigen::Vector3d> sphere_centre_;
-  std::vector<ContactSide> sphere_side_;  // what contacts need of each sphere, once per step
+  // What contacts need of each sphere, refreshed once per step: the centre and radius (all
+  // a Verlet pair's distance test reads) apart from the rest (read only by touching pairs).
+  struct SphereHot {
+    Eigen::Vector3d centre;
+    double radius;
+  };
+  struct SphereKin {
+    Eigen::Vector3d velocity, omega, com;
+    uint32_t owner, shape;  // the clump and its shape
+  };
+  std::vector<SphereHot> sphere_hot_;
+  std::vector<SphereKin> sphere_kin_;
+  // The full contact view of sphere s (for the wall contacts and the general law).
+  ContactSide Side(size_t s) const;
+  // By shape: h / mass, h / J (isotropic point spheres), the weight; h = dt / 2.
+  std::vector<double> shape_kick_v_, shape_kick_w_;
+  std::vector<Eigen::Vector3d> shape_weight_;
+  std::vector<double> shape_mass_, shape_inertia_;
+  // Set by the second half kick for the remove stage: the first clump with a non-finite
+  // state (or the clump count), and whether some clump left the domain.
+  long long first_bad_ = 1LL << 62;
+  bool outside_ = false;
   std::vector<Eigen::Vector3d> plate_normal_;  // by plate, from the model
   VerletList neighbours_;
 

@@ -77,55 +77,6 @@ struct PairForce {
   out->torque_j -= t;
 }
 
-[[gnu::always_inline]] static inline bool FusedSphereSphere(const ContactSide& i, const ContactSide& j, double dt, const ContactLaw& law,
-                                     const PairCoefficients& coef, double m_eff, double k_n, double gamma_n,
-                                     double k_t, double gamma_t, double mu, bool rolling, Eigen::Vector3d* xi_io,
-                                     PairForce* out) {
-  const Eigen::Vector3d d = i.centre - j.centre;
-  const double dist = d.norm();
-  const double delta = i.radius + j.radius - dist;
-  if (delta <= 0.0) return false;
-  const Eigen::Vector3d n = d / dist;
-  const Eigen::Vector3d contact_point = i.centre - (i.radius - 0.5 * delta) * n;
-  const Eigen::Vector3d lever_i = contact_point - i.com;
-  const Eigen::Vector3d lever_j = contact_point - j.com;
-  const Eigen::Vector3d vel_j_at_c = j.velocity + j.omega.cross(lever_j);
-  const Eigen::Vector3d vel_i_at_c = i.velocity + i.omega.cross(lever_i);
-  const Eigen::Vector3d v_rel = vel_i_at_c - vel_j_at_c;
-  const double v_n = v_rel.dot(n);
-  const Eigen::Vector3d v_t = v_rel - v_n * n;
-  // m_eff, k_n, gamma_n, k_t, gamma_t: by pair of shapes, the same expressions (MakePairKernel).
-  NormalResult normal;
-  normal.k_n = k_n;
-  normal.gamma_n = gamma_n;
-  normal.force = std::max(0.0, normal.k_n * delta - normal.gamma_n * v_n);
-
-  TangentialResult tangential;
-  tangential.k_t = k_t;
-  Eigen::Vector3d xi = RotateXi(*xi_io, n);
-  xi += v_t * dt;
-  Eigen::Vector3d f = -tangential.k_t * xi - gamma_t * v_t;
-  const double cap = mu * normal.force;
-  const double f2 = f.squaredNorm();
-  if (f2 > cap * cap) {
-    f *= cap / std::sqrt(f2);
-    tangential.sliding = true;
-    xi = tangential.k_t > 0.0 ? Eigen::Vector3d(-(f + gamma_t * v_t) / tangential.k_t) : Eigen::Vector3d::Zero();
-  }
-  *xi_io = xi;
-  tangential.force = f;
-
-  const Eigen::Vector3d force = normal.force * n + f;
-  out->force = force;
-  out->torque_i = lever_i.cross(force);
-  out->torque_j = lever_j.cross(-force);
-  if (rolling) {
-    FusedRolling(i, j, dt, law, coef, normal, tangential, n, delta, contact_point, lever_i, lever_j, v_rel, v_n, v_t,
-                 m_eff, xi, out);
-  }
-  return true;
-}
-
 DemWorld::PairKernel DemWorld::MakePairKernel(double mass_i, double mass_j, const PairConstants& pc) {
   // The expressions (and order) of the normal and tangential models' Prepare/Compute.
   PairKernel k;
@@ -176,7 +127,7 @@ void DemWorld::PartitionSpheres() {
   // Cut the spheres into contiguous ranges of about equal work, a pair or a sphere (its
   // wall tests) counting one unit. Depends only on the list: deterministic.
   const std::vector<uint32_t>& offsets = neighbours_.offsets();
-  const size_t n = sphere_side_.size();
+  const size_t n = sphere_hot_.size();
   const int parts = step_threads_;
   part_begin_.assign(parts + 1, n);
   part_begin_[0] = 0;
@@ -198,7 +149,6 @@ void DemWorld::PartitionSpheres() {
 }
 
 void DemWorld::ContactStage() {
-  const DemModelConfig& cfg = model_.config();
   const size_t clumps = state_.size();
   const int parts = step_threads_;
   thread_force_.resize(static_cast<size_t>(parts - 1) * clumps);
@@ -210,11 +160,14 @@ void DemWorld::ContactStage() {
     Eigen::Vector3d* force = p == 0 ? state_.force.data() : &thread_force_[(p - 1) * clumps];
     Eigen::Vector3d* torque = p == 0 ? state_.torque.data() : &thread_torque_[(p - 1) * clumps];
     if (p == 0) {
-      for (size_t c = 0; c < clumps; ++c) force[c] = cfg.shapes[state_.shape[c]].mass * cfg.gravity;
+      for (size_t c = 0; c < clumps; ++c) {
+        force[c] = shape_weight_[state_.shape[c]];  // mass * gravity
+        torque[c] = Eigen::Vector3d::Zero();
+      }
     } else {
       std::fill(force, force + clumps, Eigen::Vector3d::Zero());
+      std::fill(torque, torque + clumps, Eigen::Vector3d::Zero());
     }
-    std::fill(torque, torque + clumps, Eigen::Vector3d::Zero());
     if (fused_) {
       ContactRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
     } else {
@@ -255,8 +208,6 @@ void DemWorld::ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
   const ContactLaw& law = model_.law();
   const std::vector<SpherePair>& pairs = neighbours_.pairs();
   const std::vector<uint32_t>& offsets = neighbours_.offsets();
-  const size_t materials = static_cast<size_t>(model_.material_count());
-  const size_t shape_count = model_.config().shapes.size();
   scratch->wall_out.clear();
   scratch->contacts = 0;
   const WallHistory* last = wall_history_.data() + wall_history_.size();
@@ -266,61 +217,41 @@ void DemWorld::ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
                   : last;
   size_t contacts = 0;
   for (size_t a = begin; a < end; ++a) {
-    const ContactSide& si = sphere_side_[a];
+    if constexpr (kFused) {
+      FusedRow(a, force, torque, &contacts);
+      WallContacts(a, cursor, last, force, torque, scratch);
+      continue;
+    }
+    const ContactSide si = Side(a);
     const uint32_t ci = sphere_owner_[a];
-    const size_t row = sphere_material_[a] * materials;
-    const size_t shape_row = static_cast<size_t>(state_.shape[ci]) * shape_count;
     for (uint32_t k = offsets[a]; k < offsets[a + 1]; ++k) {
       const uint32_t b = pairs[k].j;
-      const ContactSide& sj = sphere_side_[b];
       // Cheap rejection: clearly apart by more than any rounding of the exact test.
-      const double reach = si.radius + sj.radius;
-      if ((si.centre - sj.centre).squaredNorm() > reach * reach * (1.0 + 1e-9)) {
+      const double reach = si.radius + sphere_hot_[b].radius;
+      if ((si.centre - sphere_hot_[b].centre).squaredNorm() > reach * reach * (1.0 + 1e-9)) {
         pair_touching_[k] = 0;
         continue;
       }
+      const ContactSide sj = Side(b);
       const PairCoefficients& coef = model_.Pair(sphere_material_[a], sphere_material_[b]);
       const uint32_t cj = sphere_owner_[b];
-      if constexpr (kFused) {
-        PairKernel local;
-        const PairKernel* kc;
-        if (!shape_kernel_.empty()) {
-          kc = &shape_kernel_[shape_row + state_.shape[cj]];
-        } else {
-          local = MakePairKernel(si.mass, sj.mass, pair_constants_[row + sphere_material_[b]]);
-          kc = &local;
-        }
-        Eigen::Vector3d xi = pair_touching_[k] ? pair_xi_[k] : Eigen::Vector3d::Zero();
-        PairForce f;
-        if (!FusedSphereSphere(si, sj, dt, law, coef, kc->m_eff, kc->k_n, kc->gamma_n, kc->k_t, kc->gamma_t, kc->mu,
-                               kc->rolling, &xi, &f)) {
-          pair_touching_[k] = 0;
-          continue;
-        }
-        pair_xi_[k] = xi;
-        force[ci] += f.force;
-        torque[ci] += f.torque_i;
-        force[cj] += -f.force;
-        torque[cj] += f.torque_j;
-      } else {
-        ContactState st;
-        if (pair_touching_[k]) {
-          st.xi = pair_xi_[k];
-          st.rolling_torque = pair_rolling_[k].torque;
-          st.rolling_angle = pair_rolling_[k].angle;
-        }
-        const auto f = law.ComputeSphereSphere(si, sj, dt, coef, &st);
-        if (!f) {
-          pair_touching_[k] = 0;
-          continue;
-        }
-        pair_xi_[k] = st.xi;
-        pair_rolling_[k] = {st.rolling_torque, st.rolling_angle};
-        force[ci] += f->force_i;
-        torque[ci] += f->torque_i;
-        force[cj] += f->force_j;
-        torque[cj] += f->torque_j;
+      ContactState st;
+      if (pair_touching_[k]) {
+        st.xi = pair_xi_[k];
+        st.rolling_torque = pair_rolling_[k].torque;
+        st.rolling_angle = pair_rolling_[k].angle;
       }
+      const auto f = law.ComputeSphereSphere(si, sj, dt, coef, &st);
+      if (!f) {
+        pair_touching_[k] = 0;
+        continue;
+      }
+      pair_xi_[k] = st.xi;
+      pair_rolling_[k] = {st.rolling_torque, st.rolling_angle};
+      force[ci] += f->force_i;
+      torque[ci] += f->torque_i;
+      force[cj] += f->force_j;
+      torque[cj] += f->torque_j;
       pair_touching_[k] = 1;
       ++contacts;
     }
@@ -329,10 +260,125 @@ void DemWorld::ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
   scratch->contacts += contacts;
 }
 
+ContactSide DemWorld::Side(size_t s) const {
+  const SphereHot& h = sphere_hot_[s];
+  const SphereKin& k = sphere_kin_[s];
+  ContactSide side;
+  side.centre = h.centre;
+  side.radius = h.radius;
+  side.com = k.com;
+  side.velocity = k.velocity;
+  side.omega = k.omega;
+  side.mass = shape_mass_[k.shape];
+  side.inertia = shape_inertia_[k.shape];
+  return side;
+}
+
+// ContactLaw::ComputeSphereSphere for the linear spring-dashpot normal and the Coulomb
+// spring tangential model, inlined (see FusedRolling above): the same expressions in the
+// same order, on the split sphere view. Sphere i's force and torque are summed in
+// registers over the row (the same additions in the same order: no partner of a row is
+// of the row's clump).
+void DemWorld::FusedRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torque, size_t* contacts) {
+  const double dt = model_.config().time_step;
+  const std::vector<SpherePair>& pairs = neighbours_.pairs();
+  const std::vector<uint32_t>& offsets = neighbours_.offsets();
+  const size_t materials = static_cast<size_t>(model_.material_count());
+  const size_t shape_count = model_.config().shapes.size();
+  const SphereHot& hi = sphere_hot_[a];
+  const SphereKin& ki = sphere_kin_[a];
+  const uint32_t ci = ki.owner;
+  const size_t shape_row = static_cast<size_t>(ki.shape) * shape_count;
+  const uint32_t k_end = offsets[a + 1];
+  uint32_t k = offsets[a];
+  Eigen::Vector3d acc_f = force[ci], acc_t = torque[ci];
+  size_t n_contacts = 0;
+  const SpherePair* pp = pairs.data();
+  uint8_t* touching = pair_touching_.data();
+  Eigen::Vector3d* pxi = pair_xi_.data();
+  for (; k < k_end; ++k) {
+    const uint32_t b = pp[k].j;
+    const SphereHot& hj = sphere_hot_[b];
+    const Eigen::Vector3d d = hi.centre - hj.centre;
+    const double reach = hi.radius + hj.radius;
+    // Cheap rejection: clearly apart by more than any rounding of the exact test.
+    if (d.squaredNorm() > reach * reach * (1.0 + 1e-9)) {
+      touching[k] = 0;
+      continue;
+    }
+    const double dist = d.norm();
+    const double delta = hi.radius + hj.radius - dist;
+    if (delta <= 0.0) {
+      touching[k] = 0;
+      continue;
+    }
+    const SphereKin& kj = sphere_kin_[b];
+    PairKernel local;
+    const PairKernel* kc;
+    if (!shape_kernel_.empty()) {
+      kc = &shape_kernel_[shape_row + kj.shape];
+    } else {
+      local = MakePairKernel(shape_mass_[ki.shape], shape_mass_[kj.shape],
+                             pair_constants_[sphere_material_[a] * materials + sphere_material_[b]]);
+      kc = &local;
+    }
+    const Eigen::Vector3d n = d / dist;
+    const Eigen::Vector3d contact_point = hi.centre - (hi.radius - 0.5 * delta) * n;
+    const Eigen::Vector3d lever_i = contact_point - ki.com;
+    const Eigen::Vector3d lever_j = contact_point - kj.com;
+    const Eigen::Vector3d vel_j_at_c = kj.velocity + kj.omega.cross(lever_j);
+    const Eigen::Vector3d vel_i_at_c = ki.velocity + ki.omega.cross(lever_i);
+    const Eigen::Vector3d v_rel = vel_i_at_c - vel_j_at_c;
+    const double v_n = v_rel.dot(n);
+    const Eigen::Vector3d v_t = v_rel - v_n * n;
+    NormalResult normal;
+    normal.k_n = kc->k_n;
+    normal.gamma_n = kc->gamma_n;
+    normal.force = std::max(0.0, normal.k_n * delta - normal.gamma_n * v_n);
+
+    TangentialResult tangential;
+    tangential.k_t = kc->k_t;
+    const double gamma_t = kc->gamma_t;
+    Eigen::Vector3d xi = touching[k] ? RotateXi(pxi[k], n) : Eigen::Vector3d::Zero();
+    xi += v_t * dt;
+    Eigen::Vector3d f = -tangential.k_t * xi - gamma_t * v_t;
+    const double cap = kc->mu * normal.force;
+    const double f2 = f.squaredNorm();
+    if (f2 > cap * cap) {
+      f *= cap / std::sqrt(f2);
+      tangential.sliding = true;
+      xi = tangential.k_t > 0.0 ? Eigen::Vector3d(-(f + gamma_t * v_t) / tangential.k_t) : Eigen::Vector3d::Zero();
+    }
+    pxi[k] = xi;
+    tangential.force = f;
+
+    const Eigen::Vector3d fc = normal.force * n + f;
+    PairForce out;
+    out.force = fc;
+    out.torque_i = lever_i.cross(fc);
+    out.torque_j = lever_j.cross(-fc);
+    if (kc->rolling) {
+      const ContactSide si = Side(a), sj = Side(b);
+      FusedRolling(si, sj, dt, model_.law(), model_.Pair(sphere_material_[a], sphere_material_[b]), normal,
+                   tangential, n, delta, contact_point, lever_i, lever_j, v_rel, v_n, v_t, kc->m_eff, xi, &out);
+    }
+    const uint32_t cj = kj.owner;
+    acc_f += out.force;
+    acc_t += out.torque_i;
+    force[cj] += -out.force;
+    torque[cj] += out.torque_j;
+    touching[k] = 1;
+    ++n_contacts;
+  }
+  force[ci] = acc_f;
+  torque[ci] = acc_t;
+  *contacts += n_contacts;
+}
+
 void DemWorld::WallContacts(size_t s, const WallHistory*& cursor, const WallHistory* last, Eigen::Vector3d* force,
                             Eigen::Vector3d* torque, ThreadScratch* scratch) const {
   const DemModelConfig& cfg = model_.config();
-  const ContactSide& side = sphere_side_[s];
+  const SphereHot& hot = sphere_hot_[s];
   const uint32_t c = sphere_owner_[s];
   const uint64_t key = sphere_key_[s];
   // This sphere's wall contacts of the last step (the history is sorted by sphere key).
@@ -354,7 +400,7 @@ void DemWorld::WallContacts(size_t s, const WallHistory*& cursor, const WallHist
     wall.normal = wc.normal;
     wall.surface_velocity = surface_velocity;
     const auto f = model_.law().ComputeSphereWall(
-        side, wall, cfg.time_step, model_.Pair(sphere_material_[s], model_.WallMaterial(wc.wall.value)), &st);
+        Side(s), wall, cfg.time_step, model_.Pair(sphere_material_[s], model_.WallMaterial(wc.wall.value)), &st);
     if (!f) return;
     force[c] += f->force_i;
     torque[c] += f->torque_i;
@@ -365,12 +411,12 @@ void DemWorld::WallContacts(size_t s, const WallHistory*& cursor, const WallHist
   for (size_t w = 0; w < cfg.walls.plates.size(); ++w) {
     const geometry::Plate& plate = cfg.walls.plates[w];
     // Farther from the plate's plane than a radius: no contact (cheap test first).
-    if (std::abs((side.centre - plate.centre).dot(plate_normal_[w])) >= side.radius) continue;
-    if (geometry::SpherePlateContact(side.centre, side.radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
+    if (std::abs((hot.centre - plate.centre).dot(plate_normal_[w])) >= hot.radius) continue;
+    if (geometry::SpherePlateContact(hot.centre, hot.radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
   }
   for (const auto& mesh : cfg.walls.meshes) {
     scratch->mesh_contacts.clear();
-    geometry::SphereMeshContacts(side.centre, side.radius, mesh, &scratch->mesh_contacts);
+    geometry::SphereMeshContacts(hot.centre, hot.radius, mesh, &scratch->mesh_contacts);
     for (const auto& m : scratch->mesh_contacts) apply(m, mesh.properties.surface_velocity);
   }
 }
