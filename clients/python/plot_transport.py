@@ -21,17 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-
-def read_table(f, path):
-    group = f[path]
-    columns = [c for c in group.attrs["columns"].split(",") if c]
-    table = {}
-    for name in columns:
-        data = group[name][:]
-        if data.dtype.kind in "OS":
-            data = np.array([x.decode() if isinstance(x, bytes) else x for x in data])
-        table[name] = data
-    return table
+from result_tables import read_table  # noqa: E402  (beside this script)
 
 
 def select(table, mask, order_by=None):

@@ -1,4 +1,5 @@
 #include "clients/sorterctl/result_tables_format.h"
+#include "tests/clients/table_text.h"
 
 #include <google/protobuf/descriptor.h>
 #include <gtest/gtest.h>
@@ -11,35 +12,6 @@
 
 namespace sorter::cli {
 namespace {
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> Words(const std::string& line) {
-  std::vector<std::string> words;
-  std::istringstream in(line);
-  for (std::string w; in >> w;) words.push_back(w);
-  return words;
-}
-
-// The rows of the table under `title`, split into words (header and rule skipped).
-std::vector<std::vector<std::string>> TableRows(const std::string& text, const std::string& title) {
-  const std::vector<std::string> lines = Lines(text);
-  std::vector<std::vector<std::string>> rows;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    if (lines[i] != title) continue;
-    for (std::size_t j = i + 3; j < lines.size() && !lines[j].empty() && lines[j].rfind("* =", 0) != 0; ++j) {
-      rows.push_back(Words(lines[j]));
-    }
-    return rows;
-  }
-  ADD_FAILURE() << "no table titled \"" << title << "\" in\n" << text;
-  return rows;
-}
 
 void AddRow(v1::AdjustmentResult* r, const std::string& material, double v_belt, double v_p, double da, double db,
             double dxc, double dxn, double dt, double tau, double xa, int hits, int count) {

@@ -9,36 +9,10 @@
 
 #include "clients/sorterctl/proto_json.h"
 #include "clients/sorterctl/result_tables_format.h"
+#include "tests/clients/table_text.h"
 
 namespace sorter::cli {
 namespace {
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> Words(const std::string& line) {
-  std::vector<std::string> words;
-  std::istringstream in(line);
-  for (std::string w; in >> w;) words.push_back(w);
-  return words;
-}
-
-// Rows under `title` (title, header, rule, rows up to a blank line), split into words.
-std::vector<std::vector<std::string>> TableRows(const std::string& text, const std::string& title) {
-  const std::vector<std::string> lines = Lines(text);
-  for (size_t i = 0; i < lines.size(); ++i) {
-    if (lines[i] != title) continue;
-    std::vector<std::vector<std::string>> rows;
-    for (size_t j = i + 3; j < lines.size() && !lines[j].empty(); ++j) rows.push_back(Words(lines[j]));
-    return rows;
-  }
-  ADD_FAILURE() << "no table titled \"" << title << "\" in\n" << text;
-  return {};
-}
 
 v1::Results Sample() {
   v1::Results r;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "engine/dem/scene/scene_shapes.h"
+#include "engine/dem/transport/clump_shapes.h"
 #include "engine/geometry/sphere_wall_contact.h"
 
 namespace sorter::engine::dem {
@@ -53,7 +54,7 @@ EngineError Prepare(const SceneRunConfig& c, Prepared* out) {
     if (!(s.density > 0.0) || !std::isfinite(s.density))
       return EngineError::Invalid(Format("scene.shapes[%zu].density: must be > 0", i));
     Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-    m.shapes.push_back(MakeClumpShape(s.spheres, s.density, MaterialIndex(m, s.material), &q));
+    m.shapes.push_back(ShapeFromTemplate(s.spheres, s.density, MaterialIndex(m, s.material), &q));
     out->body_to_given.push_back(q);
   }
 

@@ -1,6 +1,5 @@
 #include "engine/dem/scene/scene_shapes.h"
 
-#include "engine/dem/transport/clump_shapes.h"
 #include "engine/dem/transport/builtin_clump_libraries.h"
 
 namespace sorter::engine::dem {
@@ -23,11 +22,6 @@ std::string ResolveLibraryTemplate(const std::string& reference, ClumpTemplate* 
   return "unknown template '" + name + "' in built-in clump library '" + reference.substr(0, colon) + "' (" +
          std::to_string(library.templates.size()) + " templates, e.g. '" +
          (library.templates.empty() ? std::string() : library.templates.front().name) + "')";
-}
-
-ClumpShape MakeClumpShape(const ClumpTemplate& spheres, double density, int material,
-                          Eigen::Quaterniond* body_to_given) {
-  return ShapeFromTemplate(spheres, density, material, body_to_given);
 }
 
 }  // namespace sorter::engine::dem
