@@ -17,8 +17,17 @@ target_link_libraries(sorter_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 # DEM building blocks (issue: DEM engine). Each is its own small library so that its
 # parts can grow independently; all depend on Eigen only.
-set(SORTER_ENGINE_PARTS geometry dem/neighbor dem/motion dem/contact dem/clump dem/world dem/transport dem/scene
-    CACHE STRING "engine parts to build (developer switch for building one alone)")
+# SORTER_ENGINE_ONLY (developer switch) builds a subset, e.g. "geometry;dem/world"; left
+# empty, every part is built (a plain variable, so a new part reaches old build dirs).
+set(SORTER_ENGINE_ONLY "" CACHE STRING "engine parts to build alone (developer switch); empty = all")
+set(SORTER_ENGINE_PARTS geometry dem/neighbor dem/motion dem/contact dem/clump dem/world dem/transport dem/calibration dem/scene
+    fluid sorting/valves sorting/rates sorting/detection sorting/run)
+if(SORTER_ENGINE_ONLY)
+  set(SORTER_ENGINE_PARTS ${SORTER_ENGINE_ONLY})
+endif()
+set(SORTER_ENGINE_PARTS ${SORTER_ENGINE_PARTS} PARENT_SCOPE)
 foreach(part ${SORTER_ENGINE_PARTS})
-  add_subdirectory(${part})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
 endforeach()

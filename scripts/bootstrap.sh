@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev
   python3 python3-numpy python3-h5py python3-matplotlib
+  libcpp-httplib-dev chromium python3-grpcio python3-protobuf
 )
 
 missing=()

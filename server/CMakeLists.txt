@@ -7,6 +7,12 @@ add_library(sorter_server_lib STATIC
   scenario_validation.cc
   dem_settings_validation.cc
   transport_validation.cc
+  sorting_validation.cc
+  activation_paging.cc
+  sweep_validation.cc
+  sweep_expansion.cc
+  sweep_aggregation.cc
+  sweep_jobs.cc
   scene_validation.cc
   job_convert.cc
   job_events.cc
@@ -19,9 +25,34 @@ target_include_directories(sorter_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_server_lib
   PUBLIC sorter_proto grpc_health_proto sorter_storage sorter_result_tables sorter_snapshot_file sorter_dem_contact
          gRPC::grpc++ gRPC::grpc++_reflection Threads::Threads)
+# The sorting run kind: its geometry rules use the engine's 2D sorter shapes
+# (engine/adjust/sorter_geometry_2d.h; sorter_engine links Eigen and OpenMP only), and
+# ListActivations pages the nozzle log of result files.
+target_link_libraries(sorter_server_lib PUBLIC sorter_engine sorter_nozzle_log_file)
 
 # CLI11 costs seconds per translation unit (STACK.md pitfall 9): only main.cc includes it.
 add_executable(sorterd main.cc)
 target_link_libraries(sorterd PRIVATE sorter_server_lib CLI11::CLI11)
 # sorterd starts its local workers from the binary next to itself, so both land in bin/.
 set_target_properties(sorterd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The HTTP/JSON API and the dashboard (http_server.h): cpp-httplib (Debian's
+# libcpp-httplib-dev, whose header declares and whose shared library implements; its
+# pkg-config flags must be used, as they change class layouts), and the dashboard's files
+# embedded at build time.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+set(SORTER_DASHBOARD_ASSETS index.html app.js charts.js style.css)
+set(SORTER_DASHBOARD_CC ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cc)
+list(TRANSFORM SORTER_DASHBOARD_ASSETS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/ OUTPUT_VARIABLE _dashboard_files)
+list(JOIN SORTER_DASHBOARD_ASSETS "," _dashboard_names)
+add_custom_command(OUTPUT ${SORTER_DASHBOARD_CC}
+  COMMAND ${CMAKE_COMMAND} -DASSETS=${_dashboard_names} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/dashboard
+          -DOUTPUT=${SORTER_DASHBOARD_CC} -P ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/embed_assets.cmake
+  DEPENDS ${_dashboard_files} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/embed_assets.cmake
+  COMMENT "Embedding the dashboard's files"
+  VERBATIM)
+add_library(sorter_http_lib STATIC http_status.cc http_api.cc http_server.cc ${SORTER_DASHBOARD_CC})
+target_include_directories(sorter_http_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sorter_http_lib PUBLIC sorter_proto sorter_storage gRPC::grpc++ PkgConfig::CPPHTTPLIB Threads::Threads)
+target_link_libraries(sorterd PRIVATE sorter_http_lib)

@@ -79,6 +79,8 @@ Status ToApiJob(const storage::JobRecord& r, v1::Job* out) {
   out->set_run_kind(r.kind);
   out->set_result_file(r.result_file);
   out->set_cancel_requested(r.cancel_requested);
+  if (!r.parent_id.empty()) out->set_parent("jobs/" + r.parent_id);
+  out->set_point_index(r.parent_id.empty() ? -1 : r.point_index);
   return Status::Ok();
 }
 

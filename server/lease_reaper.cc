@@ -2,14 +2,16 @@
 
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "server/clock.h"
 
 namespace sorter::server {
 
-LeaseReaper::LeaseReaper(storage::JobStore* store, JobEvents* events, std::chrono::milliseconds period)
-    : store_(store), events_(events), period_(period) {}
+LeaseReaper::LeaseReaper(storage::JobStore* store, JobEvents* events, std::chrono::milliseconds period,
+                         std::function<void(const std::string& job_id)> on_job_finished)
+    : store_(store), events_(events), period_(period), on_job_finished_(std::move(on_job_finished)) {}
 
 LeaseReaper::~LeaseReaper() { Stop(); }
 
@@ -41,6 +43,8 @@ void LeaseReaper::RunOnce() {
   for (const std::string& id : expired) {
     std::cerr << "lease reaper: lease on job " << id << " expired" << std::endl;
     events_->Notify(id);
+    // A re-queued job is not finished; the hook looks the job up and ignores it.
+    if (on_job_finished_) on_job_finished_(id);
   }
 }
 

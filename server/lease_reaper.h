@@ -5,7 +5,9 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "server/job_events.h"
@@ -15,9 +17,11 @@ namespace sorter::server {
 
 class LeaseReaper {
  public:
-  // `store` and `events` must outlive the reaper.
+  // `store` and `events` must outlive the reaper. `on_job_finished` (may be empty) is called
+  // with every job an expiry moved to a terminal state (sweeps: SweepJobs::OnJobFinished).
   LeaseReaper(storage::JobStore* store, JobEvents* events,
-              std::chrono::milliseconds period = std::chrono::milliseconds(500));
+              std::chrono::milliseconds period = std::chrono::milliseconds(500),
+              std::function<void(const std::string& job_id)> on_job_finished = {});
   ~LeaseReaper();  // stops the thread
   LeaseReaper(const LeaseReaper&) = delete;
   LeaseReaper& operator=(const LeaseReaper&) = delete;
@@ -35,6 +39,7 @@ class LeaseReaper {
   storage::JobStore* const store_;
   JobEvents* const events_;
   const std::chrono::milliseconds period_;
+  const std::function<void(const std::string& job_id)> on_job_finished_;
 
   std::mutex mu_;
   std::condition_variable wake_;

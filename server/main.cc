@@ -3,7 +3,8 @@
 // over gRPC, returns lost leases to the queue, and runs N local worker processes.
 //
 // stdout carries exactly one line, for scripts:   LISTENING grpc=<host>:<port>
-// Everything else (logs) goes to stderr.
+// Everything else (logs) goes to stderr. With --http-port (the JSON API and dashboard,
+// server/http_server.h) a second line follows it:  LISTENING http=<host>:<port>
 //
 // Signals: SIGINT and SIGTERM are blocked in every thread (the mask is set before the
 // first thread starts and is inherited), and main() waits for them with sigwait(), so no
@@ -24,11 +25,14 @@
 #include <string>
 #include <thread>
 
+#include "server/http_api.h"
+#include "server/http_server.h"
 #include "server/job_events.h"
 #include "server/lease_reaper.h"
 #include "server/local_workers.h"
 #include "server/server_setup.h"
 #include "server/sorter_service.h"
+#include "server/sweep_jobs.h"
 #include "server/worker_service.h"
 #include "storage/job_store.h"
 
@@ -81,6 +85,7 @@ int main(int argc, char** argv) {
   int workers = 2;
   int worker_threads = 0;
   double lease_seconds = 10;
+  int max_sweep_points = sorter::server::kDefaultMaxSweepPoints;
   app.add_option("--data", data_dir, "data folder: jobs.db and results/ (created if missing)")
       ->capture_default_str();
   app.add_option("--host", host, "address to listen on")->capture_default_str();
@@ -94,6 +99,16 @@ int main(int argc, char** argv) {
   app.add_option("--lease-seconds", lease_seconds, "lease length handed to workers")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--max-sweep-points", max_sweep_points, "largest sweep grid accepted (points = child jobs)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  int http_port = -1;
+  std::string http_host;
+  std::string http_cors_origin;
+  app.add_option("--http-port", http_port, "port of the HTTP/JSON API and dashboard; 0 picks a free one; off if not given")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--http-host", http_host, "address the HTTP server listens on (default: --host)");
+  app.add_option("--http-cors-origin", http_cors_origin, "origin allowed to read the HTTP API cross-origin (default: none)");
   CLI11_PARSE(app, argc, argv);
   if (worker_threads == 0) {
     const int hw = static_cast<int>(std::thread::hardware_concurrency());
@@ -117,13 +132,27 @@ int main(int argc, char** argv) {
   }
 
   sorter::server::JobEvents events;
+  sorter::server::SweepJobsOptions sweep_options;
+  sweep_options.results_dir = results.string();
+  sweep_options.engine_version = kEngineVersion;
+  sweep_options.max_points = max_sweep_points;
+  sorter::server::SweepJobs sweeps(store.get(), &events, sweep_options);
+  // Sweeps whose last point ended just before a crash are aggregated before serving
+  // (sweep_jobs.h, recovery order).
+  if (const int resumed = sweeps.ResumeAll(); resumed > 0) {
+    std::cerr << "sorterd: finished " << resumed << " sweep(s) left unaggregated by the previous run" << std::endl;
+  }
+  const auto on_job_finished = [&sweeps](const std::string& job_id) { sweeps.OnJobFinished(job_id); };
+
   sorter::server::SorterServiceOptions sorter_options;
   sorter_options.results_dir = results.string();
   sorter_options.engine_version = kEngineVersion;
+  sorter_options.sweeps = &sweeps;
   sorter::server::SorterServiceImpl sorter_service(store.get(), &events, sorter_options);
   sorter::server::WorkerServiceOptions worker_options;
   worker_options.results_dir = results.string();
   worker_options.lease = std::chrono::milliseconds(static_cast<int64_t>(lease_seconds * 1000));
+  worker_options.on_job_finished = on_job_finished;
   sorter::server::WorkerServiceImpl worker_service(store.get(), &events, worker_options);
 
   sorter::server::InitGrpcServerPlugins();
@@ -141,7 +170,29 @@ int main(int argc, char** argv) {
   sorter::server::SetServing(server.get(), true);
   std::cout << "LISTENING grpc=" << JoinHostPort(host, selected_port) << std::endl;
 
-  sorter::server::LeaseReaper reaper(store.get(), &events);
+  // The HTTP API calls SorterService over the in-process channel (http_api.h).
+  std::unique_ptr<sorter::v1::SorterService::Stub> http_stub;
+  std::unique_ptr<sorter::server::HttpApi> http_api;
+  std::unique_ptr<sorter::server::HttpServer> http_server;
+  if (http_port >= 0) {
+    grpc::ChannelArguments http_channel_args;
+    http_channel_args.SetMaxReceiveMessageSize(-1);  // results of long runs exceed the 4 MB default
+    http_stub = sorter::v1::SorterService::NewStub(server->InProcessChannel(http_channel_args));
+    http_api = std::make_unique<sorter::server::HttpApi>(http_stub.get());
+    sorter::server::HttpServerOptions http_options;
+    http_options.host = http_host.empty() ? host : http_host;
+    http_options.port = http_port;
+    http_options.cors_origin = http_cors_origin;
+    http_server = std::make_unique<sorter::server::HttpServer>(http_api.get(), http_options);
+    int http_selected = 0;
+    if (sorter::Status s = http_server->Start(&http_selected); !s.ok()) {
+      std::cerr << "error: " << s.ToString() << std::endl;
+      return 1;
+    }
+    std::cout << "LISTENING http=" << JoinHostPort(http_options.host, http_selected) << std::endl;
+  }
+
+  sorter::server::LeaseReaper reaper(store.get(), &events, std::chrono::milliseconds(500), on_job_finished);
   reaper.Start();
   sorter::server::LocalWorkersOptions local_options;
   local_options.binary = sorter::server::WorkerBinaryNextToSelf();
@@ -156,6 +207,7 @@ int main(int argc, char** argv) {
   std::cerr << "sorterd: received " << ::strsignal(signal) << ", shutting down" << std::endl;
 
   local_workers.Stop();
+  if (http_server != nullptr) http_server->Stop();
   sorter::server::SetServing(server.get(), false);
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   server->Wait();

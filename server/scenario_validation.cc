@@ -1,6 +1,8 @@
 #include "server/scenario_validation.h"
 
 #include "server/scene_validation.h"
+#include "server/sorting_validation.h"
+#include "server/sweep_validation.h"
 #include "server/transport_validation.h"
 #include "server/validation_checker.h"
 
@@ -287,8 +289,10 @@ void CheckScenario(Checker& c, const std::string& p, const v1::Scenario& s) {
     case v1::Scenario::kAdjustment: CheckAdjustment(c, Field(p, "adjustment"), s.adjustment(), s); break;
     case v1::Scenario::kTransport: CheckTransport(c, Field(p, "transport"), s.transport(), s); break;
     case v1::Scenario::kScene: CheckScene(c, Field(p, "scene"), s.scene(), s); break;
+    case v1::Scenario::kSortingRun: CheckSortingRun(c, Field(p, "sorting_run"), s.sorting_run(), s); break;
+    case v1::Scenario::kSweep: CheckSweep(c, Field(p, "sweep"), s.sweep(), s); break;
     case v1::Scenario::RUN_NOT_SET:
-      c.Fail(Field(p, "run"), "required; supported kinds: adjustment, transport, scene");
+      c.Fail(Field(p, "run"), "required; supported kinds: adjustment, transport, scene, sorting, sweep");
       break;
   }
 }
@@ -310,6 +314,8 @@ std::string RunKindOf(const v1::Scenario& scenario) {
     case v1::Scenario::kAdjustment: return "adjustment";
     case v1::Scenario::kTransport: return "transport";
     case v1::Scenario::kScene: return "scene";
+    case v1::Scenario::kSortingRun: return "sorting";
+    case v1::Scenario::kSweep: return "sweep";
     case v1::Scenario::RUN_NOT_SET: return "";
   }
   return "";

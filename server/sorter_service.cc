@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <utility>
 
+#include "server/activation_paging.h"
 #include "server/clock.h"
 #include "server/grpc_status.h"
 #include "server/job_convert.h"
@@ -67,6 +68,13 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
   }
   storage::JobRecord record;
   bool created = false;
+  if (req->spec().scenario().has_sweep()) {
+    if (options_.sweeps == nullptr) {
+      return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "spec.scenario.sweep: this server does not run sweeps");
+    }
+    if (Status s = options_.sweeps->Create(job.tenant, *req, &record, &created); !s.ok()) return ToGrpcStatus(s);
+    return ToGrpcStatus(ToApiJob(record, resp));
+  }
   if (Status s = store_->Create(job, NowMicros(), &record, &created); !s.ok()) return ToGrpcStatus(s);
   if (created) events_->Notify(record.id);
   return ToGrpcStatus(ToApiJob(record, resp));
@@ -94,6 +102,16 @@ grpc::Status SorterServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1::Lis
   if (Status s = ParseJobFilter(req->filter(), &parsed); !s.ok()) return ToGrpcStatus(s);
   filter.state = parsed.state;
   filter.kind = parsed.kind;
+  if (!req->parent().empty()) {
+    filter.parent_id = JobIdFromName(req->parent());
+    storage::JobRecord parent;
+    if (Status s = store_->Get(filter.tenant, filter.parent_id, &parent); !s.ok()) {
+      if (s.code() == Status::Code::kNotFound) {
+        return grpc::Status(grpc::StatusCode::NOT_FOUND, "parent: no job " + filter.parent_id);
+      }
+      return ToGrpcStatus(s);
+    }
+  }
 
   storage::ListPage page;
   if (Status s = store_->List(filter, &page); !s.ok()) return ToGrpcStatus(s);
@@ -108,8 +126,18 @@ grpc::Status SorterServiceImpl::CancelJob(grpc::ServerContext* ctx, const v1::Ca
   const std::string id = JobIdFromName(req->id());
   if (id.empty()) return InvalidId();
   storage::JobRecord record;
-  if (Status s = store_->RequestCancel(TenantOf(*ctx), id, NowMicros(), &record); !s.ok()) return ToGrpcStatus(s);
+  const std::string tenant = TenantOf(*ctx);
+  if (Status s = store_->RequestCancel(tenant, id, NowMicros(), &record); !s.ok()) return ToGrpcStatus(s);
   events_->Notify(id);
+  if (options_.sweeps != nullptr && (record.child_count > 0 || !record.parent_id.empty())) {
+    // A sweep may have ended now (no child was running), or this was its last live point.
+    if (record.child_count > 0) {
+      options_.sweeps->OnCancelRequested(id);
+    } else {
+      options_.sweeps->OnJobFinished(id);
+    }
+    if (Status s = store_->Get(tenant, id, &record); !s.ok()) return ToGrpcStatus(s);
+  }
   return ToGrpcStatus(ToApiJob(record, resp));
 }
 
@@ -153,7 +181,10 @@ grpc::Status SorterServiceImpl::GetResults(grpc::ServerContext* ctx, const v1::G
   if (id.empty()) return InvalidId();
   storage::JobRecord record;
   if (Status s = store_->Get(TenantOf(*ctx), id, &record); !s.ok()) return ToGrpcStatus(s);
-  if (record.state != storage::JobState::kSucceeded) {
+  // A sweep keeps its table when some points failed or it was cancelled.
+  const bool ended_sweep_with_table =
+      record.child_count > 0 && storage::IsTerminal(record.state) && !record.result_file.empty();
+  if (record.state != storage::JobState::kSucceeded && !ended_sweep_with_table) {
     const auto state = static_cast<v1::JobState>(static_cast<int>(record.state));
     return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
                         "job " + id + " is " + v1::JobState_Name(state) + "; results exist once it SUCCEEDED");
@@ -188,6 +219,38 @@ grpc::Status SorterServiceImpl::GetCapabilities(grpc::ServerContext* /*ctx*/, co
   resp->set_max_belt_velocities(kMaxBeltVelocities);
   resp->set_max_population(kMaxPopulation);
   return grpc::Status::OK;
+}
+
+grpc::Status SorterServiceImpl::ListActivations(grpc::ServerContext* ctx, const v1::ListActivationsRequest* req,
+                                                v1::ListActivationsResponse* resp) {
+  const std::string id = JobIdFromName(req->job());
+  if (id.empty()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "job: required");
+  if (Status s = CheckListActivationsRequest(*req, id); !s.ok()) return ToGrpcStatus(s);
+  storage::JobRecord record;
+  if (Status s = store_->Get(TenantOf(*ctx), id, &record); !s.ok()) return ToGrpcStatus(s);
+  if (record.state != storage::JobState::kSucceeded) {
+    const auto state = static_cast<v1::JobState>(static_cast<int>(record.state));
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                        "job " + id + " is " + v1::JobState_Name(state) + "; its nozzle log exists once it SUCCEEDED");
+  }
+  if (record.kind != "sorting") {
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                        "job " + id + " is a " + record.kind + " job; only sorting jobs have a nozzle log");
+  }
+  if (!IsPlainFileName(record.result_file)) {
+    return grpc::Status(grpc::StatusCode::INTERNAL,
+                        "job " + id + " records an unusable result file name; refusing to read it");
+  }
+  const Status s = ListActivationsPage(options_.results_dir + "/" + record.result_file, id, *req, resp);
+  switch (s.code()) {
+    case Status::Code::kOk: return grpc::Status::OK;
+    case Status::Code::kInvalidArgument:
+    case Status::Code::kFailedPrecondition: return ToGrpcStatus(s);
+    // The file of a SUCCEEDED job must exist and read: anything else is the server's fault.
+    case Status::Code::kCorruption:
+      return grpc::Status(grpc::StatusCode::DATA_LOSS, "result file of job " + id + ": " + s.message());
+    default: return grpc::Status(grpc::StatusCode::INTERNAL, "result file of job " + id + ": " + s.message());
+  }
 }
 
 }  // namespace sorter::server

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "server/job_events.h"
+#include "server/sweep_jobs.h"
 #include "sorter/v1/sorter_service.grpc.pb.h"
 #include "storage/job_store.h"
 
@@ -19,6 +20,9 @@ struct SorterServiceOptions {
   // WatchJob re-reads the job at least this often even without a notification (a change
   // made by another process sharing the database would not notify this one).
   std::chrono::milliseconds watch_poll = std::chrono::seconds(1);
+  // Sweep jobs (creation, cancel of the children, aggregation); must outlive the service.
+  // Null: CreateJob refuses sweeps with UNIMPLEMENTED.
+  SweepJobs* sweeps = nullptr;
 };
 
 class SorterServiceImpl final : public v1::SorterService::Service {
@@ -36,6 +40,9 @@ class SorterServiceImpl final : public v1::SorterService::Service {
   grpc::Status GetResults(grpc::ServerContext* ctx, const v1::GetResultsRequest* req, v1::Results* resp) override;
   grpc::Status GetCapabilities(grpc::ServerContext* ctx, const v1::GetCapabilitiesRequest* req,
                                v1::Capabilities* resp) override;
+  // Pages the nozzle log of a SUCCEEDED sorting job's result file (activation_paging.h).
+  grpc::Status ListActivations(grpc::ServerContext* ctx, const v1::ListActivationsRequest* req,
+                               v1::ListActivationsResponse* resp) override;
 
  private:
   storage::JobStore* const store_;

@@ -144,6 +144,7 @@ grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* /*ctx*/, const v1:
         std::cerr << "lease: cannot fail job " << record->id << ": " << f.ToString() << std::endl;
       }
       events_->Notify(record->id);
+      if (options_.on_job_finished) options_.on_job_finished(record->id);
       resp->clear_job();
       continue;
     }
@@ -228,6 +229,7 @@ grpc::Status WorkerServiceImpl::CompleteJob(grpc::ServerContext* /*ctx*/,
     uploads_.erase(header.job_id());
   }
   events_->Notify(header.job_id());
+  if (result.ok() && options_.on_job_finished) options_.on_job_finished(header.job_id());
   return result;
 }
 
@@ -324,6 +326,7 @@ grpc::Status WorkerServiceImpl::FailJob(grpc::ServerContext* /*ctx*/, const v1::
   }
   if (!s.ok()) return ToGrpcStatus(s);
   events_->Notify(req->job_id());
+  if (options_.on_job_finished) options_.on_job_finished(req->job_id());
   return grpc::Status::OK;
 }
 

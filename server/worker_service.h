@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <string>
@@ -30,6 +31,10 @@ struct WorkerServiceOptions {
   std::string results_dir;                              // DIR/results
   std::chrono::milliseconds lease = std::chrono::seconds(10);  // lease (and extension) length
   uint64_t max_result_bytes = uint64_t{1} << 30;       // hard cap on one uploaded file
+  // Called with a job's id after this service moved it to a terminal state (complete,
+  // fail, acknowledged cancel), once the store committed it; sorterd passes
+  // SweepJobs::OnJobFinished so that a sweep finishes with its last point. May be empty.
+  std::function<void(const std::string& job_id)> on_job_finished;
 };
 
 class WorkerServiceImpl final : public v1::WorkerService::Service {

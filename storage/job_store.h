@@ -14,6 +14,14 @@
 //    changes nothing, so a late worker can never overwrite state or results.
 //  - ExpireLeases returns RUNNING jobs whose lease lapsed to QUEUED, or to FAILED once
 //    attempts reached max_attempts.
+//  - Sweeps (DESIGN.md §2 item 5): CreateWithChildren inserts a parent job and one child
+//    per grid point in one transaction. A parent is never leased and holds no lease: it is
+//    QUEUED until its first child is leased, then RUNNING, and it reaches a terminal state
+//    only through FinishParent, once every child is terminal (the server aggregates the
+//    children's results first; see server/sweep_jobs.h). A parent's progress is derived
+//    when it is read: finished children / all children. RequestCancel of a parent cancels
+//    its QUEUED children at once, asks its RUNNING children to stop, and marks the parent
+//    cancel_requested; the parent itself ends in FinishParent.
 #pragma once
 
 #include <cstdint>
@@ -71,6 +79,11 @@ struct JobRecord {
   int error_code = 0;          // Status::Code of a FAILED job
   std::string error_message;
   std::string result_file;     // file name inside the results folder once SUCCEEDED
+                               // (a sweep parent: also once FAILED or CANCELLED)
+  // Sweeps. A child's progress is its own; a parent's is derived on read (see above).
+  std::string parent_id;       // a child: its parent's id; otherwise empty
+  int point_index = -1;        // a child: its index in the parent's grid; otherwise -1
+  int child_count = 0;         // a parent: its number of children (> 0); otherwise 0
 };
 
 struct NewJob {
@@ -87,6 +100,8 @@ struct ListFilter {
   std::string tenant;                  // required
   std::optional<JobState> state;       // only jobs in this state
   std::string kind;                    // only this run kind; empty = all
+  // Only the children of this parent; empty = every job, parents and children alike.
+  std::string parent_id;
   int page_size = 50;                  // 1..1000
   int64_t after_seq = 0;               // continue after this seq (from a page token)
 };
@@ -127,6 +142,25 @@ class JobStore {
   virtual Status AcknowledgeCancel(const std::string& id, const std::string& lease_token,
                                    int64_t now_us) = 0;
   virtual Status ExpireLeases(int64_t now_us, std::vector<std::string>* expired_ids) = 0;
+
+  // --- sweeps ---------------------------------------------------------------------------
+  // Inserts `parent` (QUEUED, child_count = children.size() >= 1) and its children
+  // (QUEUED, point_index = position in `children`) in one transaction: either all rows
+  // exist afterwards or none. The children take the parent's tenant and must have an empty
+  // request_id; idempotency is the parent's: a repeated (tenant, request_id) returns the
+  // existing job with *created = false and inserts nothing.
+  virtual Status CreateWithChildren(const NewJob& parent, const std::vector<NewJob>& children, int64_t now_us,
+                                    JobRecord* out, bool* created) = 0;
+  // The children of `parent_id` in point order (no tenant check: server bookkeeping).
+  virtual Status ListChildren(const std::string& parent_id, std::vector<JobRecord>* out) = 0;
+  // Moves a parent to the terminal `state` with its error and result file, only while the
+  // parent is not terminal and every child is. *finished says whether this call did it
+  // (false: already terminal, or a child is still QUEUED/RUNNING); repeating it is harmless.
+  virtual Status FinishParent(const std::string& id, JobState state, int error_code, const std::string& message,
+                              const std::string& result_file, int64_t now_us, bool* finished) = 0;
+  // Ids of parents that are not terminal although every child is, oldest first: the
+  // aggregations a restarted server must finish.
+  virtual Status ListFinishableParents(std::vector<std::string>* ids) = 0;
 };
 
 // Opens (creating if needed) the SQLite store at `path` and migrates its schema to the

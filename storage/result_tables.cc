@@ -38,6 +38,11 @@ const std::map<std::string, std::string>& Units() {
       {"position_y", "m"},            {"position_z", "m"},            {"velocity_x", "m/s"},
       {"velocity_y", "m/s"},          {"velocity_z", "m/s"},          {"angular_velocity_x", "rad/s"},
       {"angular_velocity_y", "rad/s"}, {"angular_velocity_z", "rad/s"}, {"simulated_time", "s"},
+      // sorting (sorting.proto); "time", "mass", "mass_flow" and the arrangement's x and
+      // activation fields are above
+      {"measured_particle_velocity", "m/s"}, {"line_scan_velocity", "m/s"}, {"nozzle_x", "m"},
+      {"nozzle_z", "m"},              {"jet_angle_deg", "deg"},       {"reject_x", "m"},
+      {"reject_z", "m"},              {"opening_angle_deg", "deg"},   {"edge_velocity", "m/s"},
   };
   return units;
 }
@@ -185,6 +190,19 @@ Status WriteResultFile(const std::string& final_path, const std::string& job_id,
     RETURN_IF_ERROR(w.SetNumberAttribute("/scene", "simulated_time", sc.simulated_time()));
     RETURN_IF_ERROR(w.SetNumberAttribute("/scene", "snapshot_frames", static_cast<double>(sc.snapshot_frames())));
   }
+  if (results.has_sorting()) {
+    // The nozzle log is not here: storage/nozzle_log_file.h appends it to this file.
+    const v1::SortingResult& so = results.sorting();
+    RETURN_IF_ERROR(w.WriteTable("/sorting/summary", RowsToTable(v1::SortingSummaryRow::descriptor(), so.summary())));
+    RETURN_IF_ERROR(w.WriteTable("/sorting/rates", RowsToTable(v1::SortingRateRow::descriptor(), so.rates())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/sorting/rate_series", RowsToTable(v1::SortingRateSampleRow::descriptor(), so.rate_series())));
+    RETURN_IF_ERROR(w.WriteTable("/sorting/fates", RowsToTable(v1::ParticleFateRow::descriptor(), so.fates())));
+    RETURN_IF_ERROR(w.SetNumberAttribute("/sorting", "nozzle_log_rows", static_cast<double>(so.nozzle_log_rows())));
+  }
+  if (results.has_sweep()) {
+    RETURN_IF_ERROR(w.WriteTable("/sweep/table", RowsToTable(v1::SweepRow::descriptor(), results.sweep().rows())));
+  }
   return w.Commit();
 }
 
@@ -277,6 +295,23 @@ Status ReadResultFile(const std::string& path, v1::Results* out, std::string* sc
     sc->set_simulated_time(number);
     RETURN_IF_ERROR(r.ReadNumberAttribute("/scene", "snapshot_frames", &number));
     sc->set_snapshot_frames(static_cast<int64_t>(number));
+  } else if (kind == "sorting") {
+    v1::SortingResult* so = results.mutable_sorting();
+    Table table;
+    RETURN_IF_ERROR(r.ReadTable("/sorting/summary", &table));
+    RETURN_IF_ERROR(TableToRows(table, so->mutable_summary()));
+    RETURN_IF_ERROR(r.ReadTable("/sorting/rates", &table));
+    RETURN_IF_ERROR(TableToRows(table, so->mutable_rates()));
+    RETURN_IF_ERROR(r.ReadTable("/sorting/rate_series", &table));
+    RETURN_IF_ERROR(TableToRows(table, so->mutable_rate_series()));
+    RETURN_IF_ERROR(r.ReadTable("/sorting/fates", &table));
+    RETURN_IF_ERROR(TableToRows(table, so->mutable_fates()));
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/sorting", "nozzle_log_rows", &number));
+    so->set_nozzle_log_rows(static_cast<int64_t>(number));
+  } else if (kind == "sweep") {
+    Table table;
+    RETURN_IF_ERROR(r.ReadTable("/sweep/table", &table));
+    RETURN_IF_ERROR(TableToRows(table, results.mutable_sweep()->mutable_rows()));
   } else {
     return Status::FailedPrecondition(path + ": run kind '" + kind + "' is not known to this build");
   }

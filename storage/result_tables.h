@@ -14,12 +14,15 @@
 namespace sorter::storage {
 
 // Writes `results` (its provenance and run-specific result) with the scenario JSON to
-// `final_path` by write-then-rename.
+// `final_path` by write-then-rename. A sorting result's nozzle log is not part of the
+// message: write the file under a staging name, then append the log with
+// storage/nozzle_log_file.h, which publishes it under the final name.
 Status WriteResultFile(const std::string& final_path, const std::string& job_id, const std::string& run_kind,
                        const std::string& scenario_json, const v1::Results& results);
 
 // Reads a file written by WriteResultFile. `out->job` and `out->result_file` are set from
-// the file's job id and base name.
+// the file's job id and base name. A sorting result comes without its nozzle log
+// (nozzle_log_rows says how many rows it has; page them with NozzleLogReader).
 Status ReadResultFile(const std::string& path, v1::Results* out, std::string* scenario_json = nullptr);
 
 }  // namespace sorter::storage

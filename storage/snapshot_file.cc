@@ -1,6 +1,7 @@
 #include "storage/snapshot_file.h"
 
 #include "storage/hdf5_handle.h"
+#include "storage/hdf5_io.h"
 
 #include <fcntl.h>
 #include <hdf5.h>
@@ -20,43 +21,6 @@ namespace {
 
 constexpr int kSnapshotFormatVersion = 1;
 
-Status H5Error(const std::string& what) { return Status::IoError("hdf5: " + what); }
-Status ErrnoError(const std::string& what) { return Status::IoError(what + ": " + std::strerror(errno)); }
-
-Status Fsync(const std::string& path, int flags) {
-  const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
-  if (fd < 0) return ErrnoError("open " + path + " for fsync");
-  const int rc = ::fsync(fd);
-  ::close(fd);
-  return rc == 0 ? Status::Ok() : ErrnoError("fsync " + path);
-}
-
-// fsync, rename, fsync the folder: the final name appears only complete.
-Status Publish(const std::string& tmp, const std::string& final_path) {
-  if (Status s = Fsync(tmp, O_RDONLY); !s.ok()) return s;
-  if (::rename(tmp.c_str(), final_path.c_str()) != 0) return ErrnoError("rename " + tmp + " to " + final_path);
-  std::string dir = std::filesystem::path(final_path).parent_path().string();
-  return Fsync(dir.empty() ? "." : dir, O_RDONLY | O_DIRECTORY);
-}
-
-Status WriteStringAttribute(hid_t obj, const char* name, const std::string& value) {
-  Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
-  if (!type.ok() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
-    return H5Error("string type");
-  Hid space(H5Screate(H5S_SCALAR), H5Sclose);
-  Hid attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  const char* text = value.c_str();
-  if (!attr.ok() || H5Awrite(attr.get(), type.get(), &text) < 0) return H5Error(std::string("write attribute ") + name);
-  return Status::Ok();
-}
-
-Status WriteNumberAttribute(hid_t obj, const char* name, double value) {
-  Hid space(H5Screate(H5S_SCALAR), H5Sclose);
-  Hid attr(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!attr.ok() || H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0)
-    return H5Error(std::string("write attribute ") + name);
-  return Status::Ok();
-}
 
 Status ReadNumberAttribute(hid_t obj, const char* name, double* out) {
   Hid attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
@@ -198,7 +162,7 @@ Status SnapshotFileWriter::Close() {
     if (H5Fclose(file_) < 0) return H5Error("close " + tmp_path_);
     file_ = -1;
   }
-  if (Status s = Publish(tmp_path_, path_); !s.ok()) return s;
+  if (Status s = PublishFile(tmp_path_, path_); !s.ok()) return s;
   tmp_path_.clear();
   return Status::Ok();
 }
@@ -301,7 +265,7 @@ Status WriteXdmfIndex(const std::string& h5_path, const std::string& xdmf_path, 
     out.close();
     if (!out) return ErrnoError("write " + tmp);
   }
-  return Publish(tmp, xdmf_path);
+  return PublishFile(tmp, xdmf_path);
 }
 
 Status PublishWithSnapshots(const std::string& staged_result, const std::string& snapshot_h5,
@@ -318,7 +282,7 @@ Status PublishWithSnapshots(const std::string& staged_result, const std::string&
     const herr_t flushed = copied < 0 ? -1 : H5Fflush(dst, H5F_SCOPE_GLOBAL);
     if (H5Fclose(dst) < 0 || copied < 0 || flushed < 0) return H5Error("copy /snapshots into " + staged_result);
   }
-  return Publish(staged_result, final_path);
+  return PublishFile(staged_result, final_path);
 }
 
 }  // namespace sorter::storage

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <random>
 #include <string_view>
@@ -40,7 +41,7 @@ constexpr int kMaxPageSize = 1000;
 
 // Append only. An applied migration is never edited: databases in the field already ran
 // it, and the version number is all that records what they ran.
-constexpr std::array<std::string_view, 1> kMigrations = {
+constexpr std::array<std::string_view, 2> kMigrations = {
     // 1: the jobs table.
     R"sql(
 CREATE TABLE jobs (
@@ -77,15 +78,25 @@ CREATE UNIQUE INDEX jobs_tenant_request ON jobs (tenant, request_id) WHERE reque
 CREATE INDEX jobs_queue ON jobs (state, priority DESC, seq);
 CREATE INDEX jobs_tenant_seq ON jobs (tenant, seq);
 )sql",
+    // 2: sweeps, a parent job with one child job per grid point.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN parent_id   TEXT    NOT NULL DEFAULT '';
+ALTER TABLE jobs ADD COLUMN point_index INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE jobs ADD COLUMN child_count INTEGER NOT NULL DEFAULT 0 CHECK (child_count >= 0);
+CREATE INDEX jobs_parent ON jobs (parent_id, state);
+)sql",
 };
 
-// Column order must match ReadRecord().
+// Column order must match ReadRecord(). The last column is a parent's finished children,
+// counted at read time so that a parent's progress can never disagree with its children.
 #define JOB_COLUMNS                                                                     \
   "id, seq, tenant, request_id, kind, label, priority, spec, state, stage, "            \
   "progress_fraction, progress_detail, progress_eta_seconds, progress_step_index, "     \
   "progress_step_count, create_time_us, start_time_us, end_time_us, update_time_us, "   \
   "attempts, max_attempts, worker_id, lease_token, lease_expire_us, cancel_requested, " \
-  "error_code, error_message, result_file"
+  "error_code, error_message, result_file, parent_id, point_index, child_count, "       \
+  "CASE WHEN child_count > 0 THEN (SELECT COUNT(*) FROM jobs AS c "                     \
+  "WHERE c.parent_id = jobs.id AND c.state >= 3) ELSE 0 END"
 
 constexpr const char* kSelectById = "SELECT " JOB_COLUMNS " FROM jobs WHERE id = ?1";
 constexpr const char* kSelectByTenantId =
@@ -97,18 +108,21 @@ constexpr const char* kSelectByRequest =
 constexpr const char* kSelectPage = "SELECT " JOB_COLUMNS
                                     " FROM jobs WHERE tenant = ?1 AND seq > ?2"
                                     " AND (?3 IS NULL OR state = ?3) AND (?4 = '' OR kind = ?4)"
+                                    " AND (?6 = '' OR parent_id = ?6)"
                                     " ORDER BY seq ASC LIMIT ?5";
 constexpr const char* kInsert =
     "INSERT INTO jobs (id, tenant, request_id, kind, label, priority, spec, state, "
-    "create_time_us, update_time_us, max_attempts) "
-    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, 1, ?8, ?8, ?9)";
+    "create_time_us, update_time_us, max_attempts, parent_id, point_index, child_count) "
+    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, 1, ?8, ?8, ?9, ?10, ?11, ?12)";
 constexpr const char* kCancelQueued =
     "UPDATE jobs SET state = 5, cancel_requested = 1, end_time_us = ?2, update_time_us = ?2 "
     "WHERE id = ?1 AND state = 1";
 constexpr const char* kCancelRunning =
     "UPDATE jobs SET cancel_requested = 1, update_time_us = ?2 WHERE id = ?1 AND state = 2";
+// Parents are bookkeeping rows: workers run their children, never them.
 constexpr const char* kNextQueued =
-    "SELECT id FROM jobs WHERE state = 1 ORDER BY priority DESC, seq ASC LIMIT 1";
+    "SELECT id, parent_id FROM jobs WHERE state = 1 AND child_count = 0 "
+    "ORDER BY priority DESC, seq ASC LIMIT 1";
 // A new attempt starts from scratch, so the previous attempt's progress is dropped.
 constexpr const char* kLease =
     "UPDATE jobs SET state = 2, worker_id = ?2, lease_token = ?3, lease_expire_us = ?4, "
@@ -136,9 +150,10 @@ constexpr const char* kFail =
 constexpr const char* kAckCancel =
     "UPDATE jobs SET state = 5, end_time_us = ?3, update_time_us = ?3, lease_token = '', "
     "lease_expire_us = 0 WHERE id = ?1 AND lease_token = ?2 AND state = 2";
+// A RUNNING parent holds no lease (lease_expire_us = 0): it must not look expired.
 constexpr const char* kSelectExpired =
     "SELECT id, attempts, max_attempts, cancel_requested FROM jobs "
-    "WHERE state = 2 AND lease_expire_us < ?1 ORDER BY seq ASC";
+    "WHERE state = 2 AND child_count = 0 AND lease_expire_us < ?1 ORDER BY seq ASC";
 constexpr const char* kExpireToQueued =
     "UPDATE jobs SET state = 1, worker_id = '', lease_token = '', lease_expire_us = 0, "
     "update_time_us = ?2 WHERE id = ?1 AND state = 2";
@@ -149,6 +164,29 @@ constexpr const char* kExpireToCancelled =
     "UPDATE jobs SET state = 5, end_time_us = ?2, update_time_us = ?2, lease_token = '', "
     "lease_expire_us = 0 WHERE id = ?1 AND state = 2";
 constexpr const char* kSelectState = "SELECT state FROM jobs WHERE id = ?1";
+
+// Sweeps.
+constexpr const char* kSelectChildren =
+    "SELECT " JOB_COLUMNS " FROM jobs WHERE parent_id = ?1 ORDER BY point_index ASC";
+// The first lease of any child starts the parent.
+constexpr const char* kStartParent =
+    "UPDATE jobs SET state = 2, stage = 3, start_time_us = CASE WHEN start_time_us = 0 THEN ?2 "
+    "ELSE start_time_us END, update_time_us = ?2 WHERE id = ?1 AND state = 1 AND child_count > 0";
+constexpr const char* kCancelQueuedChildren =
+    "UPDATE jobs SET state = 5, cancel_requested = 1, end_time_us = ?2, update_time_us = ?2 "
+    "WHERE parent_id = ?1 AND state = 1";
+constexpr const char* kCancelRunningChildren =
+    "UPDATE jobs SET cancel_requested = 1, update_time_us = ?2 WHERE parent_id = ?1 AND state = 2";
+constexpr const char* kCancelParent =
+    "UPDATE jobs SET cancel_requested = 1, update_time_us = ?2 WHERE id = ?1 AND state IN (1, 2)";
+constexpr const char* kFinishParent =
+    "UPDATE jobs SET state = ?2, error_code = ?3, error_message = ?4, result_file = ?5, "
+    "stage = 5, end_time_us = ?6, update_time_us = ?6 "
+    "WHERE id = ?1 AND child_count > 0 AND state IN (1, 2) AND NOT EXISTS "
+    "(SELECT 1 FROM jobs AS c WHERE c.parent_id = ?1 AND c.state IN (1, 2))";
+constexpr const char* kSelectFinishableParents =
+    "SELECT p.id FROM jobs AS p WHERE p.child_count > 0 AND p.state IN (1, 2) AND NOT EXISTS "
+    "(SELECT 1 FROM jobs AS c WHERE c.parent_id = p.id AND c.state IN (1, 2)) ORDER BY p.seq ASC";
 
 Status SqliteError(sqlite3* db, int rc, std::string_view what) {
   std::string msg = "sqlite: ";
@@ -211,6 +249,19 @@ void ReadRecord(sqlite3_stmt* st, JobRecord* r) {
   r->error_code = sqlite3_column_int(st, c++);
   r->error_message = ColumnText(st, c++);
   r->result_file = ColumnText(st, c++);
+  r->parent_id = ColumnText(st, c++);
+  r->point_index = sqlite3_column_int(st, c++);
+  r->child_count = sqlite3_column_int(st, c++);
+  const int64_t children_done = sqlite3_column_int64(st, c++);
+  if (r->child_count > 0) {
+    // A parent reports no progress of its own (it never heartbeats): its progress is its
+    // children's, counted by the query.
+    r->progress.step_index = children_done;
+    r->progress.step_count = r->child_count;
+    r->progress.fraction = static_cast<double>(children_done) / r->child_count;
+    r->progress.detail = std::to_string(children_done) + "/" + std::to_string(r->child_count) + " points done";
+    r->progress.eta_seconds = -1.0;
+  }
 }
 
 // A cached statement in use. Resetting on scope exit matters: a statement left mid-step
@@ -303,31 +354,110 @@ class SqliteJobStore final : public JobStore {
         return txn.Commit();
       }
     }
-    // A 64-bit id collision is astronomically unlikely but cheap to survive.
-    for (int attempt = 0;; ++attempt) {
-      const std::string id = "j" + RandomHex(1);
-      Status s = Prepare(kInsert);
-      if (!s.ok()) return s;
-      Stmt st(Cached(kInsert));
-      st.Bind(1, id);
-      st.Bind(2, job.tenant);
-      st.Bind(3, job.request_id);
-      st.Bind(4, job.kind);
-      st.Bind(5, job.label);
-      st.Bind(6, job.priority);
-      st.BindBlob(7, job.spec);
-      st.Bind(8, now_us);
-      st.Bind(9, job.max_attempts);
-      const int rc = st.Step();
-      if (rc == SQLITE_CONSTRAINT_UNIQUE && attempt < 3) continue;
-      if (rc != SQLITE_DONE) return Err(rc, "insert job");
-      bool found = false;
-      if (s = SelectOne(kSelectById, {id}, out, &found); !s.ok()) return s;
-      if (!found) return Status::Internal("inserted job " + id + " not found");
-      break;
+    std::string id;
+    if (Status s = Insert(job, now_us, /*parent_id=*/"", /*point_index=*/-1, /*child_count=*/0, &id); !s.ok()) {
+      return s;
     }
+    bool found = false;
+    if (Status s = SelectOne(kSelectById, {id}, out, &found); !s.ok()) return s;
+    if (!found) return Status::Internal("inserted job " + id + " not found");
     if (created != nullptr) *created = true;
     return txn.Commit();
+  }
+
+  Status CreateWithChildren(const NewJob& parent, const std::vector<NewJob>& children, int64_t now_us,
+                            JobRecord* out, bool* created) override {
+    if (parent.tenant.empty()) return Status::InvalidArgument("tenant is required");
+    if (children.empty()) return Status::InvalidArgument("a parent job needs at least one child");
+    if (children.size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
+      return Status::InvalidArgument("too many children");
+    }
+    if (parent.max_attempts < 1) {
+      return Status::InvalidArgument("max_attempts must be >= 1, got " + std::to_string(parent.max_attempts));
+    }
+    for (size_t i = 0; i < children.size(); ++i) {
+      if (!children[i].request_id.empty()) {
+        return Status::InvalidArgument("child " + std::to_string(i) + ": request_id must be empty");
+      }
+      if (!children[i].tenant.empty() && children[i].tenant != parent.tenant) {
+        return Status::InvalidArgument("child " + std::to_string(i) + ": tenant differs from the parent's");
+      }
+      if (children[i].max_attempts < 1) {
+        return Status::InvalidArgument("child " + std::to_string(i) + ": max_attempts must be >= 1");
+      }
+    }
+    std::lock_guard lock(mu_);
+    // Everything below is one transaction: a failure at any insert rolls back the parent
+    // and every child inserted before it (Txn's destructor).
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    if (!parent.request_id.empty()) {
+      bool found = false;
+      Status s = SelectOne(kSelectByRequest, {parent.tenant, parent.request_id}, out, &found);
+      if (!s.ok()) return s;
+      if (found) {
+        if (created != nullptr) *created = false;
+        return txn.Commit();
+      }
+    }
+    std::string parent_id;
+    if (Status s = Insert(parent, now_us, "", -1, static_cast<int>(children.size()), &parent_id); !s.ok()) {
+      return s;
+    }
+    for (size_t i = 0; i < children.size(); ++i) {
+      NewJob child = children[i];
+      child.tenant = parent.tenant;
+      std::string child_id;
+      if (Status s = Insert(child, now_us, parent_id, static_cast<int>(i), 0, &child_id); !s.ok()) return s;
+    }
+    bool found = false;
+    if (Status s = SelectOne(kSelectById, {parent_id}, out, &found); !s.ok()) return s;
+    if (!found) return Status::Internal("inserted job " + parent_id + " not found");
+    if (Status s = txn.Commit(); !s.ok()) return s;
+    if (created != nullptr) *created = true;
+    return Status::Ok();
+  }
+
+  Status ListChildren(const std::string& parent_id, std::vector<JobRecord>* out) override {
+    out->clear();
+    if (parent_id.empty()) return Status::InvalidArgument("parent id is required");
+    std::lock_guard lock(mu_);
+    if (Status s = Prepare(kSelectChildren); !s.ok()) return s;
+    Stmt st(Cached(kSelectChildren));
+    st.Bind(1, parent_id);
+    int rc;
+    while ((rc = st.Step()) == SQLITE_ROW) ReadRecord(st.get(), &out->emplace_back());
+    if (rc != SQLITE_DONE) return Err(rc, "list children");
+    return Status::Ok();
+  }
+
+  Status FinishParent(const std::string& id, JobState state, int error_code, const std::string& message,
+                      const std::string& result_file, int64_t now_us, bool* finished) override {
+    if (!IsTerminal(state)) return Status::InvalidArgument("a parent finishes in a terminal state");
+    *finished = false;
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    int changes = 0;
+    Status s = Exec(kFinishParent,
+                    {Arg(id), Arg(int64_t{static_cast<int>(state)}), Arg(int64_t{error_code}), Arg(message),
+                     Arg(result_file), Arg(now_us)},
+                    &changes);
+    if (!s.ok()) return s;
+    if (s = txn.Commit(); !s.ok()) return s;
+    *finished = changes > 0;
+    return Status::Ok();
+  }
+
+  Status ListFinishableParents(std::vector<std::string>* ids) override {
+    ids->clear();
+    std::lock_guard lock(mu_);
+    if (Status s = Prepare(kSelectFinishableParents); !s.ok()) return s;
+    Stmt st(Cached(kSelectFinishableParents));
+    int rc;
+    while ((rc = st.Step()) == SQLITE_ROW) ids->push_back(ColumnText(st.get(), 0));
+    if (rc != SQLITE_DONE) return Err(rc, "list finishable parents");
+    return Status::Ok();
   }
 
   Status Get(const std::string& tenant, const std::string& id, JobRecord* out) override {
@@ -368,6 +498,7 @@ class SqliteJobStore final : public JobStore {
     st.Bind(4, filter.kind);
     // One extra row tells whether another page exists without a COUNT query.
     st.Bind(5, page_size + 1);
+    st.Bind(6, filter.parent_id);
 
     out->jobs.clear();
     out->next_after_seq = 0;
@@ -394,6 +525,16 @@ class SqliteJobStore final : public JobStore {
     Status s = SelectOne(kSelectByTenantId, {id, tenant}, out, &found);
     if (!s.ok()) return s;
     if (!found) return NotFound(id);
+    if (out->child_count > 0 && !IsTerminal(out->state)) {
+      // A parent: its children follow the single-job rules, the parent itself only records
+      // the request (it ends in FinishParent once the running children have stopped).
+      int changes = 0;
+      for (const char* sql : {kCancelQueuedChildren, kCancelRunningChildren, kCancelParent}) {
+        if (s = Exec(sql, {Arg(id), Arg(now_us)}, &changes); !s.ok()) return s;
+      }
+      if (s = SelectOne(kSelectById, {id}, out, &found); !s.ok()) return s;
+      return txn.Commit();
+    }
     const char* sql = nullptr;
     if (out->state == JobState::kQueued) sql = kCancelQueued;
     if (out->state == JobState::kRunning) sql = kCancelRunning;
@@ -414,7 +555,7 @@ class SqliteJobStore final : public JobStore {
     Txn txn(this);
     if (Status s = txn.Begin(); !s.ok()) return s;
 
-    std::string id;
+    std::string id, parent_id;
     {
       if (Status s = Prepare(kNextQueued); !s.ok()) return s;
       Stmt st(Cached(kNextQueued));
@@ -422,6 +563,7 @@ class SqliteJobStore final : public JobStore {
       if (rc == SQLITE_DONE) return txn.Commit();
       if (rc != SQLITE_ROW) return Err(rc, "select next queued job");
       id = ColumnText(st.get(), 0);
+      parent_id = ColumnText(st.get(), 1);
     }
     const std::string token = RandomHex(2);
     int changes = 0;
@@ -430,6 +572,9 @@ class SqliteJobStore final : public JobStore {
                      Arg(now_us), Arg(int64_t{kStagePreparing})},
                     &changes);
     if (!s.ok()) return s;
+    if (!parent_id.empty()) {
+      if (s = Exec(kStartParent, {Arg(parent_id), Arg(now_us)}, &changes); !s.ok()) return s;
+    }
     JobRecord rec;
     bool found = false;
     if (s = SelectOne(kSelectById, {id}, &rec, &found); !s.ok()) return s;
@@ -446,6 +591,8 @@ class SqliteJobStore final : public JobStore {
       return Status::InvalidArgument("progress fraction must be finite");
     }
     if (lease_duration_us <= 0) return Status::InvalidArgument("lease duration must be > 0");
+    // A parent holds no lease and its token is empty: an empty token must never match.
+    if (lease_token.empty()) return Status::FailedPrecondition("lease on job " + id + " is not held (no token)");
     const double eta = std::isfinite(progress.eta_seconds) ? progress.eta_seconds : -1.0;
     std::lock_guard lock(mu_);
     Txn txn(this);
@@ -480,19 +627,19 @@ class SqliteJobStore final : public JobStore {
 
   Status Complete(const std::string& id, const std::string& lease_token,
                   const std::string& result_file, int64_t now_us) override {
-    return FencedUpdate(kComplete, id, {Arg(id), Arg(lease_token), Arg(result_file), Arg(now_us)});
+    return FencedUpdate(kComplete, id, lease_token, {Arg(id), Arg(lease_token), Arg(result_file), Arg(now_us)});
   }
 
   Status Fail(const std::string& id, const std::string& lease_token, int error_code,
               const std::string& message, int64_t now_us) override {
     return FencedUpdate(
-        kFail, id,
+        kFail, id, lease_token,
         {Arg(id), Arg(lease_token), Arg(int64_t{error_code}), Arg(message), Arg(now_us)});
   }
 
   Status AcknowledgeCancel(const std::string& id, const std::string& lease_token,
                            int64_t now_us) override {
-    return FencedUpdate(kAckCancel, id, {Arg(id), Arg(lease_token), Arg(now_us)});
+    return FencedUpdate(kAckCancel, id, lease_token, {Arg(id), Arg(lease_token), Arg(now_us)});
   }
 
   Status ExpireLeases(int64_t now_us, std::vector<std::string>* expired_ids) override {
@@ -583,6 +730,34 @@ class SqliteJobStore final : public JobStore {
     bool open_ = false;
   };
 
+  // Inserts one QUEUED row under a fresh id; runs inside the caller's transaction.
+  Status Insert(const NewJob& job, int64_t now_us, const std::string& parent_id, int point_index, int child_count,
+                std::string* id_out) {
+    if (Status s = Prepare(kInsert); !s.ok()) return s;
+    // A 64-bit id collision is astronomically unlikely but cheap to survive.
+    for (int attempt = 0;; ++attempt) {
+      const std::string id = "j" + RandomHex(1);
+      Stmt st(Cached(kInsert));
+      st.Bind(1, id);
+      st.Bind(2, job.tenant);
+      st.Bind(3, job.request_id);
+      st.Bind(4, job.kind);
+      st.Bind(5, job.label);
+      st.Bind(6, job.priority);
+      st.BindBlob(7, job.spec);
+      st.Bind(8, now_us);
+      st.Bind(9, job.max_attempts);
+      st.Bind(10, parent_id);
+      st.Bind(11, point_index);
+      st.Bind(12, child_count);
+      const int rc = st.Step();
+      if (rc == SQLITE_CONSTRAINT_UNIQUE && attempt < 3) continue;
+      if (rc != SQLITE_DONE) return Err(rc, "insert job");
+      *id_out = id;
+      return Status::Ok();
+    }
+  }
+
   Status Err(int rc, std::string_view what) const {
     return SqliteError(db_, rc, path_ + ": " + std::string(what));
   }
@@ -640,7 +815,10 @@ class SqliteJobStore final : public JobStore {
 
   // Complete/Fail/AcknowledgeCancel: the update only matches while the caller's token is
   // the current one, so a worker whose lease lapsed cannot touch a re-leased job.
-  Status FencedUpdate(const char* sql, const std::string& id, std::initializer_list<Arg> args) {
+  Status FencedUpdate(const char* sql, const std::string& id, const std::string& lease_token,
+                      std::initializer_list<Arg> args) {
+    // A parent holds no lease and its token is empty: an empty token must never match.
+    if (lease_token.empty()) return Status::FailedPrecondition("lease on job " + id + " is not held (no token)");
     std::lock_guard lock(mu_);
     Txn txn(this);
     if (Status s = txn.Begin(); !s.ok()) return s;

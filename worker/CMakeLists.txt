@@ -23,3 +23,8 @@ set_target_properties(sorter-worker sorter-sim PROPERTIES RUNTIME_OUTPUT_DIRECTO
 # The scene run kind (run_scene.cc) and particle snapshots (also used by transport runs).
 target_sources(sorter_worker_lib PRIVATE scene_convert.cc scene_result_convert.cc snapshot_output.cc)
 target_link_libraries(sorter_worker_lib PUBLIC sorter_dem_scene sorter_snapshot_file)
+
+# The sorting run kind (run_sorting.cc): the engine's sorting run and the result file's
+# nozzle log.
+target_sources(sorter_worker_lib PRIVATE sorting_convert.cc sorting_result_convert.cc run_sorting.cc)
+target_link_libraries(sorter_worker_lib PUBLIC sorter_sorting_run sorter_nozzle_log_file)

@@ -77,9 +77,13 @@ Status RunScenario(const v1::Scenario& scenario, const RunRequest& request, engi
     case v1::Scenario::kAdjustment: return RunAdjustmentJob(scenario, request, observer, results);
     case v1::Scenario::kTransport: return RunTransportJob(scenario, request, observer, results);
     case v1::Scenario::kScene: return RunSceneJob(scenario, request, observer, results);
+    case v1::Scenario::kSortingRun: return RunSortingJob(scenario, request, observer, results);
+    // The server never hands out a sweep's parent: its points run as sorting jobs.
+    case v1::Scenario::kSweep:
+      return Status::InvalidArgument("scenario.sweep: a sweep does not run on a worker; its points run as sorting jobs");
     case v1::Scenario::RUN_NOT_SET: break;
   }
-  return Status::InvalidArgument("scenario.run: required; supported kinds: adjustment, transport, scene");
+  return Status::InvalidArgument("scenario.run: required; supported kinds: adjustment, transport, scene, sorting");
 }
 
 }  // namespace sorter::worker

@@ -1,6 +1,6 @@
 // What every run kind's job does the same way: engine errors to statuses, provenance,
 // and the result file with the effective scenario (worker/job_runner.cc dispatches to
-// run_adjustment.cc, run_transport.cc, run_scene.cc).
+// run_adjustment.cc, run_transport.cc, run_scene.cc, run_sorting.cc).
 #pragma once
 
 #include <string>
@@ -33,5 +33,7 @@ Status RunTransportJob(const v1::Scenario& scenario, const RunRequest& request, 
                        v1::Results* results);
 Status RunSceneJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                    v1::Results* results);
+Status RunSortingJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+                     v1::Results* results);
 
 }  // namespace sorter::worker

@@ -39,6 +39,7 @@ std::string RunKindOf(const v1::Scenario& s) {
     case v1::Scenario::kAdjustment: return "adjustment";
     case v1::Scenario::kTransport: return "transport";
     case v1::Scenario::kScene: return "scene";
+    case v1::Scenario::kSortingRun: return "sorting";
     default: return "";
   }
 }
@@ -149,6 +150,20 @@ bool ToAdjustmentStudyConfig(const v1::Scenario& s, engine::AdjustmentStudyConfi
 
 #undef SORTER_OR
 
+void SetAnalyticTwinJet(const engine::TwinJetConfig& jet, v1::AnalyticTwinJet* j) {
+  j->set_supply_pressure_gauge(jet.supply_pressure_gauge);
+  j->set_ambient_pressure(jet.ambient_pressure);
+  j->set_supply_temperature(jet.supply_temperature);
+  j->set_exit_velocity(jet.exit_velocity > 0.0 ? jet.exit_velocity
+                                               : engine::OutletExitVelocity(jet.supply_pressure_gauge,
+                                                                            jet.ambient_pressure, jet.supply_temperature));
+  j->set_decay_constant(jet.decay_constant);
+  j->set_spread_rate(jet.spread_rate);
+  j->set_virtual_origin(jet.virtual_origin);
+  j->set_field_length(jet.field_length);
+  j->set_cutoff_fraction(jet.cutoff_fraction);
+}
+
 v1::Scenario FromAdjustmentStudyConfig(const engine::AdjustmentStudyConfig& c, const v1::Scenario& original) {
   v1::Scenario s;
   s.set_name(original.name());
@@ -181,19 +196,7 @@ v1::Scenario FromAdjustmentStudyConfig(const engine::AdjustmentStudyConfig& c, c
   ac->set_opening_width(c.accept.opening_width);
   ac->set_depth(c.accept.depth);
 
-  v1::AnalyticTwinJet* j = s.mutable_jet()->mutable_analytic_twin_jet();
-  j->set_supply_pressure_gauge(c.jet.supply_pressure_gauge);
-  j->set_ambient_pressure(c.jet.ambient_pressure);
-  j->set_supply_temperature(c.jet.supply_temperature);
-  j->set_exit_velocity(c.jet.exit_velocity > 0.0 ? c.jet.exit_velocity
-                                                 : engine::OutletExitVelocity(c.jet.supply_pressure_gauge,
-                                                                              c.jet.ambient_pressure,
-                                                                              c.jet.supply_temperature));
-  j->set_decay_constant(c.jet.decay_constant);
-  j->set_spread_rate(c.jet.spread_rate);
-  j->set_virtual_origin(c.jet.virtual_origin);
-  j->set_field_length(c.jet.field_length);
-  j->set_cutoff_fraction(c.jet.cutoff_fraction);
+  SetAnalyticTwinJet(c.jet, s.mutable_jet()->mutable_analytic_twin_jet());
 
   for (const engine::MaterialSpec& m : c.materials) {
     v1::Material* pm = s.add_materials();

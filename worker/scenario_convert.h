@@ -19,6 +19,9 @@ namespace sorter::worker {
 bool ToAdjustmentStudyConfig(const v1::Scenario& scenario, engine::AdjustmentStudyConfig* out, std::string* error);
 
 // The scenario that describes `config` completely (all optional fields present).
+// The jet as the scenario spells it (the exit velocity written out even when derived).
+void SetAnalyticTwinJet(const engine::TwinJetConfig& jet, v1::AnalyticTwinJet* out);
+
 v1::Scenario FromAdjustmentStudyConfig(const engine::AdjustmentStudyConfig& config, const v1::Scenario& original);
 
 // "adjustment", or "" when no run kind is set.

@@ -31,6 +31,22 @@ const v1::Material* FindMaterial(const v1::Scenario& s, const std::string& name)
 
 }  // namespace
 
+engine::geometry::SorterSceneGeometryConfig SorterGeometryOf(const v1::Scenario& s) {
+  engine::geometry::SorterSceneGeometryConfig g;
+  const v1::Belt& belt = s.sorter().belt();
+  g.belt_length = SORTER_OR(belt, length, g.belt_length);
+  g.belt_width = SORTER_OR(belt, width, g.belt_width);
+  g.side_wall_height = SORTER_OR(belt, side_wall_height, g.side_wall_height);
+  g.belt_material = "CB";
+  g.wall_material = "SW";
+  const v1::Chute& ch = s.sorter().chute();
+  g.chute_length = SORTER_OR(ch, length, g.chute_length);
+  g.chute_angle_deg = SORTER_OR(ch, angle_deg, g.chute_angle_deg);
+  g.chute_lower_edge_x = SORTER_OR(ch, lower_edge_x, g.chute_lower_edge_x);
+  g.chute_lower_edge_z = SORTER_OR(ch, lower_edge_z, g.chute_lower_edge_z);
+  return g;
+}
+
 v1::TransportRun EffectiveTransportFeeds(const v1::Scenario& s) {
   v1::TransportRun out;
   if (s.transport().feed_size() == 0) {
@@ -60,18 +76,7 @@ bool ToTransportStudyConfig(const v1::Scenario& s, engine::dem::TransportStudyCo
   c.threads = static_cast<int>(SORTER_OR(s, threads, 0u));
   c.gravity = SORTER_OR(s, gravity, c.gravity);
 
-  engine::geometry::SorterSceneGeometryConfig& g = c.geometry;
-  const v1::Belt& belt = s.sorter().belt();
-  g.belt_length = SORTER_OR(belt, length, g.belt_length);
-  g.belt_width = SORTER_OR(belt, width, g.belt_width);
-  g.side_wall_height = SORTER_OR(belt, side_wall_height, g.side_wall_height);
-  g.belt_material = "CB";
-  g.wall_material = "SW";
-  const v1::Chute& ch = s.sorter().chute();
-  g.chute_length = SORTER_OR(ch, length, g.chute_length);
-  g.chute_angle_deg = SORTER_OR(ch, angle_deg, g.chute_angle_deg);
-  g.chute_lower_edge_x = SORTER_OR(ch, lower_edge_x, g.chute_lower_edge_x);
-  g.chute_lower_edge_z = SORTER_OR(ch, lower_edge_z, g.chute_lower_edge_z);
+  c.geometry = SorterGeometryOf(s);
 
   if (t.belt_velocities_size() > 0) c.belt_velocities.assign(t.belt_velocities().begin(), t.belt_velocities().end());
   if (t.mass_flows_size() > 0) c.mass_flows.assign(t.mass_flows().begin(), t.mass_flows().end());

@@ -17,6 +17,10 @@ namespace sorter::worker {
 // Feed defaults (transport.proto): no feed entries = every scenario material in equal
 // mass shares; clump_library = the material's name; pair_code by library ("B" for brick,
 // "SB" for sand_lime_brick). Returns the feed with every field spelled out.
+// The belt and chute of Scenario.sorter with their defaults; belt_velocity is left at its
+// default (each run kind sets its own), the wall materials are "CB" and "SW".
+engine::geometry::SorterSceneGeometryConfig SorterGeometryOf(const v1::Scenario& scenario);
+
 v1::TransportRun EffectiveTransportFeeds(const v1::Scenario& scenario);
 
 // Each material's clump library is the built-in one; a material's explicit density (when

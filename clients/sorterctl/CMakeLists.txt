@@ -9,6 +9,10 @@ add_library(sorterctl_lib STATIC
   result_tables_format.cc
   rpc_error.cc
   scenario_file.cc
+  number_format.cc
+  sweep_format.cc
+  sorting_format.cc
+  activations_command.cc
   terminal.cc
   text_table.cc
   text_width.cc

@@ -96,7 +96,10 @@ int RunSubmit(Stub& stub, const GlobalOptions& global, const SubmitOptions& opti
 
   const WatchOutcome outcome = WatchToEnd(stub, job.id(), console, human);
   if (!outcome.finished) return outcome.exit_code;
-  if (options.results && outcome.job.state() == v1::JOB_STATE_SUCCEEDED) {
+  // A sweep that ended with failed or cancelled points still has its table.
+  const bool has_results = outcome.job.state() == v1::JOB_STATE_SUCCEEDED ||
+                           (outcome.job.run_kind() == "sweep" && !outcome.job.result_file().empty());
+  if (options.results && has_results) {
     if (!json) console.out << '\n';
     const int rc = FetchAndPrintResults(stub, global, job.id(), options.format, console);
     if (rc != exit_code::kOk) return rc;
@@ -141,6 +144,7 @@ int RunList(Stub& stub, const GlobalOptions& global, const ListOptions& options,
   request.set_page_size(options.page_size);
   request.set_page_token(options.page_token);
   request.set_filter(BuildListFilter(options.state, options.kind));
+  request.set_parent(options.parent);
 
   v1::ListJobsResponse all;
   while (true) {

@@ -34,7 +34,8 @@ struct SubmitOptions {
 };
 
 // In table format prints "job <id> queued" (then the watch's final line and the result
-// tables). In json format stdout holds a single JSON document (the results with --results,
+// tables). A sweep's bar follows its points ("12/40 points done"); with --results its table
+// is printed also when some points failed or it was cancelled. In json format stdout holds a single JSON document (the results with --results,
 // else the last Job) and the human-readable lines go to stderr.
 int RunSubmit(Stub& stub, const GlobalOptions& global, const SubmitOptions& options, const Console& console);
 
@@ -45,6 +46,7 @@ int RunGet(Stub& stub, const GlobalOptions& global, const std::string& id, Forma
 struct ListOptions {
   std::string state;        // "succeeded", "SUCCEEDED" or "JOB_STATE_SUCCEEDED"
   std::string kind;         // "adjustment"
+  std::string parent;       // only the points of this sweep ("jobs/ID" or ID); empty = all jobs
   int page_size = 0;        // 0: the server's default
   std::string page_token;
   bool all = false;         // follow next_page_token to the end

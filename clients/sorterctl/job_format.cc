@@ -85,6 +85,7 @@ std::string FormatJobDetails(const v1::Job& job) {
       {"ended", FormatTimestamp(job.end_time())},
       {"attempts", std::to_string(job.attempts())},
   };
+  if (!job.parent().empty()) rows.emplace_back("sweep", job.parent() + ", point " + std::to_string(job.point_index()));
   if (!job.result_file().empty()) rows.emplace_back("result file", job.result_file());
   if (job.has_error()) rows.emplace_back("error", StatusCodeName(job.error().code()) + ": " + job.error().message());
   if (job.cancel_requested()) rows.emplace_back("cancel", "requested");

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "clients/sorterctl/activations_command.h"
 #include "clients/sorterctl/channel.h"
 #include "clients/sorterctl/commands.h"
 #include "clients/sorterctl/rpc_error.h"
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
   CLI::App* list_cmd = app.add_subcommand("list", "List jobs, oldest first");
   list_cmd->add_option("--state", list.state, "Only jobs in this state (e.g. SUCCEEDED)");
   list_cmd->add_option("--kind", list.kind, "Only jobs of this run kind (e.g. adjustment)");
+  list_cmd->add_option("--parent", list.parent, "Only the points (child jobs) of this sweep, in grid order");
   list_cmd->add_option("--page-size", list.page_size, "Jobs per page (server default 50, at most 1000)");
   list_cmd->add_option("--page-token", list.page_token, "Continue from a previous page");
   list_cmd->add_flag("--all", list.all, "Follow the pages to the end");
@@ -72,13 +74,25 @@ int main(int argc, char** argv) {
   cancel_cmd->add_option("id", id, "Job id")->required();
   cancel_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunCancel(stub, global, id, console); }; });
 
-  CLI::App* results_cmd = app.add_subcommand("results", "Print the results of a succeeded job");
+  CLI::App* results_cmd =
+      app.add_subcommand("results", "Print the results of a succeeded job (of a sweep: once it ended)");
   results_cmd->add_option("id", id, "Job id")->required();
   results_cmd->add_option("--format", format, "Output format")
       ->check(CLI::IsMember({"table", "json", "csv"}))
       ->capture_default_str();
   results_cmd->callback([&] {
     run = [&](cli::Stub& stub) { return cli::RunResults(stub, global, id, cli::ParseFormat(format), console); };
+  });
+
+  cli::ActivationsOptions activations;
+  CLI::App* activations_cmd =
+      app.add_subcommand("activations", "Print the nozzle log (every nozzle command) of a succeeded sorting job");
+  activations_cmd->add_option("job", activations.job, "Job id")->required();
+  activations_cmd->add_option("--nozzle", activations.nozzle, "Only this nozzle's commands (0-based along y)")
+      ->check(CLI::NonNegativeNumber);
+  activations_cmd->add_flag("--csv", activations.csv, "CSV with the proto field names (times in s)");
+  activations_cmd->callback([&] {
+    run = [&](cli::Stub& stub) { return cli::RunActivations(stub, global, activations, console); };
   });
 
   CLI::App* caps_cmd = app.add_subcommand("capabilities", "Show what the service can run");

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <vector>
 
+#include "clients/sorterctl/sorting_format.h"
+#include "clients/sorterctl/sweep_format.h"
 #include "clients/sorterctl/text_table.h"
 
 namespace sorter::cli {
@@ -232,6 +234,10 @@ std::string FormatResultsText(const v1::Results& results) {
     if (!wp.empty()) out += "\n" + wp;
   } else if (results.has_transport()) {
     out += FormatTransportTables(results.transport());
+  } else if (results.has_sweep()) {
+    out += FormatSweepTable(results.sweep());
+  } else if (results.has_sorting()) {
+    out += FormatSortingTables(results.sorting());
   } else {
     out += "(no result tables for this run kind)\n";
   }
@@ -268,6 +274,8 @@ std::string FormatTransportEdgeCsv(const v1::TransportResult& result) {
 
 std::string FormatResultsCsv(const v1::Results& results) {
   if (results.has_transport()) return FormatTransportEdgeCsv(results.transport());
+  if (results.has_sweep()) return FormatSweepCsv(results.sweep());
+  if (results.has_sorting()) return FormatSortingRatesCsv(results.sorting());
   return FormatAdjustmentCsv(results.adjustment());
 }
 

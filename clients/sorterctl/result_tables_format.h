@@ -36,7 +36,8 @@ std::string FormatAdjustmentCsv(const v1::AdjustmentResult& result);
 // The proto field names of TransportEdgeRow, then one line per edge row (SI units).
 std::string FormatTransportEdgeCsv(const v1::TransportResult& result);
 
-// `results --format csv` for any run kind: the adjustment table, or the transport edge table.
+// `results --format csv` for any run kind: the adjustment table, or the transport edge table
+// (a sorting job: its rates table, sorting_format.h).
 std::string FormatResultsCsv(const v1::Results& results);
 
 }  // namespace sorter::cli

@@ -74,6 +74,7 @@ AdjustmentModel MakeAdjustmentModel(const AdjustmentStudyConfig& c, const Materi
   m.opening_margin = c.opening_margin;
   m.particles = FlightParticles(RepresentativeParticles(material));
   m.particle_velocity = ParticleVelocity(material, belt_velocity);
+  m.start_height = c.start_height;
   return m;
 }
 

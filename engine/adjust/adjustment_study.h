@@ -60,6 +60,7 @@ struct AdjustmentStudyConfig {
   ObjectivePenalties penalties;
   double target_outlet_distance = 0.03;  // m
   double clearance = 0.005;              // m
+  double start_height = 0.0;             // m, centre of mass above the belt at the edge (objective.h)
   double opening_margin = 0.005;         // m
   GeometryBounds geometry_bounds;
   TimingBounds timing_bounds;

@@ -11,7 +11,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kClearanceSamples = 32;
 
 Parabola Undeflected(const AdjustmentModel& model) {
-  return {Eigen::Vector2d::Zero(), Eigen::Vector2d(model.particle_velocity, 0.0), model.physics.gravity};
+  return {Eigen::Vector2d(0.0, model.start_height), Eigen::Vector2d(model.particle_velocity, 0.0),
+          model.physics.gravity};
 }
 
 // First t > 0 at which the parabola crosses the jet axis in front of the outlet.
@@ -106,6 +107,7 @@ std::vector<FlightResult> FlyAll(const AdjustmentModel& model, const PlacedSorte
   FlightSetup setup;
   setup.jet = &placed.jet;
   setup.opening = placed.opening;
+  setup.start_position = {0.0, model.start_height};
   setup.start_velocity = {model.particle_velocity, 0.0};
   if (timing) {
     setup.jet_open_time = placed.edge_time + timing->offset;

@@ -56,6 +56,10 @@ struct AdjustmentModel {
   double opening_margin = 0.005;         // m, O.2 window inside each opening edge
   std::vector<Particle2D> particles;
   double particle_velocity = 1.0;        // m/s leaving the belt edge, horizontal
+  // m, height of the centre of mass above the belt surface at the edge. 0 in the seed's
+  // model; the 3D sorting run sets the height at which its particles ride (half their
+  // smallest dimension), so that the paths it optimises are the ones it flies.
+  double start_height = 0.0;
 };
 
 struct GeometryDelta {

@@ -1,5 +1,6 @@
 #include "engine/geometry/sorter_scene_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -28,6 +29,9 @@ Status Validate(const SorterSceneGeometryConfig& c) {
   }
   if (!std::isfinite(c.chute_lower_edge_x) || !std::isfinite(c.chute_lower_edge_z) || c.chute_lower_edge_z < 0.0) {
     return Status::InvalidArgument("chute_lower_edge_x must be finite and chute_lower_edge_z finite and >= 0");
+  }
+  if (c.chute_side_walls && (!std::isfinite(c.chute_side_wall_height) || !(c.chute_side_wall_height > 0.0))) {
+    return Status::InvalidArgument("chute_side_wall_height must be a finite value > 0");
   }
   if (c.belt_material.empty() || c.wall_material.empty()) {
     return Status::InvalidArgument("belt_material and wall_material must be named");
@@ -73,7 +77,25 @@ Status BuildSorterSceneGeometry(const SorterSceneGeometryConfig& c, SceneWalls* 
                                PlateSides::kOneSided,
                                Props(kChuteWallId, "chute", c.wall_material, Eigen::Vector3d::Zero())));
 
-  // TODO(containers): reject and accept containers (open boxes, box.h) and the splitter.
+  if (c.chute_side_walls) {
+    // From the chute's upstream end to the belt side walls' upstream end (they overlap
+    // the belt's walls where the chute reaches over the belt, which is harmless: both
+    // are the same two-sided sheet material).
+    const double x_lo = c.chute_lower_edge_x - c.chute_length * std::cos(a);
+    const double x_hi = std::max(-c.belt_length, c.chute_lower_edge_x);
+    const double z_hi = c.chute_lower_edge_z + c.chute_length * std::sin(a) + c.chute_side_wall_height;
+    const double hx = 0.5 * (x_hi - x_lo), hz = 0.5 * z_hi, xm = 0.5 * (x_lo + x_hi);
+    if (hx > 0.0) {
+      w.plates.push_back(MakePlate({xm, 0.0, hz}, ex, -ez, hx, hz, PlateSides::kTwoSided,
+                                   Props(kLeftChuteSideWallId, "chute_side_wall_y0", c.wall_material,
+                                         Eigen::Vector3d::Zero())));
+      w.plates.push_back(MakePlate({xm, c.belt_width, hz}, ex, ez, hx, hz, PlateSides::kTwoSided,
+                                   Props(kRightChuteSideWallId, "chute_side_wall_yW", c.wall_material,
+                                         Eigen::Vector3d::Zero())));
+    }
+  }
+  // The containers are not walls: the sorting run catches particles at their openings
+  // (engine/sorting/run/container_capture.h).
   for (const Plate& p : w.plates) {
     if (Status s = ValidatePlate(p); !s.ok()) return s;
   }

@@ -16,10 +16,8 @@
 // free side up and downstream. The side walls are two-sided thin sheets: a particle that
 // hops over one must not be pushed back through it.
 //
-// Not here yet: the reject and accept containers and the splitter (PHYSICS.md §1 "open
-// box"; AppendBoxPlates in box.h builds them once their placements are wired from
-// engine/adjust/sorter_geometry_2d.h), and the feed inlet, which is a spawn region, not
-// a wall.
+// Not walls: the reject and accept containers, which the sorting run models as capture
+// openings (engine/sorting/run/container_capture.h), and the feed inlet, a spawn region.
 #pragma once
 
 #include <string>
@@ -47,6 +45,14 @@ struct SorterSceneGeometryConfig {
   double chute_angle_deg = 45.0;     // deg below horizontal, in (0, 90). Default 45
   double chute_lower_edge_x = -0.50; // m. Default -0.50
   double chute_lower_edge_z = 0.02;  // m above the belt surface, >= 0. Default 0.02
+
+  // Side walls along the chute as well (both sides, from the belt surface to
+  // chute_side_wall_height above the chute's upper edge, over the chute's x range up to
+  // the belt's side walls). Off by default: the transport study of docs/transport-fig8
+  // ran without them and lost ~4 % of the 500 g/s feed over the chute's open sides; the
+  // sorting run switches them on so that every fed particle reaches the belt.
+  bool chute_side_walls = false;
+  double chute_side_wall_height = 0.10;  // m above the chute's upper edge, > 0. Default 0.10
 };
 
 SorterSceneGeometryConfig DefaultSorterSceneGeometryConfig();
@@ -62,6 +68,8 @@ inline constexpr WallId kBeltWallId{0};
 inline constexpr WallId kLeftSideWallId{1};   // y = 0
 inline constexpr WallId kRightSideWallId{2};  // y = belt_width
 inline constexpr WallId kChuteWallId{3};
+inline constexpr WallId kLeftChuteSideWallId{4};   // only with chute_side_walls
+inline constexpr WallId kRightChuteSideWallId{5};
 
 // InvalidArgument naming the field when a value is outside its documented range.
 Status BuildSorterSceneGeometry(const SorterSceneGeometryConfig& config, SceneWalls* out);

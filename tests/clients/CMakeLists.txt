@@ -11,3 +11,13 @@ gtest_discover_tests(clients_tests DISCOVERY_TIMEOUT 30)
 add_executable(transport_clients_tests transport_format_test.cc)
 target_link_libraries(transport_clients_tests PRIVATE sorterctl_lib GTest::gtest_main)
 gtest_discover_tests(transport_clients_tests DISCOVERY_TIMEOUT 30)
+
+# sorterctl's sweep table and CSV (clients/sorterctl/sweep_format.h).
+add_executable(sweep_clients_tests sweep_format_test.cc)
+target_link_libraries(sweep_clients_tests PRIVATE sorterctl_lib GTest::gtest_main)
+gtest_discover_tests(sweep_clients_tests DISCOVERY_TIMEOUT 30)
+
+# sorterctl's sorting tables, rates CSV and nozzle log (clients/sorterctl/sorting_format.h).
+add_executable(sorting_clients_tests sorting_format_test.cc)
+target_link_libraries(sorting_clients_tests PRIVATE sorterctl_lib GTest::gtest_main)
+gtest_discover_tests(sorting_clients_tests DISCOVERY_TIMEOUT 30)

@@ -5,3 +5,21 @@ set_tests_properties(plot_adjustment PROPERTIES TIMEOUT 120)
 add_test(NAME plot_transport
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_transport_test.sh $<TARGET_FILE:sorter-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(plot_transport PROPERTIES TIMEOUT 300)
+
+add_test(NAME plot_sorting
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_sorting_test.sh $<TARGET_FILE:sorter-sim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(plot_sorting PROPERTIES TIMEOUT 120)
+
+# The Python client package and the nightly sweep script against a real sorterd
+# (clients/python/sorter_client, clients/python/nightly_sweep.py).
+if(TARGET sorterd AND TARGET sorter_python_stubs)
+  set(_sorter_py_env
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/clients/python"
+    "SORTERD=$<TARGET_FILE:sorterd>"
+    "SORTER_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios"
+    "SORTER_CLIENTS=${PROJECT_SOURCE_DIR}/clients/python")
+  add_test(NAME python_sorter_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sorter_client_test.py)
+  add_test(NAME python_nightly_regression COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/nightly_regression_test.py)
+  set_tests_properties(python_sorter_client python_nightly_regression PROPERTIES TIMEOUT 120
+    ENVIRONMENT "${_sorter_py_env}")
+endif()

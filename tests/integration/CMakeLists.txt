@@ -19,6 +19,17 @@ if(TARGET sorterd AND TARGET sorterctl)
     SORTERD_PATH="$<TARGET_FILE:sorterd>"
     SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
   gtest_discover_tests(e2e_transport_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 300)
+
+  # The sorting run kind end to end (scenarios/small_sorting.json, a few seconds of DEM),
+  # ListActivations and sorterctl's `results` and `activations`.
+  add_executable(e2e_sorting_tests server_process.cc e2e_sorting_test.cc)
+  target_link_libraries(e2e_sorting_tests PRIVATE sorter_worker_lib sorter_proto GTest::gtest_main)
+  add_dependencies(e2e_sorting_tests sorterd sorter-worker sorterctl)
+  target_compile_definitions(e2e_sorting_tests PRIVATE
+    SORTERCTL_PATH="$<TARGET_FILE:sorterctl>"
+    SORTERD_PATH="$<TARGET_FILE:sorterd>"
+    SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  gtest_discover_tests(e2e_sorting_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 120)
 endif()
 
 # The scene run kind through the sorter-sim binary (scenarios/scenes).
@@ -31,4 +42,31 @@ if(TARGET sorter-sim)
     SORTER_SIM_PATH="$<TARGET_FILE:sorter-sim>"
     SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
   gtest_discover_tests(scene_sim_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 300)
+endif()
+
+# The sweep run kind end to end: scenarios/small_sweep.json on real processes, cancel, and
+# the aggregation a restarted sorterd finishes (the store is edited while it is down).
+if(TARGET sorterd AND TARGET sorterctl)
+  add_executable(e2e_sweep_tests server_process.cc e2e_sweep_test.cc)
+  target_link_libraries(e2e_sweep_tests PRIVATE sorter_storage sorter_proto GTest::gtest_main)
+  target_include_directories(e2e_sweep_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(e2e_sweep_tests sorterd sorter-worker sorterctl)
+  target_compile_definitions(e2e_sweep_tests PRIVATE
+    SORTERD_PATH="$<TARGET_FILE:sorterd>"
+    SORTERCTL_PATH="$<TARGET_FILE:sorterctl>"
+    SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  gtest_discover_tests(e2e_sweep_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 300)
+endif()
+
+# The dashboard in headless Chromium against a real sorterd holding a finished
+# small_sorting job: the numbers shown against GetResults/ListActivations, and
+# screenshots into the build folder (scripts/dashboard_screenshots.sh writes docs/).
+find_program(SORTER_CHROMIUM NAMES chromium chromium-browser)
+if(TARGET sorterd AND TARGET sorter_python_stubs AND SORTER_CHROMIUM)
+  add_test(NAME dashboard_browser
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_browser_test.py
+            --sorterd $<TARGET_FILE:sorterd> --scenarios ${PROJECT_SOURCE_DIR}/scenarios
+            --out ${CMAKE_CURRENT_BINARY_DIR}/dashboard_screenshots)
+  set_tests_properties(dashboard_browser PROPERTIES LABELS browser TIMEOUT 60
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/clients/python")
 endif()

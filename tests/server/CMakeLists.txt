@@ -31,3 +31,28 @@ add_executable(scene_validation_tests scene_validation_test.cc)
 target_link_libraries(scene_validation_tests PRIVATE sorter_server_lib GTest::gtest_main)
 target_compile_definitions(scene_validation_tests PRIVATE SORTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(scene_validation_tests DISCOVERY_TIMEOUT 30)
+
+# The sweep run kind: expansion, validation and the grid limit, the sweep table, and the
+# parent/child job model through a real server (scenarios/*sweep*.json among the inputs).
+add_executable(sweep_server_tests sweep_expansion_test.cc sweep_aggregation_test.cc sweep_jobs_test.cc)
+target_link_libraries(sweep_server_tests PRIVATE sorter_server_lib GTest::gtest_main Threads::Threads)
+target_compile_definitions(sweep_server_tests PRIVATE SORTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(sweep_server_tests DISCOVERY_TIMEOUT 30)
+
+# The sorting run kind's validation (server/sorting_validation.h), the built-in template
+# counts against the engine, and the worker's effective scenarios re-validated.
+add_executable(sorting_validation_tests sorting_validation_test.cc)
+target_link_libraries(sorting_validation_tests PRIVATE sorter_server_lib sorter_worker_lib GTest::gtest_main)
+target_compile_definitions(sorting_validation_tests PRIVATE SORTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(sorting_validation_tests DISCOVERY_TIMEOUT 30)
+
+# ListActivations over real gRPC (an in-process server) on a nozzle log written by storage/.
+add_executable(list_activations_tests list_activations_test.cc)
+target_link_libraries(list_activations_tests PRIVATE sorter_server_lib GTest::gtest_main Threads::Threads)
+gtest_discover_tests(list_activations_tests DISCOVERY_TIMEOUT 30)
+
+# The HTTP/JSON API and dashboard listener (server/http_*.h): the API on the real service,
+# the listener over a real socket.
+add_executable(http_api_tests http_status_test.cc http_api_test.cc http_server_test.cc)
+target_link_libraries(http_api_tests PRIVATE sorter_server_lib sorter_http_lib GTest::gtest_main Threads::Threads)
+gtest_discover_tests(http_api_tests DISCOVERY_TIMEOUT 30)

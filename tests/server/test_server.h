@@ -20,6 +20,7 @@
 #include "server/lease_reaper.h"
 #include "server/server_setup.h"
 #include "server/sorter_service.h"
+#include "server/sweep_jobs.h"
 #include "server/worker_service.h"
 #include "sorter/v1/sorter_service.grpc.pb.h"
 #include "sorter/v1/worker_service.grpc.pb.h"
@@ -65,6 +66,7 @@ struct TestServerOptions {
   std::chrono::milliseconds lease = std::chrono::seconds(10);
   bool run_reaper = false;
   std::chrono::milliseconds watch_poll = std::chrono::seconds(1);
+  int max_sweep_points = kDefaultMaxSweepPoints;
 };
 
 class TestServer {
@@ -75,14 +77,23 @@ class TestServer {
     const Status s = storage::OpenSqliteJobStore(dir_.File("jobs.db"), &store_);
     if (!s.ok()) ADD_FAILURE() << s.ToString();
 
+    // Wired as sorterd wires it (server/main.cc).
+    SweepJobsOptions sweep_options;
+    sweep_options.results_dir = results_dir_;
+    sweep_options.max_points = options.max_sweep_points;
+    sweeps_ = std::make_unique<SweepJobs>(store_.get(), &events_, sweep_options);
+    auto on_job_finished = [this](const std::string& job_id) { sweeps_->OnJobFinished(job_id); };
+
     SorterServiceOptions sorter_options;
     sorter_options.results_dir = results_dir_;
     sorter_options.engine_version = "0.1.0";
     sorter_options.watch_poll = options.watch_poll;
+    sorter_options.sweeps = sweeps_.get();
     sorter_service_ = std::make_unique<SorterServiceImpl>(store_.get(), &events_, sorter_options);
     WorkerServiceOptions worker_options;
     worker_options.results_dir = results_dir_;
     worker_options.lease = options.lease;
+    worker_options.on_job_finished = on_job_finished;
     worker_service_ = std::make_unique<WorkerServiceImpl>(store_.get(), &events_, worker_options);
 
     InitGrpcServerPlugins();
@@ -98,7 +109,7 @@ class TestServer {
     }
     SetServing(server_.get(), true);
     if (options.run_reaper) {
-      reaper_ = std::make_unique<LeaseReaper>(store_.get(), &events_, std::chrono::milliseconds(100));
+      reaper_ = std::make_unique<LeaseReaper>(store_.get(), &events_, std::chrono::milliseconds(100), on_job_finished);
       reaper_->Start();
     }
     channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(port_), grpc::InsecureChannelCredentials());
@@ -115,6 +126,7 @@ class TestServer {
   v1::WorkerService::Stub& worker() { return *worker_; }
   std::shared_ptr<grpc::Channel> channel() { return channel_; }
   storage::JobStore* store() { return store_.get(); }
+  SweepJobs& sweeps() { return *sweeps_; }
   const std::string& results_dir() const { return results_dir_; }
   const TempDir& dir() const { return dir_; }
 
@@ -170,6 +182,7 @@ class TestServer {
   std::string results_dir_;
   std::unique_ptr<storage::JobStore> store_;
   JobEvents events_;
+  std::unique_ptr<SweepJobs> sweeps_;
   std::unique_ptr<SorterServiceImpl> sorter_service_;
   std::unique_ptr<WorkerServiceImpl> worker_service_;
   std::unique_ptr<LeaseReaper> reaper_;

@@ -1,6 +1,7 @@
 add_executable(storage_tests
   job_store_test.cc
-  result_file_test.cc)
+  result_file_test.cc
+  grid_field_file_test.cc)
 # HDF5 is linked only to read files back independently of the code under test.
 target_link_libraries(storage_tests PRIVATE sorter_storage hdf5::hdf5 GTest::gtest_main Threads::Threads)
 gtest_discover_tests(storage_tests DISCOVERY_TIMEOUT 30)
@@ -17,3 +18,16 @@ target_link_libraries(snapshot_file_tests PRIVATE sorter_snapshot_file sorter_re
   Threads::Threads)
 target_compile_definitions(snapshot_file_tests PRIVATE SORTER_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(snapshot_file_tests DISCOVERY_TIMEOUT 30)
+
+# The sorting tables and the nozzle log in result files (storage/result_tables.cc,
+# storage/nozzle_log_file.h); HDF5 is linked to check the log's layout independently.
+add_executable(sorting_storage_tests sorting_tables_test.cc)
+target_link_libraries(sorting_storage_tests PRIVATE sorter_result_tables sorter_nozzle_log_file hdf5::hdf5
+  GTest::gtest_main Threads::Threads)
+gtest_discover_tests(sorting_storage_tests DISCOVERY_TIMEOUT 30)
+
+# Sweep bookkeeping in the job store (parent and children, cancel cascade, finishing,
+# listing by parent) and the migration of a version-1 store file.
+add_executable(sweep_storage_tests sweep_job_store_test.cc)
+target_link_libraries(sweep_storage_tests PRIVATE sorter_storage GTest::gtest_main Threads::Threads)
+gtest_discover_tests(sweep_storage_tests DISCOVERY_TIMEOUT 30)

@@ -581,8 +581,8 @@ TEST_F(JobStoreTest, ReopenDoesNotRerunMigrations) {
   int count = 0, version = 0;
   std::string journal;
   ReadMigrations(db_path(), &count, &version, &journal);
-  EXPECT_EQ(count, 1);
-  EXPECT_EQ(version, 1);
+  EXPECT_EQ(count, 2);  // 1: jobs, 2: sweeps
+  EXPECT_EQ(version, 2);
   EXPECT_EQ(journal, "wal");
 }
 

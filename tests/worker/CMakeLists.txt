@@ -14,3 +14,10 @@ add_executable(scene_worker_tests scene_job_test.cc)
 target_link_libraries(scene_worker_tests PRIVATE sorter_worker_lib GTest::gtest_main)
 target_compile_definitions(scene_worker_tests PRIVATE SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(scene_worker_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics)
+
+# The sorting run kind: its mapping (worker/sorting_convert.h, sorting_result_convert.h)
+# and a one-particle job through RunScenario (result file with its nozzle log).
+add_executable(sorting_worker_tests sorting_convert_test.cc sorting_job_test.cc)
+target_link_libraries(sorting_worker_tests PRIVATE sorter_worker_lib GTest::gtest_main)
+target_compile_definitions(sorting_worker_tests PRIVATE SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(sorting_worker_tests DISCOVERY_TIMEOUT 30)

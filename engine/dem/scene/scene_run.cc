@@ -81,14 +81,7 @@ EngineError Prepare(const SceneRunConfig& c, Prepared* out) {
   // The contact keys of dem_world.cc hold a wall id in 10 bits.
   if (next_id > 1024) return EngineError::Invalid(Format("scene walls: %d plates and meshes, at most 1024", next_id));
 
-  m.pairs = c.dem.pairs;
-  m.contact_models = c.dem.contact_models;
-  m.contact_time = c.dem.contact_time;
-  m.poisson_ratio = c.dem.poisson_ratio;
-  m.gravity = c.gravity;
-  m.time_step = c.dem.time_step;
-  m.min_steps_per_contact = c.dem.min_steps_per_contact;
-  m.skin = c.dem.skin;
+  ApplyDemSettings(c.dem, c.gravity, &m);
   m.domain = c.domain;
   return DemModel::Build(std::move(m), &out->model);
 }

@@ -3,8 +3,11 @@
 // worker maps them once and each run builds its DemModelConfig the same way.
 #pragma once
 
+#include <Eigen/Core>
+
 #include "engine/dem/contact/contact_model_registry.h"
 #include "engine/dem/contact/material_pairs.h"
+#include "engine/dem/world/dem_model.h"
 
 namespace sorter::engine::dem {
 
@@ -17,5 +20,18 @@ struct DemSettings {
   double skin = 0.5e-3;                 // m, Verlet skin
   double poisson_ratio = 0.25;          // for k_t (PHYSICS.md §3, our choice)
 };
+
+// Copies the settings and gravity into a model config; materials, shapes, walls and the
+// domain are the run's own.
+inline void ApplyDemSettings(const DemSettings& d, const Eigen::Vector3d& gravity, DemModelConfig* m) {
+  m->pairs = d.pairs;
+  m->contact_models = d.contact_models;
+  m->contact_time = d.contact_time;
+  m->poisson_ratio = d.poisson_ratio;
+  m->gravity = gravity;
+  m->time_step = d.time_step;
+  m->min_steps_per_contact = d.min_steps_per_contact;
+  m->skin = d.skin;
+}
 
 }  // namespace sorter::engine::dem

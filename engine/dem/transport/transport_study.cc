@@ -111,14 +111,7 @@ EngineError BuildModel(const TransportStudyConfig& c, const SharedModel& shared,
   if (geometry::Status s = geometry::BuildSorterSceneGeometry(g, &m.walls); !s.ok()) {
     return EngineError::Invalid("sorter geometry: " + s.message);
   }
-  m.pairs = c.dem.pairs;
-  m.contact_models = c.dem.contact_models;
-  m.contact_time = c.dem.contact_time;
-  m.poisson_ratio = c.dem.poisson_ratio;
-  m.gravity = Eigen::Vector3d(0.0, 0.0, -c.gravity);
-  m.time_step = c.dem.time_step;
-  m.min_steps_per_contact = c.dem.min_steps_per_contact;
-  m.skin = c.dem.skin;
+  ApplyDemSettings(c.dem, Eigen::Vector3d(0.0, 0.0, -c.gravity), &m);
   // Clumps are removed once past the edge (their flight is the sorting run's business),
   // and when they fall off the belt or leave the scene (lost).
   const double x_end = std::max(c.edge_x, 0.0) + 0.02;

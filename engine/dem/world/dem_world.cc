@@ -45,6 +45,7 @@ const char* StageName(Stage s) {
     case Stage::kNeighbours: return "neighbours";
     case Stage::kContacts: return "contacts";
     case Stage::kIntegrate2: return "integrate_second_half";
+    case Stage::kForcing: return "forcing";
     case Stage::kRemove: return "remove";
     case Stage::kCount: break;
   }
@@ -315,6 +316,10 @@ EngineError DemWorld::Step() {
   { StageTimer t(&profile_, Stage::kNeighbours); NeighbourStage(); }
   { StageTimer t(&profile_, Stage::kContacts); ContactStage(); }
   { StageTimer t(&profile_, Stage::kIntegrate2); IntegrateSecondHalf(); }
+  if (!forcings_.empty()) {
+    StageTimer t(&profile_, Stage::kForcing);
+    for (ClumpForcing* f : forcings_) f->Apply(state_.time, model_.config().time_step, &state_);
+  }
   const size_t spheres = sphere_hot_.size();
   EngineError e;
   { StageTimer t(&profile_, Stage::kRemove); e = RemoveStage(); }
@@ -411,12 +416,28 @@ EngineError DemWorld::RemoveStage() {
         model_.config().time_step));
   }
   if (!outside) return EngineError::Ok();
+  Compact([&](size_t c) {
+    if (domain.Contains(state_.position[c])) return true;
+    removed_.push_back({state_.id[c], state_.time, state_.position[c], state_.velocity[c]});
+    return false;
+  });
+  return EngineError::Ok();
+}
+
+size_t DemWorld::RemoveClumps(const std::vector<uint32_t>& ids) {
+  if (ids.empty()) return 0;
+  std::vector<uint32_t> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t before = state_.size();
+  Compact([&](size_t c) { return !std::binary_search(sorted.begin(), sorted.end(), state_.id[c]); });
+  return before - state_.size();
+}
+
+template <typename Keep>
+void DemWorld::Compact(Keep keep_clump) {
   size_t keep = 0;
   for (size_t c = 0; c < state_.size(); ++c) {
-    if (!domain.Contains(state_.position[c])) {
-      removed_.push_back({state_.id[c], state_.time, state_.position[c], state_.velocity[c]});
-      continue;
-    }
+    if (!keep_clump(c)) continue;
     if (keep != c) {
       state_.id[keep] = state_.id[c];
       state_.shape[keep] = state_.shape[c];
@@ -429,13 +450,13 @@ EngineError DemWorld::RemoveStage() {
     }
     ++keep;
   }
+  if (keep == state_.size()) return;
   for (auto* v : {&state_.position, &state_.velocity, &state_.body_rate, &state_.force, &state_.torque}) v->resize(keep);
   state_.id.resize(keep);
   state_.shape.resize(keep);
   state_.orientation.resize(keep);
   neighbours_.Invalidate();
   layout_valid_ = false;
-  return EngineError::Ok();
 }
 
 double DemWorld::KineticEnergy() const {

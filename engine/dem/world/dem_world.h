@@ -7,6 +7,8 @@
 //   kNeighbours   sphere centres from the clumps; Verlet list update
 //   kContacts     gravity, sphere-sphere and sphere-wall contact forces and torques
 //   kIntegrate2   half kick with the new forces
+//   kForcing      velocity updates from outside the contact model (drag of the jets): each
+//                 registered ClumpForcing in turn, on the state after the full step
 //   kRemove       NaN/Inf guard; clumps leaving the domain are removed as lost
 //
 // Each stage is one function, timed into StepProfile. Contact forces see the half-step
@@ -38,7 +40,7 @@
 
 namespace sorter::engine::dem {
 
-enum class Stage { kInsert = 0, kIntegrate1, kNeighbours, kContacts, kIntegrate2, kRemove, kCount };
+enum class Stage { kInsert = 0, kIntegrate1, kNeighbours, kContacts, kIntegrate2, kForcing, kRemove, kCount };
 const char* StageName(Stage s);
 
 struct StepProfile {
@@ -82,6 +84,16 @@ class ClumpSource {
   virtual void Emit(const DemState& state, std::vector<NewClump>* out) = 0;
 };
 
+// Something that changes clump velocities after each step's second half kick (the air
+// drag of the nozzle jets). Splitting it off the contact forces lets a stiff drag be
+// integrated exactly (a relaxation toward the air velocity) instead of by the explicit
+// kick. It must keep every value finite; the world checks the state again next step.
+class ClumpForcing {
+ public:
+  virtual ~ClumpForcing() = default;
+  virtual void Apply(double time, double dt, DemState* state) = 0;
+};
+
 struct RemovedClump {
   uint32_t id;
   double time;
@@ -100,6 +112,14 @@ class DemWorld {
 
   // Registers a source for the insert stage; not owned, must outlive the world.
   void AddSource(ClumpSource* source) { sources_.push_back(source); }
+
+  // Registers a forcing for the forcing stage; not owned, must outlive the world.
+  void AddForcing(ClumpForcing* forcing) { forcings_.push_back(forcing); }
+
+  // Removes the clumps with these ids between steps (a container caught them); they are
+  // not recorded in removed(), which lists clumps that left the domain. Unknown ids are
+  // ignored. Returns how many were removed.
+  size_t RemoveClumps(const std::vector<uint32_t>& ids);
 
   // One step. kNumerical (time, particle, cause) when the state turns NaN/Inf.
   EngineError Step();
@@ -165,6 +185,9 @@ class DemWorld {
   // Half kick of every clump with its current force and torque, then (first half) drift.
   void Integrate(bool drift);
   EngineError RemoveStage();
+  // Keeps the clumps for which keep(c) is true, in order; the rest are dropped.
+  template <typename Keep>
+  void Compact(Keep keep);
 
   // Sphere owner, key and radius: rebuilt only when clumps were added or removed.
   void UpdateSphereLayout();
@@ -191,6 +214,7 @@ class DemWorld {
   std::vector<RemovedClump> removed_;
   uint32_t next_id_ = 0;
   std::vector<ClumpSource*> sources_;
+  std::vector<ClumpForcing*> forcings_;
   std::vector<NewClump> emitted_;
   int threads_ = 1;
   int step_threads_ = 1;  // workers of the current step (see SetThreads)

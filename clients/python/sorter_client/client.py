@@ -1,0 +1,126 @@
+"""SorterClient: submit, get, watch, wait, results and the paged nozzle log.
+
+Errors are grpc.RpcError as the server sends them (INVALID_ARGUMENT names the field,
+NOT_FOUND also for another tenant's job). A bearer token, when given, goes with every
+call as `authorization` metadata, as the server's HTTP API forwards it too.
+"""
+import json
+import os
+
+import grpc
+from google.protobuf import json_format
+
+from sorter.v1 import job_pb2, scenario_pb2, sorter_service_pb2, sorter_service_pb2_grpc
+
+_TERMINAL = {job_pb2.JOB_STATE_SUCCEEDED, job_pb2.JOB_STATE_FAILED, job_pb2.JOB_STATE_CANCELLED}
+# Results of long runs hold a row per particle: well above gRPC's 4 MB default.
+_MAX_MESSAGE_BYTES = 256 << 20
+
+
+def is_terminal(job):
+    return job.state in _TERMINAL
+
+
+class JobFailed(RuntimeError):
+    """wait() ended with a job that did not succeed."""
+
+    def __init__(self, job):
+        state = job_pb2.JobState.Name(job.state)
+        super().__init__(f"job {job.id} ended {state}: {job.error.message}")
+        self.job = job
+
+
+def load_scenario(scenario):
+    """A sorter.v1.Scenario from a message, a dict, a JSON text or a path to a JSON file."""
+    if isinstance(scenario, scenario_pb2.Scenario):
+        return scenario
+    if isinstance(scenario, dict):
+        text = json.dumps(scenario)
+    elif isinstance(scenario, (str, os.PathLike)) and os.path.exists(scenario):
+        with open(scenario, encoding="utf-8") as f:
+            text = f.read()
+    else:
+        text = str(scenario)
+    return json_format.Parse(text, scenario_pb2.Scenario())
+
+
+class SorterClient:
+    def __init__(self, target="127.0.0.1:50051", token=None, timeout=30.0, channel=None):
+        """target: host:port of sorterd; token: a bearer token or None; timeout: seconds
+        per unary call (watch has its own)."""
+        self._channel = channel or grpc.insecure_channel(
+            target, options=[("grpc.max_receive_message_length", _MAX_MESSAGE_BYTES)])
+        self._stub = sorter_service_pb2_grpc.SorterServiceStub(self._channel)
+        self._metadata = (("authorization", f"Bearer {token}"),) if token else ()
+        self._timeout = timeout
+
+    def close(self):
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def submit(self, scenario, label="", priority=0, request_id=""):
+        """Creates a job; returns the sorter.v1.Job at once (QUEUED). A non-empty
+        request_id makes the call idempotent: the same id returns the same job."""
+        req = sorter_service_pb2.CreateJobRequest(request_id=request_id)
+        req.spec.scenario.CopyFrom(load_scenario(scenario))
+        req.spec.label = label
+        req.spec.priority = priority
+        return self._stub.CreateJob(req, timeout=self._timeout, metadata=self._metadata)
+
+    def get(self, job_id):
+        return self._stub.GetJob(sorter_service_pb2.GetJobRequest(id=job_id), timeout=self._timeout,
+                                 metadata=self._metadata)
+
+    def list(self, filter="", parent="", page_size=0):
+        """Every job matching filter (e.g. "state=RUNNING AND kind=sorting"), all pages."""
+        token = ""
+        while True:
+            page = self._stub.ListJobs(
+                sorter_service_pb2.ListJobsRequest(page_size=page_size, page_token=token, filter=filter,
+                                                   parent=parent),
+                timeout=self._timeout, metadata=self._metadata)
+            yield from page.jobs
+            token = page.next_page_token
+            if not token:
+                return
+
+    def watch(self, job_id, timeout=None):
+        """Yields the job now and on every change of state, stage or progress, until it
+        ends (the stream closes) or `timeout` seconds pass (grpc.RpcError
+        DEADLINE_EXCEEDED)."""
+        yield from self._stub.WatchJob(sorter_service_pb2.WatchJobRequest(id=job_id), timeout=timeout,
+                                       metadata=self._metadata)
+
+    def wait(self, job_id, timeout=None, on_update=None):
+        """Watches until the job ends; returns it when SUCCEEDED, else raises JobFailed."""
+        last = None
+        for last in self.watch(job_id, timeout=timeout):
+            if on_update:
+                on_update(last)
+        if last is None or not is_terminal(last):
+            last = self.get(job_id)
+        if last.state != job_pb2.JOB_STATE_SUCCEEDED:
+            raise JobFailed(last)
+        return last
+
+    def results(self, job_id):
+        return self._stub.GetResults(sorter_service_pb2.GetResultsRequest(id=job_id), timeout=self._timeout,
+                                     metadata=self._metadata)
+
+    def activations(self, job_id, nozzle=None, page_size=10000):
+        """Every row of a sorting job's nozzle log (optionally one nozzle's), page by page."""
+        token = ""
+        while True:
+            req = sorter_service_pb2.ListActivationsRequest(job=job_id, page_size=page_size, page_token=token)
+            if nozzle is not None:
+                req.nozzle = nozzle
+            page = self._stub.ListActivations(req, timeout=self._timeout, metadata=self._metadata)
+            yield from page.rows
+            token = page.next_page_token
+            if not token:
+                return

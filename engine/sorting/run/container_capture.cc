@@ -1,0 +1,49 @@
+#include "engine/sorting/run/container_capture.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sorter::engine::sorting {
+
+ContainerCapture::ContainerCapture(const ContainerCaptureConfig& config)
+    : config_(config), opening_(RejectOpening(config.reject)), reject_quad_(RejectContainerQuad(config.reject)) {}
+
+Capture ContainerCapture::Classify(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+  const bool across = to.y() >= config_.y_min && to.y() <= config_.y_max;
+  const Eigen::Vector2d a(from.x(), from.z()), b(to.x(), to.z());
+  // Reject opening: signed distances along the inward normal change sign from <= 0 to > 0.
+  const double da = (a - opening_.p0).dot(opening_.inward);
+  const double db = (b - opening_.p0).dot(opening_.inward);
+  if (da <= 0.0 && db > 0.0) {
+    const double f = da / (da - db);
+    const Eigen::Vector2d hit = a + f * (b - a);
+    const double along = (hit - opening_.p0).dot(opening_.along);
+    if (along >= 0.0 && along <= opening_.length && across) return Capture::kReject;
+  }
+  // Inside the reject box without having come through the opening: it hit a wall.
+  if (across && SignedDistanceToQuad(b, reject_quad_) < 0.0 && SignedDistanceToQuad(a, reject_quad_) >= 0.0) {
+    return Capture::kRejectWall;
+  }
+  // Accept opening: downward through z = z_acc inside the opening's x range.
+  const double z_acc = config_.accept.z;
+  if (a.y() > z_acc && b.y() <= z_acc) {
+    const double f = (a.y() - z_acc) / (a.y() - b.y());
+    const double x = a.x() + f * (b.x() - a.x());
+    if (std::abs(x - config_.accept_x) <= 0.5 * config_.accept.opening_width && across) return Capture::kAccept;
+  }
+  return Capture::kNone;
+}
+
+double ContainerCapture::lowest_z() const {
+  double z = config_.accept.z;
+  for (const Eigen::Vector2d& p : reject_quad_) z = std::min(z, p.y());
+  return z;
+}
+
+double ContainerCapture::furthest_x() const {
+  double x = config_.accept_x + 0.5 * config_.accept.opening_width;
+  for (const Eigen::Vector2d& p : reject_quad_) x = std::max(x, p.x());
+  return x;
+}
+
+}  // namespace sorter::engine::sorting

@@ -1,0 +1,196 @@
+// What a sorting run (PHYSICS.md §5, §7; seed §6) is told and what it answers. Plain
+// structs, so that the worker maps the service's scenario onto them in one place and the
+// run itself (sorting_run.h) stays free of parsing.
+//
+// The run: the transport set-up (feed inlet, chute, belt; engine/dem/transport) plus what
+// happens after the discharge edge: detection (a line or an area-scan camera before the
+// edge), prediction to the activation position x_A, nozzle choice, valves, the nozzle
+// bar's air field with drag on the particles in free flight, and the containers that
+// decide each particle's fate.
+//
+// Arrangement (nozzle bar, containers, x_A, Δt): either given explicitly, or optimised by
+// the 2D adjustment model (engine/adjust) at the particle velocity the run measures at the
+// belt edge during its warm-up (the adaptive sorter: the machine measures its own particle
+// velocity and adjusts to it). Fates count only after the warm-up, when the arrangement is
+// final.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/adjust/adjustment_study.h"
+#include "engine/adjust/adjustment_table.h"
+#include "engine/dem/clump/clump_library_io.h"
+#include "engine/dem/transport/dem_settings.h"
+#include "engine/fluid/single_nozzle_field.h"
+#include "engine/geometry/aabb.h"
+#include "engine/geometry/sorter_scene_geometry.h"
+
+namespace sorter::engine::sorting {
+
+enum class SortingModelKind { kLineScan, kTracking, kIdealConstantVelocity };
+enum class ValveModeKind { kInstantaneous, kLagged };
+enum class DragAreaKind { kProjection, kEquivalentSphere };
+const char* SortingModelName(SortingModelKind m);
+const char* ValveModeName(ValveModeKind m);
+
+struct SortingMaterial {
+  std::string name;          // names rows, e.g. "sand_lime_brick"
+  std::string pair_code;     // code in the pair table, e.g. "SB"
+  ClumpLibrary library;   // templates fed for this material
+  double mass_fraction = 1.0;  // of the feed by mass; all sum to 1
+  bool reject = false;       // class: reject material is to be ejected
+};
+
+// A particle placed explicitly (single-particle tests, user scenes): material index and
+// template index into that material's library.
+struct SortingParticle {
+  int material = 0;
+  int template_index = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, centre of mass
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s
+};
+
+// The arrangement in the x-z plane (angle conventions: engine/adjust/sorter_geometry_2d.h).
+struct SortingArrangement {
+  NozzlePlacement nozzle;               // outlet centre x, z; beta
+  RejectContainerPlacement reject;      // pivot x, z; alpha; l_c; depth
+  AcceptContainerPlacement accept;      // opening height, width, depth
+  double accept_x = 0.0;                // m, centre of the accept opening
+  double activation_x = 0.0;            // m, x_A: where a predicted particle starts the window
+  double activation_duration = 0.0;     // s, Δt
+};
+
+enum class ArrangementSource { kExplicit, kOptimiseAtMeasuredVelocity };
+
+struct DetectionSettings {
+  double detect_x = -0.005;          // m, x_d: detection line (line scan, ICV) and downstream end of the camera area
+  double camera_length = 0.10;       // m, tracking camera area upstream of x_d (seed §3: last 10 cm of belt)
+  double frame_rate = 200.0;         // Hz, tracking frames (KIT-ISAS TrackSort default)
+  // m/s, v̄ of the line-scan model; 0 = the mean edge velocity of all particles measured
+  // during the warm-up.
+  double mean_particle_velocity = 0.0;
+  double position_noise = 0.0;       // m, std of the measured centroid (0 = perfect, seed)
+  double misclassification = 0.0;    // probability a particle is seen as the other class
+  double tracking_measurement_sigma = 0.5e-3;  // m, the tracker's assumed measurement noise
+  int max_nozzles = 3;               // nozzles per particle, 1..3
+};
+
+struct ValveSettings {
+  ValveModeKind mode = ValveModeKind::kInstantaneous;
+  double open_lag = 5e-3;            // s, L_open (lagged)
+  double close_lag = 5e-3;           // s, L_close (lagged)
+  // The nozzles under the feed stay open for the whole run (seed §6.1 "permanently open
+  // nozzle"): no detection, no commands.
+  bool permanently_open = false;
+};
+
+struct SortingRunConfig {
+  geometry::SorterSceneGeometryConfig geometry;  // belt velocity here
+  std::vector<SortingMaterial> materials;        // >= 1; classes say which is ejected
+  double mass_flow = 0.1;                        // kg/s, all materials; 0 = no feed (explicit particles only)
+  std::vector<SortingParticle> particles;        // placed at t = 0
+  dem::DemSettings dem;
+  double gravity = 9.81;
+  geometry::Aabb feed_box{Eigen::Vector3d(-0.64, 0.04, 0.17), Eigen::Vector3d(-0.54, 0.10, 0.40)};
+
+  TwinJetConfig jet;                 // the single nozzle's analytic field (and the 2D model's jet)
+  // A gridded single-nozzle field (imported CFD) instead of the analytic one in 3D; null =
+  // analytic. The 2D adjustment model keeps the analytic jet either way.
+  std::shared_ptr<const fluid::SingleNozzleField> field;
+  int nozzle_count = 32;
+  double nozzle_pitch = 5e-3;        // m
+  double air_density = 1.2;          // kg/m^3
+  double air_viscosity = 1.8e-5;     // Pa s
+  DragAreaKind drag_area = DragAreaKind::kProjection;  // seed: A_perp
+
+  ArrangementSource arrangement_source = ArrangementSource::kExplicit;
+  SortingArrangement arrangement;    // explicit, or the initial one the optimiser moves
+  AdjustmentStudyConfig adjustment;  // optimiser settings (materials/velocities are filled by the run)
+
+  SortingModelKind model = SortingModelKind::kTracking;
+  DetectionSettings detection;
+  ValveSettings valves;
+
+  double duration = 5.0;             // s simulated
+  double warmup = 1.0;               // s; fates count after it
+  double rate_sample_interval = 0.05;  // s, running estimates of the rates
+  // Stop early when every present class's 95 % interval is at most this wide; 0 = never.
+  double target_interval_width = 0.0;
+  uint64_t seed = 1;
+  int threads = 1;
+};
+
+// One commanded nozzle window (the nozzle log).
+struct NozzleLogRow {
+  int nozzle = 0;
+  uint32_t particle = 0;
+  double issued_at = 0.0;            // s
+  double requested_start = 0.0, requested_end = 0.0;  // s
+  double effective_start = 0.0, effective_end = 0.0;  // s, full strength
+  bool narrowed = false, blocked = false, merged = false;
+};
+
+struct ParticleFateRow {
+  uint32_t particle = 0;
+  std::string material;
+  bool reject = false;               // true class
+  bool detected = false;             // seen by the detection
+  bool classified_reject = false;    // what the detection said
+  int commands = 0;                  // nozzle commands issued for it
+  std::string fate;                  // accept_container, reject_container, lost, in_flight
+  double time = 0.0;                 // s, when the fate was decided (end of run for in_flight)
+  double mass = 0.0;                 // kg
+  double edge_velocity = 0.0;        // m/s, v_x when it left the belt (NaN if it did not)
+};
+
+struct RateRow {
+  std::string particle_class;        // "reject" or "accept"
+  long long with_fate = 0;           // particles with a fate (in flight excluded)
+  long long correct = 0, wrong = 0, lost = 0, in_flight = 0;
+  double rate = 0.0;                 // TNR for reject, TPR for accept; NaN without fates
+  double rate_lo = 0.0, rate_hi = 0.0;  // Wilson 95 %
+  double wrong_share = 0.0, lost_share = 0.0;
+  double mass_recovery = 0.0;        // mass in the right container / mass with a fate
+  double purity = 0.0;               // of this class's container: its mass of this class / all its mass
+};
+
+struct RateSampleRow {
+  double time = 0.0;                 // s
+  long long reject_with_fate = 0, accept_with_fate = 0;
+  double tnr = 0.0, tnr_lo = 0.0, tnr_hi = 0.0;
+  double tpr = 0.0, tpr_lo = 0.0, tpr_hi = 0.0;
+  long long activations = 0;
+};
+
+struct SortingSummary {
+  double belt_velocity = 0.0, mass_flow = 0.0;
+  std::string model, valve_mode;
+  double measured_particle_velocity = 0.0;  // m/s, mean edge v_x during the warm-up
+  double line_scan_velocity = 0.0;          // m/s, v̄ used by the line scan
+  SortingArrangement arrangement;           // as used
+  bool arrangement_optimised = false;
+  long long inserted = 0;
+  long long activations = 0, narrowed = 0, blocked = 0, merged = 0;  // after the warm-up
+  double narrowed_share = 0.0;              // narrowed / commands
+  long long tracks_started = 0, tracks_dropped = 0;
+  double simulated_time = 0.0;              // s (less than duration when the target stopped it)
+  bool stopped_at_target = false;
+  long long steps = 0, sphere_steps = 0;
+  double wall_time_seconds = 0.0, sphere_steps_per_second = 0.0;
+};
+
+struct SortingRunResult {
+  SortingSummary summary;
+  std::vector<RateRow> rates;             // reject, accept (classes present)
+  std::vector<RateSampleRow> rate_series;
+  std::vector<NozzleLogRow> nozzle_log;
+  std::vector<ParticleFateRow> fates;
+  AdjustmentRow adjustment_row;           // the optimiser's row when optimised
+  int threads = 1;
+};
+
+}  // namespace sorter::engine::sorting

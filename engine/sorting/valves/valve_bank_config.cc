@@ -1,0 +1,28 @@
+#include "engine/sorting/valves/valve_bank_config.h"
+
+#include <cmath>
+
+namespace sorter::engine::sorting {
+
+const char* ValveModeName(ValveMode mode) {
+  switch (mode) {
+    case ValveMode::kInstantaneous: return "instantaneous";
+    case ValveMode::kLagged: return "lagged";
+  }
+  return "unknown";
+}
+
+ValveBankConfig DefaultValveBankConfig() { return ValveBankConfig{}; }
+
+EngineError ValidateValveBankConfig(const ValveBankConfig& config) {
+  if (config.nozzle_count < 1) return EngineError::Invalid("valves.nozzle_count: must be >= 1");
+  if (config.mode != ValveMode::kInstantaneous && config.mode != ValveMode::kLagged)
+    return EngineError::Invalid("valves.mode: unknown value");
+  if (!std::isfinite(config.open_lag) || config.open_lag < 0.0)
+    return EngineError::Invalid("valves.open_lag: must be finite and >= 0");
+  if (!std::isfinite(config.close_lag) || config.close_lag < 0.0)
+    return EngineError::Invalid("valves.close_lag: must be finite and >= 0");
+  return EngineError::Ok();
+}
+
+}  // namespace sorter::engine::sorting

@@ -1,0 +1,268 @@
+// The dashboard: a job list with live state (polled once a second; the HTTP API has no
+// streaming, and one poll per second is cheap next to a simulation), and per job its
+// results as charts. Views are chosen by the URL fragment: #/ (jobs), #/jobs/{id}.
+// Every number shown comes from the JSON API (server/http_api.h); numbers drawn as marks
+// also sit in data-* attributes at full precision for the browser test.
+"use strict";
+
+const POLL_MS = 1000;
+const ACTIVATION_PAGE = 10000;
+const MAX_ACTIVATION_PAGES = 50;  // at most 500,000 rows are drawn; the caption says so
+let pollTimer = null;
+
+function h(tag, attrs, ...children) {
+  const node = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs || {})) {
+    if (k === "class") node.className = v; else node.setAttribute(k, v);
+  }
+  for (const c of children.flat()) node.append(c instanceof Node ? c : String(c));
+  return node;
+}
+
+async function api(path) {
+  const res = await fetch("/api/v1/" + path, { headers: authHeaders() });
+  const body = await res.json();
+  if (!res.ok) throw new Error((body.error && body.error.message) || res.statusText);
+  return body;
+}
+
+// A bearer token kept in the page's storage (?token=... once) is sent like gRPC's.
+function authHeaders() {
+  const fromUrl = new URLSearchParams(location.search).get("token");
+  if (fromUrl) sessionStorage.setItem("token", fromUrl);
+  const token = sessionStorage.getItem("token");
+  return token ? { Authorization: "Bearer " + token } : {};
+}
+
+const num = (v) => (v === "NaN" || v === undefined || v === null ? NaN : Number(v));
+const pct = (v) => (Number.isFinite(v) ? (100 * v).toFixed(1) + " %" : "n/a");
+const short = (s) => s.replace(/^JOB_STATE_|^JOB_STAGE_/, "");
+const setStatus = (t) => { document.getElementById("status").textContent = t; };
+
+function figure(svg, caption) { return h("figure", {}, svg, h("figcaption", {}, caption)); }
+
+// ---- job list ------------------------------------------------------------------------
+
+async function showJobs(view, params) {
+  const filter = params.get("filter") || "";
+  const token = params.get("page_token") || "";
+  const q = new URLSearchParams({ page_size: "50" });
+  if (filter) q.set("filter", filter);
+  if (token) q.set("page_token", token);
+  const page = await api("jobs?" + q.toString());
+  const rows = (page.jobs || []).map((j) => {
+    const fraction = num(j.progress && j.progress.fraction) || 0;
+    return h("tr", { "data-job": j.id },
+      h("td", {}, h("a", { href: "#/jobs/" + j.id }, j.id)),
+      h("td", {}, j.runKind), h("td", {}, (j.spec && j.spec.label) || (j.spec && j.spec.scenario && j.spec.scenario.name) || ""),
+      h("td", { class: "state state-" + short(j.state) }, short(j.state)),
+      h("td", {}, short(j.stage)),
+      h("td", {}, h("span", { class: "progress", title: pct(fraction) }, h("div", { style: `width:${100 * fraction}%` })),
+        " " + (100 * fraction).toFixed(0) + " %"),
+      h("td", {}, (j.progress && j.progress.detail) || (j.error && j.error.message) || ""),
+      h("td", {}, j.createTime ? j.createTime.replace("T", " ").replace(/\..*Z$/, "Z") : ""));
+  });
+  const select = h("select", { id: "filter" }, ["", "state=RUNNING", "state=QUEUED", "state=SUCCEEDED", "state=FAILED",
+    "kind=sorting", "kind=sweep", "kind=adjustment", "kind=transport"].map((f) => {
+    const o = h("option", { value: f }, f || "all jobs");
+    if (f === filter) o.selected = true;
+    return o;
+  }));
+  select.onchange = () => { location.hash = "#/?" + new URLSearchParams(select.value ? { filter: select.value } : {}); };
+  const controls = h("div", { class: "controls" }, "Show ", select);
+  if (page.nextPageToken) {
+    const next = new URLSearchParams(params);
+    next.set("page_token", page.nextPageToken);
+    controls.append(h("a", { href: "#/?" + next.toString(), id: "next-page" }, "next page →"));
+  }
+  view.replaceChildren(h("h1", {}, "Jobs"), controls,
+    h("table", { id: "jobs" }, h("tr", {}, ["id", "kind", "label", "state", "stage", "progress", "detail", "created"].map((c) => h("th", {}, c))), rows));
+  const live = (page.jobs || []).some((j) => j.state === "JOB_STATE_QUEUED" || j.state === "JOB_STATE_RUNNING");
+  setStatus(live ? "live: refreshing every second" : "all shown jobs have ended");
+  pollTimer = setTimeout(route, POLL_MS);
+}
+
+// ---- one job -------------------------------------------------------------------------
+
+async function showJob(view, id) {
+  const job = await api("jobs/" + encodeURIComponent(id));
+  const fraction = num(job.progress && job.progress.fraction) || 0;
+  const head = [h("h1", {}, `Job ${job.id} · ${job.runKind} · `, h("span", { class: "state state-" + short(job.state), id: "job-state" }, short(job.state))),
+    h("div", {}, h("span", { class: "progress" }, h("div", { style: `width:${100 * fraction}%` })), ` ${(100 * fraction).toFixed(0)} % `,
+      (job.progress && job.progress.detail) || "", job.error ? h("span", { class: "error" }, " " + job.error.message) : "")];
+  if (job.state === "JOB_STATE_QUEUED" || job.state === "JOB_STATE_RUNNING") {
+    view.replaceChildren(...head);
+    setStatus("live: refreshing every second");
+    pollTimer = setTimeout(route, POLL_MS);
+    return;
+  }
+  setStatus("");
+  const body = h("div", { id: "results" });
+  view.replaceChildren(...head, body);
+  if (job.state !== "JOB_STATE_SUCCEEDED" && !(job.runKind === "sweep" && job.resultFile)) return;
+  const results = await api(`jobs/${encodeURIComponent(id)}/results`);
+  if (results.sorting) await showSorting(body, id, results.sorting);
+  else if (results.sweep) showSweep(body, results.sweep);
+  else if (results.adjustment) showAdjustment(body, results.adjustment);
+  else body.append(h("pre", {}, JSON.stringify(results, null, 1).slice(0, 20000)));
+  body.setAttribute("data-ready", "true");
+}
+
+// TNR (reject class) and TPR (accept class) with wrong-container and lost shares and the
+// Wilson 95 % interval, like seed Figs. 13-18.
+function rateBars(rates) {
+  const byClass = Object.fromEntries(rates.map((r) => [r.particleClass, r]));
+  const bars = [["reject", "TNR"], ["accept", "TPR"]].filter(([c]) => byClass[c]).map(([c, label]) => {
+    const r = byClass[c];
+    return { label, metric: label.toLowerCase(), lo: num(r.rateLo), hi: num(r.rateHi), parts: [
+      { name: "correct", value: num(r.rate), color: c === "reject" ? "#b3261e" : "#1b7a2e" },
+      { name: "wrong container", value: num(r.wrongShare), color: "#e0a030" },
+      { name: "lost", value: num(r.lostShare), color: "#9e9e9e" }] };
+  });
+  return Charts.shareBars(bars, { id: "rate-bars", title: "TNR and TPR", width: 460 });
+}
+
+async function showSorting(body, id, sorting) {
+  const s = (sorting.summary || [])[0] || {};
+  const rates = sorting.rates || [];
+  const table = h("table", { id: "rate-table" }, h("tr", {}, ["class", "rate", "95 % interval", "with fate", "correct", "wrong", "lost", "wrong share", "lost share"].map((c) => h("th", {}, c))),
+    rates.map((r) => h("tr", { "data-class": r.particleClass },
+      h("td", {}, r.particleClass === "reject" ? "reject (TNR)" : "accept (TPR)"),
+      h("td", { class: "num", "data-field": "rate" }, pct(num(r.rate))),
+      h("td", { class: "num", "data-field": "interval" }, `${pct(num(r.rateLo))} – ${pct(num(r.rateHi))}`),
+      h("td", { class: "num", "data-field": "withFate" }, String(r.withFate)),
+      h("td", { class: "num" }, String(r.correct)), h("td", { class: "num" }, String(r.wrong)), h("td", { class: "num" }, String(r.lost)),
+      h("td", { class: "num", "data-field": "wrongShare" }, pct(num(r.wrongShare))),
+      h("td", { class: "num", "data-field": "lostShare" }, pct(num(r.lostShare))))));
+
+  const series = sorting.rateSeries || [];
+  const conv = Charts.lines([
+    { name: "TNR", color: "#b3261e", points: series.map((p) => [num(p.time), num(p.tnr)]), band: series.map((p) => [num(p.time), num(p.tnrLo), num(p.tnrHi)]) },
+    { name: "TPR", color: "#1b7a2e", points: series.map((p) => [num(p.time), num(p.tpr)]), band: series.map((p) => [num(p.time), num(p.tprLo), num(p.tprHi)]) },
+  ], { id: "rate-convergence", title: "Rate convergence", xLabel: "simulated time (s)", yLabel: "rate", y: [0, 1] });
+
+  const charts = h("div", { class: "charts" },
+    figure(rateBars(rates), "Bars: share of each class's particles with a fate in the right container, the wrong one, or lost; whiskers: Wilson 95 % interval of the rate."),
+    figure(conv, "Running TNR and TPR after the warm-up with their Wilson 95 % bands, sampled every rate_sample_interval."));
+  body.append(h("h2", {}, "Rates"), table, charts);
+  body.append(h("h2", {}, "Arrangement and run"), summaryTable(s));
+  body.append(h("h2", {}, "Nozzle activity"));
+  const activity = h("div", { class: "charts", id: "nozzle-activity" }, "loading the nozzle log…");
+  body.append(activity);
+  await showActivations(activity, id, num(s.simulatedTime));
+}
+
+function summaryTable(s) {
+  const fields = [["beltVelocity", "belt velocity (m/s)"], ["massFlow", "mass flow (kg/s)"], ["model", "model"], ["valveMode", "valve mode"],
+    ["measuredParticleVelocity", "measured particle velocity (m/s)"], ["nozzleX", "nozzle x (m)"], ["jetAngleDeg", "jet angle β (°)"],
+    ["rejectX", "reject x (m)"], ["openingAngleDeg", "opening angle α (°)"], ["acceptX", "accept x (m)"], ["activationX", "activation x_A (m)"],
+    ["activationDuration", "activation Δt (s)"], ["inserted", "particles inserted"], ["activations", "activations"], ["narrowed", "narrowed"],
+    ["blocked", "blocked"], ["simulatedTime", "simulated time (s)"], ["wallTimeSeconds", "wall time (s)"]];
+  return h("table", { id: "summary" }, fields.map(([k, label]) => h("tr", {}, h("th", {}, label),
+    h("td", { class: "num", "data-field": k }, typeof s[k] === "number" ? String(Number(s[k].toPrecision(6))) : String(s[k] ?? "")))));
+}
+
+// Activation counts over time and the distribution of effective open durations, split
+// into normal, narrowed and blocked commands, like seed Fig. 19.
+async function showActivations(container, id, simulatedTime) {
+  let rows = [], token = "", total = 0, pages = 0;
+  do {
+    const q = new URLSearchParams({ page_size: String(ACTIVATION_PAGE) });
+    if (token) q.set("page_token", token);
+    const page = await api(`jobs/${encodeURIComponent(id)}/activations?${q}`);
+    rows = rows.concat(page.rows || []);
+    total = num(page.totalRows);
+    token = page.nextPageToken;
+  } while (token && ++pages < MAX_ACTIVATION_PAGES);
+  const kind = (r) => (r.blocked ? "blocked" : r.narrowed ? "narrowed" : "normal");
+  const kinds = [["normal", "#3b7dd8"], ["narrowed", "#e0a030"], ["blocked", "#b3261e"]];
+  const tEnd = Number.isFinite(simulatedTime) && simulatedTime > 0 ? simulatedTime : Math.max(1e-3, ...rows.map((r) => num(r.issuedAt)));
+  const nt = 40;
+  const tEdges = Array.from({ length: nt + 1 }, (_, i) => (tEnd * i) / nt);
+  const durations = rows.map((r) => 1000 * (num(r.effectiveEnd) - num(r.effectiveStart)));
+  const dMax = Math.max(1, ...durations.filter(Number.isFinite));
+  const nd = 30;
+  const dEdges = Array.from({ length: nd + 1 }, (_, i) => (dMax * i) / nd);
+  const binOf = (v, edges) => Math.min(edges.length - 2, Math.max(0, Math.floor(((v - edges[0]) / (edges[edges.length - 1] - edges[0])) * (edges.length - 1))));
+  const over = kinds.map(([name, color]) => ({ name, color, counts: new Array(nt).fill(0) }));
+  const dist = kinds.map(([name, color]) => ({ name, color, counts: new Array(nd).fill(0) }));
+  rows.forEach((r, i) => {
+    const k = kinds.findIndex(([name]) => name === kind(r));
+    const start = r.blocked ? num(r.requestedStart) : num(r.effectiveStart);
+    if (Number.isFinite(start)) over[k].counts[binOf(start, tEdges)]++;
+    if (Number.isFinite(durations[i])) dist[k].counts[binOf(durations[i], dEdges)]++;
+  });
+  const shown = rows.length < total ? ` (the first ${rows.length} of ${total} commands)` : "";
+  container.replaceChildren(
+    figure(Charts.histogram(tEdges, over, { id: "activations-over-time", title: `Activations over time: ${total}`, xLabel: "simulated time (s)" }),
+      "Nozzle commands by start time; a blocked command (its nozzle could not open in time) counts at its requested start" + shown + "."),
+    figure(Charts.histogram(dEdges, dist, { id: "activation-durations", title: "Open durations", xLabel: "effective open duration (ms)" }),
+      "Effective valve-open duration of each command: narrowed windows were shortened by a neighbouring command, blocked ones never opened" + shown + "."));
+  container.setAttribute("data-total-rows", String(total));
+}
+
+// ---- sweeps and adjustment tables -----------------------------------------------------
+
+function showSweep(body, sweep) {
+  const rows = sweep.rows || [];
+  const cols = [["beltVelocity", "v belt (m/s)"], ["massFlow", "mass flow (kg/s)"], ["mixture", "mixture"], ["model", "model"], ["valveMode", "valves"],
+    ["state", "state"], ["tnr", "TNR"], ["tpr", "TPR"], ["rejectLostShare", "reject lost"], ["acceptLostShare", "accept lost"], ["activations", "activations"]];
+  const fmt = (k, v) => (["tnr", "tpr", "rejectLostShare", "acceptLostShare"].includes(k) ? pct(num(v)) : String(v));
+  body.append(h("h2", {}, "Sweep table"), h("table", { id: "sweep-table" }, h("tr", {}, cols.map(([, l]) => h("th", {}, l))),
+    rows.map((r) => h("tr", {}, cols.map(([k]) => h("td", { class: "num", "data-field": k }, fmt(k, r[k])))))));
+  const vs = [...new Set(rows.map((r) => num(r.beltVelocity)))].sort((a, b) => a - b);
+  const ms = [...new Set(rows.map((r) => num(r.massFlow)))].sort((a, b) => a - b);
+  // Several rows may share a (velocity, mass flow) cell (other axes: models, valves): the
+  // map shows their mean and says so.
+  const cell = (key) => (v, m) => {
+    const vals = rows.filter((r) => num(r.beltVelocity) === v && num(r.massFlow) === m).map((r) => num(r[key])).filter(Number.isFinite);
+    return vals.length ? vals.reduce((a, b) => a + b, 0) / vals.length : NaN;
+  };
+  const perCell = rows.length / Math.max(1, vs.length * ms.length);
+  const note = perCell > 1 ? ` Each cell is the mean of ${perCell} points (other sweep axes).` : "";
+  body.append(h("div", { class: "charts" },
+    figure(Charts.heatMap(vs, ms, cell("tnr"), { id: "heat-tnr", title: "TNR (%)", xLabel: "belt velocity (m/s)", yLabel: "mass flow (kg/s)" }), "TNR over belt velocity × mass flow." + note),
+    figure(Charts.heatMap(vs, ms, cell("tpr"), { id: "heat-tpr", title: "TPR (%)", xLabel: "belt velocity (m/s)", yLabel: "mass flow (kg/s)" }), "TPR over belt velocity × mass flow." + note)));
+}
+
+// Adjustment curves over belt velocity per material (seed Figs. 11-12), and the flight
+// integrators' work-precision diagram.
+function showAdjustment(body, adj) {
+  const rows = adj.rows || [];
+  const materials = [...new Set(rows.map((r) => r.material))];
+  const curve = (key, label) => Charts.lines(materials.map((m) => ({ name: m,
+    points: rows.filter((r) => r.material === m).map((r) => [num(r.beltVelocity), num(r[key])]) })),
+    { title: label, xLabel: "belt velocity (m/s)", yLabel: label, markers: true, width: 420, height: 260 });
+  body.append(h("h2", {}, "Adjustment"), h("div", { class: "charts" },
+    figure(curve("deltaAlphaDeg", "Δα (°)"), "Opening angle change."), figure(curve("deltaBetaDeg", "Δβ (°)"), "Jet angle change."),
+    figure(curve("deltaXC", "Δx_C (m)"), "Reject container shift."), figure(curve("deltaXN", "Δx_N (m)"), "Nozzle shift."),
+    figure(curve("activationOffset", "τ (s)"), "Activation offset."), figure(curve("activationDuration", "Δt (s)"), "Activation duration.")));
+  const wp = adj.workPrecision;
+  if (wp && (wp.rows || []).length) {
+    const integrators = [...new Set(wp.rows.map((r) => r.integrator))];
+    body.append(h("h2", {}, "Work precision"), figure(Charts.lines(integrators.map((n) => ({ name: n,
+      points: wp.rows.filter((r) => r.integrator === n && num(r.endPointError) > 0 && num(r.wallTimeSeconds) > 0)
+        .map((r) => [num(r.wallTimeSeconds), num(r.endPointError)]) })),
+      { title: "End-point error vs run time", xLabel: "wall time (s)", yLabel: "error (m)", logX: true, logY: true, markers: true }),
+      `${wp.material} at ${wp.beltVelocity} m/s; reference uncertainty ${wp.referenceUncertainty} m.`));
+  }
+}
+
+// ---- routing ---------------------------------------------------------------------------
+
+async function route() {
+  clearTimeout(pollTimer);
+  const view = document.getElementById("view");
+  const [path, query] = (location.hash.slice(1) || "/").split("?");
+  const params = new URLSearchParams(query || "");
+  try {
+    const m = path.match(/^\/jobs\/([^/]+)$/);
+    if (m) await showJob(view, decodeURIComponent(m[1]));
+    else await showJobs(view, params);
+  } catch (e) {
+    view.replaceChildren(h("p", { class: "error", id: "error" }, "Error: " + e.message));
+  }
+}
+
+window.addEventListener("hashchange", route);
+route();

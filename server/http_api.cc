@@ -1,0 +1,184 @@
+#include "server/http_api.h"
+
+#include <google/protobuf/util/json_util.h>
+
+#include <charconv>
+#include <chrono>
+#include <set>
+#include <string_view>
+
+#include "server/http_status.h"
+
+namespace sorter::server {
+namespace {
+
+HttpResponse Error(grpc::StatusCode code, const std::string& message) {
+  const grpc::Status status(code, message);
+  return HttpResponse{HttpStatusOf(code), "application/json", ErrorJson(status)};
+}
+
+HttpResponse Json(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.always_print_primitive_fields = true;
+  HttpResponse response;
+  if (!google::protobuf::util::MessageToJsonString(message, &response.body, options).ok()) {
+    return Error(grpc::StatusCode::INTERNAL, "cannot render the response as JSON");
+  }
+  return response;
+}
+
+HttpResponse FromCall(const grpc::Status& status, const google::protobuf::Message& message) {
+  if (!status.ok()) return Error(status.error_code(), status.error_message());
+  return Json(message);
+}
+
+// A ClientContext carrying what the gRPC handlers read from a caller.
+std::unique_ptr<grpc::ClientContext> CallContext(const HttpRequest& request) {
+  auto ctx = std::make_unique<grpc::ClientContext>();
+  if (!request.authorization.empty()) ctx->AddMetadata("authorization", request.authorization);
+  ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(kHttpCallDeadlineSeconds));
+  return ctx;
+}
+
+// Checks that every query parameter is one of `allowed` and appears at most once.
+bool CheckQuery(const HttpRequest& request, const std::set<std::string_view>& allowed, HttpResponse* error) {
+  for (auto it = request.query.begin(); it != request.query.end(); ++it) {
+    if (allowed.count(it->first) == 0) {
+      std::string names;
+      for (std::string_view name : allowed) names += (names.empty() ? "" : ", ") + std::string(name);
+      *error = Error(grpc::StatusCode::INVALID_ARGUMENT,
+                     it->first + ": unknown query parameter" + (names.empty() ? "" : " (allowed: " + names + ")"));
+      return false;
+    }
+    if (request.query.count(it->first) > 1) {
+      *error = Error(grpc::StatusCode::INVALID_ARGUMENT, it->first + ": given more than once");
+      return false;
+    }
+  }
+  return true;
+}
+
+const std::string* Param(const HttpRequest& request, const std::string& name) {
+  const auto it = request.query.find(name);
+  return it == request.query.end() ? nullptr : &it->second;
+}
+
+// An int32 parameter; absent leaves *value untouched.
+bool IntParam(const HttpRequest& request, const std::string& name, int32_t* value, bool* present,
+              HttpResponse* error) {
+  const std::string* text = Param(request, name);
+  *present = text != nullptr;
+  if (text == nullptr) return true;
+  const char* end = text->data() + text->size();
+  const auto [ptr, ec] = std::from_chars(text->data(), end, *value);
+  if (text->empty() || ec != std::errc() || ptr != end) {
+    *error = Error(grpc::StatusCode::INVALID_ARGUMENT, name + ": must be an integer, got \"" + *text + "\"");
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+HttpApi::HttpApi(v1::SorterService::StubInterface* stub) : stub_(stub) {}
+
+HttpResponse HttpApi::Handle(const HttpRequest& request) const {
+  constexpr std::string_view kPrefix = "/api/v1/";
+  std::string_view path = request.path;
+  if (path.substr(0, kPrefix.size()) != kPrefix) {
+    return Error(grpc::StatusCode::NOT_FOUND, "no such API route: " + request.path);
+  }
+  path.remove_prefix(kPrefix.size());
+  if (!path.empty() && path.back() == '/') path.remove_suffix(1);
+  if (request.method != "GET" && request.method != "HEAD") {
+    HttpResponse r = Error(grpc::StatusCode::UNIMPLEMENTED, "method " + request.method +
+                                                                " not allowed: the HTTP API is read-only, "
+                                                                "create and cancel jobs over gRPC");
+    r.status = 405;
+    return r;
+  }
+  if (path == "capabilities") {
+    HttpResponse error;
+    if (!CheckQuery(request, {}, &error)) return error;
+    v1::Capabilities caps;
+    auto ctx = CallContext(request);
+    return FromCall(stub_->GetCapabilities(ctx.get(), v1::GetCapabilitiesRequest(), &caps), caps);
+  }
+  if (path == "jobs") return ListJobs(request);
+  constexpr std::string_view kJobs = "jobs/";
+  if (path.substr(0, kJobs.size()) == kJobs) {
+    path.remove_prefix(kJobs.size());
+    const size_t slash = path.find('/');
+    const std::string id(path.substr(0, slash));
+    const std::string view(slash == std::string_view::npos ? "" : path.substr(slash + 1));
+    if (!id.empty() && view.find('/') == std::string::npos) return JobRoute(request, id, view);
+  }
+  return Error(grpc::StatusCode::NOT_FOUND, "no such API route: " + request.path);
+}
+
+HttpResponse HttpApi::ListJobs(const HttpRequest& request) const {
+  HttpResponse error;
+  if (!CheckQuery(request, {"page_size", "page_token", "filter", "parent"}, &error)) return error;
+  v1::ListJobsRequest req;
+  int32_t page_size = 0;
+  bool present = false;
+  if (!IntParam(request, "page_size", &page_size, &present, &error)) return error;
+  req.set_page_size(page_size);
+  if (const std::string* v = Param(request, "page_token")) req.set_page_token(*v);
+  if (const std::string* v = Param(request, "filter")) req.set_filter(*v);
+  if (const std::string* v = Param(request, "parent")) req.set_parent(*v);
+  v1::ListJobsResponse resp;
+  auto ctx = CallContext(request);
+  return FromCall(stub_->ListJobs(ctx.get(), req, &resp), resp);
+}
+
+HttpResponse HttpApi::JobRoute(const HttpRequest& request, const std::string& id, const std::string& view) const {
+  HttpResponse error;
+  if (view.empty()) {
+    if (!CheckQuery(request, {}, &error)) return error;
+    v1::GetJobRequest req;
+    req.set_id(id);
+    v1::Job job;
+    auto ctx = CallContext(request);
+    return FromCall(stub_->GetJob(ctx.get(), req, &job), job);
+  }
+  if (view == "activations") {
+    if (!CheckQuery(request, {"page_size", "page_token", "nozzle"}, &error)) return error;
+    v1::ListActivationsRequest req;
+    req.set_job(id);
+    int32_t value = 0;
+    bool present = false;
+    if (!IntParam(request, "page_size", &value, &present, &error)) return error;
+    if (present) req.set_page_size(value);
+    if (!IntParam(request, "nozzle", &value, &present, &error)) return error;
+    if (present) req.set_nozzle(value);
+    if (const std::string* v = Param(request, "page_token")) req.set_page_token(*v);
+    v1::ListActivationsResponse resp;
+    auto ctx = CallContext(request);
+    return FromCall(stub_->ListActivations(ctx.get(), req, &resp), resp);
+  }
+  if (view != "results" && view != "rate_series" && view != "sweep_table") {
+    return Error(grpc::StatusCode::NOT_FOUND, "no such API route: " + request.path);
+  }
+  if (!CheckQuery(request, {}, &error)) return error;
+  v1::GetResultsRequest req;
+  req.set_id(id);
+  v1::Results results;
+  auto ctx = CallContext(request);
+  const grpc::Status status = stub_->GetResults(ctx.get(), req, &results);
+  if (!status.ok() || view == "results") return FromCall(status, results);
+  if (view == "rate_series") {
+    if (!results.has_sorting()) {
+      return Error(grpc::StatusCode::FAILED_PRECONDITION, "job " + id + " is not a sorting job; it has no rate series");
+    }
+    v1::SortingResult series;
+    *series.mutable_rate_series() = results.sorting().rate_series();
+    return Json(series);
+  }
+  if (!results.has_sweep()) {
+    return Error(grpc::StatusCode::FAILED_PRECONDITION, "job " + id + " is not a sweep; it has no sweep table");
+  }
+  return Json(results.sweep());
+}
+
+}  // namespace sorter::server

@@ -1,0 +1,67 @@
+// The HTTP/JSON API for dashboards (DESIGN.md §3): read-only views of the jobs, results,
+// nozzle logs, rate series and sweep tables of the caller's tenant.
+//
+// Every route is one SorterService call made through a gRPC stub (in sorterd: over the
+// server's in-process channel), so the HTTP API cannot drift from the gRPC one: the same
+// validation, paging, tenancy and error codes. The request's Authorization header is
+// forwarded as the call's `authorization` metadata, which is where TenantOf()
+// (server/tenant.h) reads the bearer token: HTTP has the same auth as gRPC by
+// construction. Another tenant's job is 404, as NOT_FOUND is in gRPC.
+//
+// Routes (GET only; other methods are 405: jobs are created and cancelled over gRPC):
+//   /api/v1/capabilities                  -> sorter.v1.Capabilities
+//   /api/v1/jobs?page_size&page_token&filter&parent
+//                                         -> sorter.v1.ListJobsResponse
+//   /api/v1/jobs/{id}                     -> sorter.v1.Job
+//   /api/v1/jobs/{id}/results             -> sorter.v1.Results
+//   /api/v1/jobs/{id}/activations?page_size&page_token&nozzle
+//                                         -> sorter.v1.ListActivationsResponse
+//   /api/v1/jobs/{id}/rate_series         -> sorter.v1.SortingResult, only rate_series
+//   /api/v1/jobs/{id}/sweep_table         -> sorter.v1.SweepResult
+// Query parameters carry the request message's proto field names; an unknown or repeated
+// parameter, or a number that does not parse, is 400 naming it (a misspelt `pageSize`
+// would otherwise silently give the default page). Bodies are protobuf's JSON mapping
+// with fields at their default values printed too (a rate of 0 is shown, not dropped);
+// int64 fields are JSON strings, as the mapping says. Errors: http_status.h.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "sorter/v1/sorter_service.grpc.pb.h"
+
+namespace sorter::server {
+
+struct HttpRequest {
+  std::string method;                           // "GET", ...
+  std::string path;                             // without the query, e.g. "/api/v1/jobs/ab12"
+  std::multimap<std::string, std::string> query;  // decoded query parameters
+  std::string authorization;                    // the Authorization header; "" when absent
+};
+
+struct HttpResponse {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+};
+
+// Each call's deadline: the dashboard's requests are all single reads.
+inline constexpr int kHttpCallDeadlineSeconds = 30;
+
+class HttpApi {
+ public:
+  // `stub` must outlive the api; calls may come from any number of threads at once.
+  explicit HttpApi(v1::SorterService::StubInterface* stub);
+
+  // REQUIRES: request.path starts with "/api/". Unknown routes are 404.
+  HttpResponse Handle(const HttpRequest& request) const;
+
+ private:
+  HttpResponse ListJobs(const HttpRequest& request) const;
+  HttpResponse JobRoute(const HttpRequest& request, const std::string& id, const std::string& view) const;
+
+  v1::SorterService::StubInterface* const stub_;
+};
+
+}  // namespace sorter::server

@@ -1,0 +1,92 @@
+#include "server/http_server.h"
+
+#include <httplib.h>
+
+#include <chrono>
+#include <utility>
+
+#include "server/http_dashboard.h"
+#include "server/http_status.h"
+
+namespace sorter::server {
+namespace {
+
+HttpRequest ToApiRequest(const httplib::Request& req) {
+  HttpRequest out;
+  out.method = req.method;
+  out.path = req.path;
+  for (const auto& [key, value] : req.params) out.query.emplace(key, value);
+  out.authorization = req.get_header_value("Authorization");
+  return out;
+}
+
+}  // namespace
+
+HttpServer::HttpServer(const HttpApi* api, HttpServerOptions options)
+    : api_(api), options_(std::move(options)), server_(std::make_unique<httplib::Server>()) {}
+
+HttpServer::~HttpServer() { Stop(); }
+
+Status HttpServer::Start(int* bound_port) {
+  const HttpApi* api = api_;
+  const std::string cors = options_.cors_origin;
+  // One handler for every method and path: routing is HttpApi's and the asset table's.
+  auto handle = [api, cors](const httplib::Request& req, httplib::Response& res) {
+    res.set_header("X-Content-Type-Options", "nosniff");
+    if (!cors.empty()) {
+      res.set_header("Access-Control-Allow-Origin", cors);
+      res.set_header("Access-Control-Allow-Headers", "Authorization");
+      res.set_header("Vary", "Origin");
+    }
+    if (req.path.rfind("/api/", 0) == 0) {
+      HttpResponse r = api->Handle(ToApiRequest(req));
+      res.status = r.status;
+      res.set_header("Cache-Control", "no-store");
+      if (r.status == 405) res.set_header("Allow", "GET, HEAD");
+      res.set_content(std::move(r.body), r.content_type.c_str());
+      return;
+    }
+    const DashboardAsset* asset = FindDashboardAsset(req.path);
+    if (asset == nullptr || (req.method != "GET" && req.method != "HEAD")) {
+      res.status = 404;
+      res.set_content(ErrorJson(grpc::Status(grpc::StatusCode::NOT_FOUND, "no such page: " + req.path)),
+                      "application/json");
+      return;
+    }
+    res.set_header("Content-Security-Policy", "default-src 'self'; style-src 'self' 'unsafe-inline'");
+    res.set_content(std::string(asset->body), std::string(asset->content_type).c_str());
+  };
+  server_->Get(".*", handle);
+  server_->Post(".*", handle);
+  server_->Put(".*", handle);
+  server_->Patch(".*", handle);
+  server_->Delete(".*", handle);
+  if (!cors.empty()) {
+    // The browser's preflight for a request with an Authorization header.
+    server_->Options(".*", [cors](const httplib::Request&, httplib::Response& res) {
+      res.set_header("Access-Control-Allow-Origin", cors);
+      res.set_header("Access-Control-Allow-Headers", "Authorization");
+      res.set_header("Access-Control-Allow-Methods", "GET, HEAD");
+      res.status = 204;
+    });
+  }
+  const int port = options_.port == 0 ? server_->bind_to_any_port(options_.host)
+                                      : (server_->bind_to_port(options_.host, options_.port) ? options_.port : -1);
+  if (port < 0) {
+    return Status::IoError("http: cannot listen on " + options_.host + ":" + std::to_string(options_.port));
+  }
+  *bound_port = port;
+  thread_ = std::thread([this] { server_->listen_after_bind(); });
+  // stop() is a no-op until the accept loop runs: wait for it, so Stop() right after
+  // Start() cannot leave the thread listening forever.
+  while (!server_->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  return Status::Ok();
+}
+
+void HttpServer::Stop() {
+  if (!thread_.joinable()) return;
+  server_->stop();
+  thread_.join();
+}
+
+}  // namespace sorter::server

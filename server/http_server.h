@@ -1,0 +1,53 @@
+// The HTTP listener of sorterd: the JSON API (http_api.h) under /api/ and the dashboard
+// (http_dashboard.h) everywhere else, on cpp-httplib (Debian's libcpp-httplib-dev) with
+// its own thread pool, beside the gRPC server.
+//
+// Security (DESIGN.md §6): the dashboard's files are compiled into the binary, so no
+// request path reaches the filesystem. CORS is off by default: no Access-Control-*
+// header is sent, so a page of another origin cannot read the API through a visitor's
+// browser; `cors_origin` names the one origin allowed when a dashboard is served
+// elsewhere. Every response says nosniff; the dashboard's pages allow scripts of their
+// own origin only (Content-Security-Policy), so nothing is fetched from elsewhere.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "server/http_api.h"
+#include "storage/status.h"
+
+namespace httplib {
+class Server;
+}
+
+namespace sorter::server {
+
+struct HttpServerOptions {
+  std::string host = "127.0.0.1";  // address to listen on
+  int port = 0;                    // 0 picks a free port
+  std::string cors_origin;         // "" = CORS off; else the value of Access-Control-Allow-Origin
+};
+
+class HttpServer {
+ public:
+  // `api` must outlive the server.
+  HttpServer(const HttpApi* api, HttpServerOptions options);
+  ~HttpServer();  // Stop()
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  // Binds and starts serving on a background thread; *bound_port is the port in use.
+  // IoError when the address cannot be bound.
+  Status Start(int* bound_port);
+  // Stops accepting, finishes the requests in progress, joins the thread. Idempotent.
+  void Stop();
+
+ private:
+  const HttpApi* const api_;
+  const HttpServerOptions options_;
+  std::unique_ptr<httplib::Server> server_;
+  std::thread thread_;
+};
+
+}  // namespace sorter::server

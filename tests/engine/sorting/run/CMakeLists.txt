@@ -1,0 +1,13 @@
+# The sorting run: single particles through the adjusted sorter, and the seed's trends on
+# a scaled mixed feed (physics label: DEM runs of seconds to a minute).
+add_executable(sorting_refusal_tests sorting_refusal_test.cc)
+target_link_libraries(sorting_refusal_tests PRIVATE sorter_sorting_run GTest::gtest_main)
+gtest_discover_tests(sorting_refusal_tests DISCOVERY_TIMEOUT 30)
+
+add_executable(sorting_run_tests single_particle_test.cc)
+target_link_libraries(sorting_run_tests PRIVATE sorter_sorting_run GTest::gtest_main)
+gtest_discover_tests(sorting_run_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 900)
+
+add_executable(sorting_trend_tests sorting_trend_test.cc)
+target_link_libraries(sorting_trend_tests PRIVATE sorter_sorting_run GTest::gtest_main)
+gtest_discover_tests(sorting_trend_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 1200)

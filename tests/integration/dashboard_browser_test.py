@@ -1,0 +1,294 @@
+#!/usr/bin/python3
+"""Browser test of the dashboard (server/dashboard/): a real sorterd with its HTTP server
+and one local worker runs scenarios/small_sorting.json to the end; Debian's headless
+Chromium then loads the job list and the job's page from sorterd, and the numbers in the
+rendered DOM (text and the charts' data-* attributes) are checked against the results
+read over gRPC with the Python client (GetResults, ListActivations); likewise the sweep
+table and heat maps of scenarios/small_sweep.json. Screenshots of the views are saved
+into --out.
+
+    dashboard_browser_test.py --sorterd build/bin/sorterd --scenarios scenarios --out DIR
+        [--views sorting,jobs,sweep,adjustment]      (default sorting,jobs,sweep)
+
+Chromium runs with --dump-dom / --screenshot and a virtual time budget: the page's
+fetches complete and its scripts run before the DOM is taken, with no DevTools client
+to install. Exit status 0 when every check passes, 1 otherwise (each failure printed).
+"""
+import argparse
+import decimal
+import html.parser
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+from sorter_client import SorterClient
+from sorter_client.local_server import LocalServer
+
+# Virtual time for the page's fetches and scripts; the wall-clock cap on one Chromium run.
+VIRTUAL_TIME_MS = 15000
+CHROMIUM_TIMEOUT_S = 45
+
+
+class Dom(html.parser.HTMLParser):
+    """Every element as {"tag", "attrs", "text"} (text: all text inside it), in order."""
+
+    VOID = {"meta", "link", "br", "img", "input", "hr", "rect", "line", "circle", "path"}
+
+    def __init__(self, text):
+        super().__init__()
+        self.elements, self._open = [], []
+        self.feed(text)
+
+    def handle_starttag(self, tag, attrs):
+        el = {"tag": tag, "attrs": dict(attrs), "text": ""}
+        self.elements.append(el)
+        if tag not in self.VOID:
+            self._open.append(el)
+
+    def handle_startendtag(self, tag, attrs):
+        self.elements.append({"tag": tag, "attrs": dict(attrs), "text": ""})
+
+    def handle_endtag(self, tag):
+        for i in range(len(self._open) - 1, -1, -1):
+            if self._open[i]["tag"] == tag:
+                del self._open[i:]
+                break
+
+    def handle_data(self, data):
+        for el in self._open:
+            el["text"] += data
+
+    def find(self, **attrs):
+        return [e for e in self.elements if all(e["attrs"].get(k.replace("_", "-")) == v for k, v in attrs.items())]
+
+    def by_id(self, id_):
+        found = self.find(id=id_)
+        return found[0] if found else None
+
+
+def chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        if shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+def browse(url, screenshot=None):
+    args = [chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run",
+            "--window-size=1280,1700", f"--virtual-time-budget={VIRTUAL_TIME_MS}"]
+    args += [f"--screenshot={screenshot}"] if screenshot else ["--dump-dom"]
+    out = subprocess.run(args + [url], capture_output=True, text=True, timeout=CHROMIUM_TIMEOUT_S)
+    if out.returncode != 0:
+        raise RuntimeError(f"chromium exited {out.returncode}: {out.stderr[-2000:]}")
+    return out.stdout
+
+
+class Checks:
+    def __init__(self):
+        self.failures, self.count = [], 0
+
+    def equal(self, what, got, want):
+        self.count += 1
+        if got != want:
+            self.failures.append(f"{what}: dashboard shows {got!r}, results say {want!r}")
+
+    def true(self, what, cond):
+        self.count += 1
+        if not cond:
+            self.failures.append(what)
+
+
+def pct(v):
+    """The dashboard's percentage format (app.js pct: (100 * v).toFixed(1) + " %").
+    toFixed rounds the exact binary value half up (81.25 -> "81.3"), where Python's
+    format rounds half to even ("81.2"): Decimal reproduces JavaScript's rule."""
+    if not math.isfinite(v):
+        return "n/a"
+    return str(decimal.Decimal(100 * v).quantize(decimal.Decimal("0.1"), rounding=decimal.ROUND_HALF_UP)) + " %"
+
+
+def as_float(text):
+    return float("nan") if text in (None, "NaN") else float(text)
+
+
+def same_number(a, b):
+    return (math.isnan(a) and math.isnan(b)) or a == b
+
+
+def check_sorting_page(dom, results, rows, checks):
+    s = results.sorting
+    checks.true("the job page finished rendering (data-ready)", dom.find(id="results", data_ready="true"))
+    metric_of = {"reject": "tnr", "accept": "tpr"}
+    for rate in s.rates:
+        metric = metric_of[rate.particle_class]
+        bar = [e for e in dom.elements if e["tag"] == "g" and e["attrs"].get("class") == "bar"
+               and e["attrs"].get("data-metric") == metric]
+        checks.true(f"a {metric} bar is drawn", len(bar) == 1)
+        # Exact: the data-* attributes hold JavaScript's shortest round-trip form.
+        for part, want in (("correct", rate.rate), ("wrong container", rate.wrong_share), ("lost", rate.lost_share)):
+            rects = [e for e in dom.find(data_part=part)
+                     if e["tag"] == "rect" and _inside_bar(dom, e, metric)]
+            checks.true(f"{metric} bar has a '{part}' part", len(rects) == 1)
+            if rects:
+                got = as_float(rects[0]["attrs"]["data-value"])
+                checks.true(f"{metric} {part} share: bar {got!r} vs results {want!r}", same_number(got, want))
+        bars_err = [e for e in dom.elements if e["attrs"].get("class") == "errorbar" and _inside_bar(dom, e, metric)]
+        checks.true(f"{metric} has a Wilson error bar", len(bars_err) == 1)
+        if bars_err:
+            checks.true(f"{metric} interval low", same_number(as_float(bars_err[0]["attrs"]["data-lo"]), rate.rate_lo))
+            checks.true(f"{metric} interval high", same_number(as_float(bars_err[0]["attrs"]["data-hi"]), rate.rate_hi))
+        labels = [e for e in dom.find(data_metric=metric) if e["tag"] == "text"]
+        checks.equal(f"{metric} bar label", labels[0]["text"] if labels else None, pct(rate.rate))
+        row = [e for e in dom.find(data_class=rate.particle_class) if e["tag"] == "tr"]
+        checks.true(f"a rate table row for {rate.particle_class}", len(row) == 1)
+        cells = _cells(dom, row[0]) if row else {}
+        checks.equal(f"{metric} in the rate table", cells.get("rate"), pct(rate.rate))
+        checks.equal(f"{metric} interval in the rate table", cells.get("interval"),
+                     f"{pct(rate.rate_lo)} – {pct(rate.rate_hi)}")
+        checks.equal(f"{metric} particles with a fate", cells.get("withFate"), str(rate.with_fate))
+        checks.equal(f"{metric} wrong share", cells.get("wrongShare"), pct(rate.wrong_share))
+        checks.equal(f"{metric} lost share", cells.get("lostShare"), pct(rate.lost_share))
+
+    last = s.rate_series[-1]
+    for name, want in (("TNR", last.tnr), ("TPR", last.tpr)):
+        series = [e for e in dom.find(data_series=name) if e["tag"] == "g"]
+        checks.true(f"the convergence chart has a {name} line", len(series) == 1)
+        if series:
+            checks.true(f"{name} convergence ends at the last sample {want!r}",
+                        same_number(as_float(series[0]["attrs"].get("data-last")), want))
+
+    summary = s.summary[0]
+    summary_cells = {e["attrs"]["data-field"]: e["text"] for e in dom.elements
+                     if e["tag"] == "td" and "data-field" in e["attrs"] and _in_table(dom, e, "summary")}
+    checks.equal("activations in the summary", summary_cells.get("activations"), str(summary.activations))
+    checks.equal("particles inserted in the summary", summary_cells.get("inserted"), str(summary.inserted))
+
+    activity = dom.by_id("nozzle-activity")
+    checks.equal("nozzle log rows", activity and activity["attrs"].get("data-total-rows"), str(len(rows)))
+    want = {"normal": sum(1 for r in rows if not r.narrowed and not r.blocked),
+            "narrowed": sum(1 for r in rows if r.narrowed and not r.blocked),
+            "blocked": sum(1 for r in rows if r.blocked)}
+    for chart in ("activations-over-time", "activation-durations"):
+        svg = dom.by_id(chart)
+        checks.true(f"chart {chart} is drawn", svg is not None)
+        if svg:
+            checks.equal(f"{chart}: commands per kind", json.loads(svg["attrs"]["data-totals"]), want)
+
+
+def _inside_bar(dom, el, metric):
+    return any(a["tag"] == "g" and a["attrs"].get("class") == "bar" and a["attrs"].get("data-metric") == metric
+               for a in el["ancestors"])
+
+
+def _in_table(dom, el, table_id):
+    return any(a["tag"] == "table" and a["attrs"].get("id") == table_id for a in el["ancestors"])
+
+
+def _cells(dom, row):
+    return {e["attrs"]["data-field"]: e["text"] for e in dom.elements
+            if e["tag"] == "td" and "data-field" in e["attrs"] and row in e["ancestors"]}
+
+
+class TreeDom(Dom):
+    """Dom with each element's open ancestors recorded."""
+
+    def handle_starttag(self, tag, attrs):
+        ancestors = list(self._open)
+        super().handle_starttag(tag, attrs)
+        self.elements[-1]["ancestors"] = ancestors
+
+    def handle_startendtag(self, tag, attrs):
+        ancestors = list(self._open)
+        super().handle_startendtag(tag, attrs)
+        self.elements[-1]["ancestors"] = ancestors
+
+
+def check_sweep_page(dom, results, checks):
+    """Each sweep table row as shown (app.js showSweep) against SweepResult, in order."""
+    trs = [e for e in dom.elements if e["tag"] == "tr" and any(a["attrs"].get("id") == "sweep-table" for a in e["ancestors"])]
+    shown = [{e["attrs"]["data-field"]: e["text"] for e in dom.elements if e["tag"] == "td" and tr in e["ancestors"]}
+             for tr in trs[1:]]
+    checks.equal("sweep table rows", len(shown), len(results.sweep.rows))
+    for i, (cells, r) in enumerate(zip(shown, results.sweep.rows)):
+        checks.equal(f"sweep row {i} TNR", cells.get("tnr"), pct(r.tnr))
+        checks.equal(f"sweep row {i} TPR", cells.get("tpr"), pct(r.tpr))
+        checks.equal(f"sweep row {i} state", cells.get("state"), r.state)
+        checks.equal(f"sweep row {i} activations", cells.get("activations"), str(r.activations))
+    # The heat maps' cells: the mean over the rows of each (belt velocity, mass flow).
+    for metric in ("tnr", "tpr"):
+        for cell in [e for e in dom.elements if e["tag"] == "rect" and "data-x" in e["attrs"]
+                     and any(a["tag"] == "svg" and a["attrs"].get("id") == f"heat-{metric}" for a in e["ancestors"])]:
+            v, m = float(cell["attrs"]["data-x"]), float(cell["attrs"]["data-y"])
+            vals = [getattr(r, metric) for r in results.sweep.rows
+                    if r.belt_velocity == v and r.mass_flow == m and math.isfinite(getattr(r, metric))]
+            want = sum(vals) / len(vals) if vals else float("nan")
+            got = as_float(cell["attrs"]["data-value"])
+            checks.true(f"{metric} heat map at v={v}, m={m}: {got!r} vs {want!r}",
+                        abs(got - want) <= 1e-12 or same_number(got, want))  # summation order may differ
+
+
+def check_job_list(dom, job, checks):
+    rows = [e for e in dom.find(data_job=job.id) if e["tag"] == "tr"]
+    checks.true(f"the job list shows job {job.id}", len(rows) == 1)
+    if rows:
+        states = [e["text"] for e in dom.elements if e["tag"] == "td" and rows[0] in e["ancestors"]
+                  and "state" in e["attrs"].get("class", "")]
+        checks.equal("state in the job list", states[0] if states else None, "SUCCEEDED")
+        checks.true("progress 100 % in the job list", "100 %" in rows[0]["text"])
+
+
+def run_job(client, scenario, label, timeout=120):
+    job = client.submit(scenario, label=label)
+    return client.wait(job.id, timeout=timeout)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--sorterd", required=True)
+    p.add_argument("--scenarios", required=True, help="the repository's scenarios/ folder")
+    p.add_argument("--out", required=True, help="folder for the screenshots")
+    p.add_argument("--views", default="sorting,jobs,sweep", help="comma list of sorting, jobs, sweep, adjustment")
+    args = p.parse_args()
+    if chromium() is None:
+        print("chromium not found (scripts/bootstrap.sh installs Debian's chromium)", file=sys.stderr)
+        return 1
+    views = set(args.views.split(","))
+    os.makedirs(args.out, exist_ok=True)
+    checks = Checks()
+    data = tempfile.mkdtemp(prefix="sorter-dashboard-")
+    server = LocalServer(args.sorterd, data, workers=1).start()
+    try:
+        client = SorterClient(server.grpc_address)
+        base = f"http://{server.http_address}/"
+        job = run_job(client, os.path.join(args.scenarios, "small_sorting.json"), "small sorting run")
+        if "adjustment" in views:
+            adj = run_job(client, os.path.join(args.scenarios, "small_adjustment.json"), "small adjustment study")
+            browse(base + "#/jobs/" + adj.id, os.path.join(args.out, "dashboard_adjustment.png"))
+        if "sweep" in views:
+            sweep = run_job(client, os.path.join(args.scenarios, "small_sweep.json"), "small sweep", timeout=300)
+            check_sweep_page(TreeDom(browse(base + "#/jobs/" + sweep.id)), client.results(sweep.id), checks)
+            browse(base + "#/jobs/" + sweep.id, os.path.join(args.out, "dashboard_sweep.png"))
+        results = client.results(job.id)
+        rows = list(client.activations(job.id))
+
+        check_sorting_page(TreeDom(browse(base + "#/jobs/" + job.id)), results, rows, checks)
+        browse(base + "#/jobs/" + job.id, os.path.join(args.out, "dashboard_sorting.png"))
+        if "jobs" in views:
+            check_job_list(TreeDom(browse(base + "#/")), job, checks)
+            browse(base + "#/", os.path.join(args.out, "dashboard_jobs.png"))
+    finally:
+        code = server.stop()
+        shutil.rmtree(data, ignore_errors=True)
+    checks.true(f"sorterd exits cleanly (status {code})", code == 0)
+    for f in checks.failures:
+        print("FAIL:", f)
+    print(f"{checks.count - len(checks.failures)} of {checks.count} checks passed; screenshots in {args.out}")
+    return 1 if checks.failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,61 @@
+// The sorting run kind (PHYSICS.md §5, §7, seed §6) as a worker job. The result file is
+// written in two steps so that the nozzle log never has to fit in one message: the tables
+// under "<output>.staged" (WriteRunResults), then the log appended to it in blocks, which
+// publishes the file under its final name (storage/nozzle_log_file.h, write order there).
+#include <algorithm>
+#include <filesystem>
+#include <thread>
+
+#include "engine/sorting/run/sorting_run.h"
+#include "storage/nozzle_log_file.h"
+#include "worker/run_common.h"
+#include "worker/sorting_convert.h"
+#include "worker/sorting_result_convert.h"
+
+namespace sorter::worker {
+namespace {
+
+Status WriteNozzleLog(const std::vector<engine::sorting::NozzleLogRow>& log, int nozzle_count,
+                      const std::string& staged, const std::string& final_path) {
+  storage::NozzleLogWriter writer;
+  if (Status s = writer.Open(staged, nozzle_count); !s.ok()) return s;
+  storage::NozzleLogRows block;
+  for (size_t first = 0; first < log.size(); first += storage::kNozzleLogChunkRows) {
+    NozzleLogBlock(log, first, storage::kNozzleLogChunkRows, &block);
+    if (Status s = writer.Append(block); !s.ok()) return s;
+  }
+  return writer.Publish(final_path);
+}
+
+}  // namespace
+
+Status RunSortingJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+                     v1::Results* results) {
+  engine::sorting::SortingRunConfig config;
+  std::string error;
+  if (!ToSortingRunConfig(scenario, &config, &error)) return Status::InvalidArgument(error);
+  if (config.threads == 0) config.threads = request.threads;
+  // 0 = all cores; the engine wants a count, for the DEM and for the optimiser.
+  if (config.threads <= 0) config.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  config.adjustment.threads = config.threads;
+
+  engine::sorting::SortingRunResult run;
+  if (Status s = ToStatus(engine::sorting::RunSorting(config, observer, &run)); !s.ok()) return s;
+
+  v1::Results out;
+  *out.mutable_sorting() = ToSortingResult(run);
+  FillProvenance(config.seed, run.threads, run.summary.wall_time_seconds, out.mutable_provenance());
+  RunRequest staged = request;
+  staged.output_path = request.output_path + ".staged";
+  // The file records the effective scenario: every default the run used is spelled out.
+  Status s = WriteRunResults(staged, "sorting", FromSortingRunConfig(config, scenario), &out);
+  if (s.ok()) s = WriteNozzleLog(run.nozzle_log, config.nozzle_count, staged.output_path, request.output_path);
+  std::error_code ignored;
+  std::filesystem::remove(staged.output_path, ignored);
+  if (!s.ok()) return s;
+  out.set_result_file(std::filesystem::path(request.output_path).filename().string());
+  *results = std::move(out);
+  return Status::Ok();
+}
+
+}  // namespace sorter::worker
