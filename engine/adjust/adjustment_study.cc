@@ -1,4 +1,5 @@
 #include "engine/adjust/adjustment_study.h"
+#include "engine/core/format.h"
 
 #include <omp.h>
 
@@ -15,12 +16,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
-
-std::string Format(const char* fmt, auto... args) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 GeometryDelta GeometryFromGenome(const Genome& g) { return {g[0], g[1], g[2], g[3]}; }
 Timing TimingFromGenome(const Genome& g) { return {g[0], g[1]}; }

@@ -9,17 +9,12 @@
 #include "engine/dem/scene/scene_shapes.h"
 #include "engine/dem/transport/clump_shapes.h"
 #include "engine/geometry/sphere_wall_contact.h"
+#include "engine/core/format.h"
 
 namespace sorter::engine::dem {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string Format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 void AddMaterial(std::vector<std::string>* materials, const std::string& code) {
   if (std::find(materials->begin(), materials->end(), code) == materials->end()) materials->push_back(code);

@@ -12,6 +12,7 @@
 #include "engine/dem/transport/feed_inlet.h"
 #include "engine/dem/transport/occupancy_raster.h"
 #include "engine/dem/world/dem_world.h"
+#include "engine/core/format.h"
 
 namespace sorter::engine::dem {
 namespace {
@@ -20,12 +21,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kBeltCode = "CB";  // seed Tab. 1: conveyor belt
 constexpr const char* kWallCode = "SW";  // seed Tab. 1: sorter wall
-
-std::string Format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 // The engine's own guard: the service validates first, but sorter-sim and tests call the
 // engine directly, and nothing may run on values that make no sense.

@@ -1,4 +1,5 @@
 #include "engine/dem/world/dem_model.h"
+#include "engine/core/format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,12 +8,6 @@
 
 namespace sorter::engine::dem {
 namespace {
-
-std::string Format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 }  // namespace
 

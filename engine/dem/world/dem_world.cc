@@ -10,6 +10,7 @@
 
 #include "engine/dem/contact/tangential_coulomb.h"
 #include "engine/dem/motion/rigid_body.h"
+#include "engine/core/format.h"
 
 namespace sorter::engine::dem {
 namespace {
@@ -17,12 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr uint32_t kMaxClumpId = (1u << 26) - 1;  // keys: 26 bits of clump id, 5 of sphere
-
-std::string Format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 // Times one stage into the profile.
 class StageTimer {

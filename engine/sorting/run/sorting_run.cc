@@ -27,6 +27,7 @@
 #include "engine/sorting/run/sorting_setup.h"
 #include "engine/sorting/run/sorting_shapes.h"
 #include "engine/sorting/valves/valve_bank.h"
+#include "engine/core/format.h"
 
 namespace sorter::engine::sorting {
 namespace {
@@ -35,12 +36,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Fates each present class needs before an interval-width stop is trusted.
 constexpr long long kMinFatesForTarget = 10;
-
-std::string Format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 // What the run knows of each particle, by id (ids are handed out in sequence).
 struct ParticleInfo {

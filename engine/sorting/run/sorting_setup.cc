@@ -10,15 +10,10 @@
 #include "engine/adjust/sorter_geometry_2d.h"
 #include "engine/fluid/analytic_twin_jet_field.h"
 #include "engine/fluid/drag_law.h"
+#include "engine/core/format.h"
 
 namespace sorter::engine::sorting {
 namespace {
-
-std::string Format(const char* fmt, auto... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 bool Finite(double v) { return std::isfinite(v); }
 
