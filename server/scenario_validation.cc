@@ -70,7 +70,14 @@ void CheckSorter(Checker& c, const std::string& p, const v1::Sorter& s) {
   }
 }
 
-void CheckJet(Checker& c, const std::string& p, const v1::JetField& jet) {
+void CheckJet(Checker& c, const std::string& p, const v1::JetField& jet, const v1::Scenario& s) {
+  if (!jet.grid_file().empty()) {
+    if (s.run_case() != v1::Scenario::kSortingRun && s.run_case() != v1::Scenario::kSweep) {
+      c.Fail(Field(p, "grid_file"), "only sorting runs (and sweeps of them) use a grid field");
+    } else if (jet.grid_file().size() > 4096) {
+      c.Fail(Field(p, "grid_file"), "at most 4096 characters");
+    }
+  }
   if (!jet.has_analytic_twin_jet()) return;  // no source: the default analytic jet
   const std::string j = Field(p, "analytic_twin_jet");
   const v1::AnalyticTwinJet& t = jet.analytic_twin_jet();
@@ -265,7 +272,7 @@ void CheckScenario(Checker& c, const std::string& p, const v1::Scenario& s) {
   c.Text(Field(p, "description"), s.description(), kMaxDescriptionChars);
   if (s.has_threads()) c.Int(Field(p, "threads"), s.threads(), 0, 256);
   if (s.has_sorter()) CheckSorter(c, Field(p, "sorter"), s.sorter());
-  if (s.has_jet()) CheckJet(c, Field(p, "jet"), s.jet());
+  if (s.has_jet()) CheckJet(c, Field(p, "jet"), s.jet(), s);
   if (s.has_air()) CheckAir(c, Field(p, "air"), s.air());
   const std::string mp = Field(p, "materials");
   // A scene names its particle materials in its own shapes (scene.proto); every other run

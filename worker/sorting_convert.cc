@@ -4,12 +4,32 @@
 #include <cmath>
 
 #include "engine/dem/transport/builtin_clump_libraries.h"
+#include "engine/fluid/grid_field.h"
+#include "storage/grid_field_file.h"
 #include "worker/dem_settings_convert.h"
 #include "worker/scenario_convert.h"
 #include "worker/transport_convert.h"
 
 namespace sorter::worker {
 namespace {
+
+// The grid field of Scenario.jet.grid_file, read on this (the worker's) host.
+bool LoadGridField(const std::string& path, std::shared_ptr<const engine::fluid::SingleNozzleField>* out,
+                   std::string* error) {
+  storage::GridFieldRecord record;
+  if (Status st = storage::ReadGridFieldFile(path, &record); !st.ok()) {
+    *error = "jet.grid_file: " + st.ToString();
+    return false;
+  }
+  engine::fluid::GridFieldData data{std::move(record.x), std::move(record.y), std::move(record.z), std::move(record.u)};
+  std::shared_ptr<const engine::fluid::GridField> field;
+  if (engine::EngineError e = engine::fluid::GridField::Create(std::move(data), &field); !e.ok()) {
+    *error = "jet.grid_file (" + path + "): " + e.message;
+    return false;
+  }
+  *out = std::move(field);
+  return true;
+}
 
 namespace es = engine::sorting;
 
@@ -144,6 +164,7 @@ bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::s
 
   if (!AdjustmentOf(s, &c.adjustment, error)) return false;
   c.jet = c.adjustment.jet;
+  if (!s.jet().grid_file().empty() && !LoadGridField(s.jet().grid_file(), &c.field, error)) return false;
   const v1::NozzleBar& nb = s.sorter().nozzle_bar();
   c.nozzle_count = static_cast<int>(SORTER_OR(nb, nozzle_count, static_cast<uint32_t>(c.nozzle_count)));
   c.nozzle_pitch = SORTER_OR(nb, pitch, c.nozzle_pitch);

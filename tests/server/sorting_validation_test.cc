@@ -375,5 +375,17 @@ TEST(SortingValidation, ExampleScenariosAndTheirEffectiveFormsPass) {
   ExpectOk(effective);
 }
 
+// A grid field file is for the 3D jets of sorting runs only.
+TEST(SortingValidation, GridFileOnlyForSortingRuns) {
+  v1::JobSpec spec = SortingSpec();
+  spec.mutable_scenario()->mutable_jet()->set_grid_file("/data/fields/nozzle.h5");
+  ExpectOk(spec);
+  spec.mutable_scenario()->mutable_jet()->set_grid_file(std::string(5000, 'a'));
+  ExpectInvalid(spec, {"spec.scenario.jet.grid_file: at most 4096 characters"});
+  spec.mutable_scenario()->mutable_jet()->set_grid_file("/data/fields/nozzle.h5");
+  spec.mutable_scenario()->mutable_adjustment();
+  ExpectInvalid(spec, {"spec.scenario.jet.grid_file: only sorting runs (and sweeps of them) use a grid field"});
+}
+
 }  // namespace
 }  // namespace sorter::server

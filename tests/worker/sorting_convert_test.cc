@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "storage/grid_field_file.h"
 #include "worker/sorting_result_convert.h"
 
 namespace sorter::worker {
@@ -304,6 +305,33 @@ TEST(SortingResultConvert, FieldForField) {
   EXPECT_EQ(block[1].requested_start(), 0.1 + 0.01);
   NozzleLogBlock(r.nozzle_log, 7, 2, &block);
   EXPECT_EQ(block.size(), 0);
+}
+
+// Scenario.jet.grid_file: the worker reads the HDF5 grid field and hands it to the engine,
+// which then blows that field (here uniform 50 m/s along the axis) instead of the analytic one.
+TEST(SortingConvert, GridFileBecomesTheEnginesSingleNozzleField) {
+  const std::string path = ::testing::TempDir() + "/uniform_grid_field.h5";
+  storage::GridFieldRecord record;
+  record.x = {0.0, 0.1};
+  record.y = {-0.0025, 0.0025};
+  record.z = {-0.01, 0.01};
+  for (int n = 0; n < 8; ++n) record.u.insert(record.u.end(), {50.0, 0.0, 0.0});
+  record.source = "test: uniform";
+  ASSERT_TRUE(storage::WriteGridFieldFile(path, record).ok());
+  v1::Scenario s = Minimal();
+  s.mutable_jet()->set_grid_file(path);
+  es::SortingRunConfig c;
+  std::string error;
+  ASSERT_TRUE(ToSortingRunConfig(s, &c, &error)) << error;
+  ASSERT_NE(c.field, nullptr);
+  Eigen::Vector3d u;
+  ASSERT_TRUE(c.field->Velocity(Eigen::Vector3d(0.05, 0.0, 0.0), &u));
+  EXPECT_DOUBLE_EQ(u.x(), 50.0);
+  EXPECT_FALSE(c.field->Velocity(Eigen::Vector3d(0.2, 0.0, 0.0), &u));  // outside the grid: no air
+
+  s.mutable_jet()->set_grid_file(::testing::TempDir() + "/no_such_field.h5");
+  EXPECT_FALSE(ToSortingRunConfig(s, &c, &error));
+  EXPECT_NE(error.find("jet.grid_file"), std::string::npos) << error;
 }
 
 }  // namespace
