@@ -11,3 +11,7 @@ gtest_discover_tests(sorting_run_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS ph
 add_executable(sorting_trend_tests sorting_trend_test.cc)
 target_link_libraries(sorting_trend_tests PRIVATE sorter_sorting_run GTest::gtest_main)
 gtest_discover_tests(sorting_trend_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 1200)
+
+add_executable(sorting_determinism_tests sorting_determinism_test.cc)
+target_link_libraries(sorting_determinism_tests PRIVATE sorter_sorting_run GTest::gtest_main)
+gtest_discover_tests(sorting_determinism_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 600)
