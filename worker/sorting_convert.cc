@@ -206,7 +206,7 @@ bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::s
   det.tracking_measurement_sigma = SORTER_OR(d, tracking_measurement_sigma, det.tracking_measurement_sigma);
   det.max_nozzles = static_cast<int>(SORTER_OR(d, max_nozzles, static_cast<uint32_t>(det.max_nozzles)));
   const v1::SortingSettings& so = s.sorting();
-  c.valves.mode = so.valve_mode() == v1::VALVE_MODE_LAGGED ? es::ValveModeKind::kLagged : es::ValveModeKind::kInstantaneous;
+  c.valves.mode = so.valve_mode() == v1::VALVE_MODE_LAGGED ? es::ValveMode::kLagged : es::ValveMode::kInstantaneous;
   c.valves.open_lag = SORTER_OR(so, open_lag, c.valves.open_lag);
   c.valves.close_lag = SORTER_OR(so, close_lag, c.valves.close_lag);
   c.valves.permanently_open = SORTER_OR(r, permanently_open, c.valves.permanently_open);
@@ -266,7 +266,7 @@ v1::Scenario FromSortingRunConfig(const es::SortingRunConfig& c, const v1::Scena
 
   v1::SortingSettings* so = s.mutable_sorting();
   so->set_model(FromModel(c.model));
-  so->set_valve_mode(c.valves.mode == es::ValveModeKind::kLagged ? v1::VALVE_MODE_LAGGED : v1::VALVE_MODE_INSTANTANEOUS);
+  so->set_valve_mode(c.valves.mode == es::ValveMode::kLagged ? v1::VALVE_MODE_LAGGED : v1::VALVE_MODE_INSTANTANEOUS);
   so->set_open_lag(c.valves.open_lag);
   so->set_close_lag(c.valves.close_lag);
 
@@ -275,18 +275,7 @@ v1::Scenario FromSortingRunConfig(const es::SortingRunConfig& c, const v1::Scena
   r->set_mass_flow(c.mass_flow);
   const v1::TransportRun feed = original.run_case() == v1::Scenario::kSortingRun ? EffectiveFeed(original)
                                                                                  : v1::TransportRun();
-  for (size_t i = 0; i < c.materials.size(); ++i) {
-    const es::SortingMaterial& m = c.materials[i];
-    v1::TransportFeed* f = r->add_feed();
-    f->set_material(m.name);
-    f->set_mass_fraction(m.mass_fraction);
-    const int fi = static_cast<int>(i);
-    f->set_clump_library(fi < feed.feed_size() ? feed.feed(fi).clump_library() : m.library.material);
-    f->set_pair_code(m.pair_code);
-    for (v1::Material& pm : *s.mutable_materials()) {
-      if (pm.name() == m.name) pm.set_density(m.library.density);
-    }
-  }
+  WriteFeedRows(c.materials, feed, r->mutable_feed(), &s);
   *r->mutable_dem() = FromDemSettings(c.dem);
   r->set_duration(c.duration);
   r->set_warmup(c.warmup);

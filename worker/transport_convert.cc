@@ -147,19 +147,7 @@ v1::Scenario FromTransportStudyConfig(const engine::dem::TransportStudyConfig& c
   for (double v : c.belt_velocities) t->add_belt_velocities(v);
   for (double m : c.mass_flows) t->add_mass_flows(m);
   const v1::TransportRun feeds = EffectiveTransportFeeds(original);
-  for (size_t i = 0; i < c.materials.size(); ++i) {
-    const engine::dem::TransportMaterial& m = c.materials[i];
-    v1::TransportFeed* f = t->add_feed();
-    f->set_material(m.name);
-    f->set_mass_fraction(m.mass_fraction);
-    const int fi = static_cast<int>(i);
-    f->set_clump_library(fi < feeds.feed_size() ? feeds.feed(fi).clump_library() : m.library.material);
-    f->set_pair_code(m.pair_code);
-    // The density the run used, spelled out on the material record.
-    for (v1::Material& pm : *s.mutable_materials()) {
-      if (pm.name() == m.name) pm.set_density(m.library.density);
-    }
-  }
+  WriteFeedRows(c.materials, feeds, t->mutable_feed(), &s);
   *t->mutable_dem() = FromDemSettings(c.dem);
   t->set_duration(c.duration);
   t->set_warmup(c.warmup);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "engine/dem/transport/transport_study.h"
 #include "sorter/v1/scenario.pb.h"
@@ -20,6 +21,27 @@ namespace sorter::worker {
 // The belt and chute of Scenario.sorter with their defaults; belt_velocity is left at its
 // default (each run kind sets its own), the wall materials are "CB" and "SW".
 engine::geometry::SorterSceneGeometryConfig SorterGeometryOf(const v1::Scenario& scenario);
+
+// The feed rows of an effective scenario from a run's materials (transport or sorting:
+// name, mass_fraction, library, pair_code), the clump library as given in `given` (the
+// original's effective feed) or else the library's material; each material's density is
+// written on its scenario record.
+template <typename Material>
+void WriteFeedRows(const std::vector<Material>& materials, const v1::TransportRun& given,
+                   google::protobuf::RepeatedPtrField<v1::TransportFeed>* feed, v1::Scenario* s) {
+  for (size_t i = 0; i < materials.size(); ++i) {
+    const Material& m = materials[i];
+    v1::TransportFeed* f = feed->Add();
+    f->set_material(m.name);
+    f->set_mass_fraction(m.mass_fraction);
+    const int fi = static_cast<int>(i);
+    f->set_clump_library(fi < given.feed_size() ? given.feed(fi).clump_library() : m.library.material);
+    f->set_pair_code(m.pair_code);
+    for (v1::Material& pm : *s->mutable_materials()) {
+      if (pm.name() == m.name) pm.set_density(m.library.density);
+    }
+  }
+}
 
 v1::TransportRun EffectiveTransportFeeds(const v1::Scenario& scenario);
 

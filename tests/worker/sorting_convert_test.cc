@@ -60,7 +60,7 @@ TEST(SortingConvert, AbsentFieldsTakeTheEngineDefaults) {
   EXPECT_EQ(c.air_viscosity, d.air_viscosity);
   EXPECT_EQ(c.threads, 0) << "0 = the worker's cores, decided by the job";
   EXPECT_EQ(c.model, es::SortingModelKind::kLineScan);
-  EXPECT_EQ(c.valves.mode, es::ValveModeKind::kLagged);
+  EXPECT_EQ(c.valves.mode, es::ValveMode::kLagged);
   EXPECT_EQ(c.valves.open_lag, 5e-3);
   // Classes from the materials; default feed: every material in equal shares.
   ASSERT_EQ(c.materials.size(), 2u);
@@ -100,7 +100,7 @@ TEST(SortingConvert, SmallSortingIsMappedFieldByField) {
   EXPECT_EQ(c.feed_box.min, Eigen::Vector3d(-0.26, 0.04, 0.14));
   EXPECT_EQ(c.feed_box.max, Eigen::Vector3d(-0.19, 0.10, 0.22));
   EXPECT_EQ(c.model, es::SortingModelKind::kTracking);
-  EXPECT_EQ(c.valves.mode, es::ValveModeKind::kInstantaneous);
+  EXPECT_EQ(c.valves.mode, es::ValveMode::kInstantaneous);
   EXPECT_EQ(c.materials[0].library.density, 2541);
   EXPECT_EQ(c.materials[1].library.density, 2565);
   EXPECT_EQ(c.adjustment.ga.population, 40);

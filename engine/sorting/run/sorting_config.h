@@ -28,14 +28,13 @@
 #include "engine/fluid/single_nozzle_field.h"
 #include "engine/geometry/aabb.h"
 #include "engine/geometry/sorter_scene_geometry.h"
+#include "engine/sorting/valves/valve_bank_config.h"
 
 namespace sorter::engine::sorting {
 
 enum class SortingModelKind { kLineScan, kTracking, kIdealConstantVelocity };
-enum class ValveModeKind { kInstantaneous, kLagged };
 enum class DragAreaKind { kProjection, kEquivalentSphere };
 const char* SortingModelName(SortingModelKind m);
-const char* ValveModeName(ValveModeKind m);
 
 struct SortingMaterial {
   std::string name;          // names rows, e.g. "sand_lime_brick"
@@ -80,7 +79,7 @@ struct DetectionSettings {
 };
 
 struct ValveSettings {
-  ValveModeKind mode = ValveModeKind::kInstantaneous;
+  ValveMode mode = ValveMode::kInstantaneous;
   double open_lag = 5e-3;            // s, L_open (lagged)
   double close_lag = 5e-3;           // s, L_close (lagged)
   // The nozzles under the feed stay open for the whole run (seed §6.1 "permanently open

@@ -11,6 +11,4 @@ const char* SortingModelName(SortingModelKind m) {
   return "?";
 }
 
-const char* ValveModeName(ValveModeKind m) { return m == ValveModeKind::kLagged ? "lagged" : "instantaneous"; }
-
 }  // namespace sorter::engine::sorting

@@ -174,13 +174,17 @@ EngineError SortingRunner::Arrange(const SortingArrangement& a) {
   return EngineError::Ok();
 }
 
+// Clumps get ids in insertion order and the world keeps its arrays in that order (new
+// ones are appended, removal keeps the order), so the unseen ones are a tail of the state:
+// found from the end, without a pass over every clump each step.
 void SortingRunner::NoteNewParticles() {
   const dem::DemState& s = world_.state();
-  for (size_t c = 0; c < s.size(); ++c) {
-    const uint32_t id = s.id[c];
-    if (id < info_.size() && info_[id].shape >= 0) continue;
-    if (id >= info_.size()) info_.resize(id + 1);
-    ParticleInfo& p = info_[id];
+  size_t first = s.size();
+  while (first > 0 && s.id[first - 1] >= info_.size()) --first;
+  if (first == s.size()) return;
+  info_.resize(s.id.back() + 1);
+  for (size_t c = first; c < s.size(); ++c) {
+    ParticleInfo& p = info_[s.id[c]];
     p.shape = s.shape[c];
     p.reject = c_.materials[shapes_.material_of_shape[p.shape]].reject;
     // A classification error belongs to the particle (its surface fools the sensor), so
@@ -394,7 +398,7 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
   const auto t0 = Clock::now();
   ValveBankConfig valve_config;
   valve_config.nozzle_count = c_.nozzle_count;
-  valve_config.mode = c_.valves.mode == ValveModeKind::kLagged ? ValveMode::kLagged : ValveMode::kInstantaneous;
+  valve_config.mode = c_.valves.mode;
   valve_config.open_lag = c_.valves.open_lag;
   valve_config.close_lag = c_.valves.close_lag;
   if (EngineError e = ValveBank::Build(valve_config, &valves_); !e.ok()) return e;

@@ -146,7 +146,7 @@ EngineError ValidateSortingRun(const SortingRunConfig& c) {
                                          d.frame_rate, d.camera_length, v_max, minimum));
     }
   }
-  if (c.valves.mode == ValveModeKind::kLagged && (!(c.valves.open_lag >= 0.0) || !(c.valves.close_lag >= 0.0))) {
+  if (c.valves.mode == ValveMode::kLagged && (!(c.valves.open_lag >= 0.0) || !(c.valves.close_lag >= 0.0))) {
     return EngineError::Invalid("sorting.valves: open_lag and close_lag must be >= 0 s");
   }
   if (EngineError e = fluid::ValidateTwinJetConfig(c.jet, "sorting.jet"); !e.ok()) return e;

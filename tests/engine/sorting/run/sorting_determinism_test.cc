@@ -19,7 +19,7 @@ SortingRunConfig Small(uint64_t seed) {
   c.duration = 0.9;
   c.warmup = 0.6;
   c.model = SortingModelKind::kTracking;
-  c.valves.mode = ValveModeKind::kLagged;
+  c.valves.mode = ValveMode::kLagged;
   c.detection.position_noise = 2e-4;      // the noise and misclassification draws are seeded too
   c.detection.misclassification = 0.05;
   c.seed = seed;

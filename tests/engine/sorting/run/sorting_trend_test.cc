@@ -65,7 +65,7 @@ TEST(SortingTrend, LaggedValvesNarrowAndActivateLessThanInstantaneous) {
   SortingRunConfig c = Scaled(1.1, 1.0, 0.04);
   c.model = SortingModelKind::kTracking;
   const SortingRunResult instant = RunAndReport(c);
-  c.valves.mode = ValveModeKind::kLagged;
+  c.valves.mode = ValveMode::kLagged;
   const SortingRunResult lagged = RunAndReport(c);
   const RateRow* ri = Rates(instant, "reject");
   ASSERT_NE(ri, nullptr);
@@ -81,7 +81,7 @@ TEST(SortingTrend, LaggedValvesNarrowAndActivateLessThanInstantaneous) {
 TEST(SortingTrend, LaggedTnrFallsWithRejectFlow) {
   SortingRunConfig c = Scaled(1.1, 1.0, 0.015);
   c.model = SortingModelKind::kTracking;
-  c.valves.mode = ValveModeKind::kLagged;
+  c.valves.mode = ValveMode::kLagged;
   c.duration = 2.0;
   const SortingRunResult low = RunAndReport(c);
   c.mass_flow = 0.06;
