@@ -8,3 +8,8 @@ add_executable(dem_bench dem_bench.cc)
 target_link_libraries(dem_bench PRIVATE sorter_dem_world benchmark::benchmark)
 add_executable(dem_bed_driver dem_bed_driver.cc)
 target_link_libraries(dem_bed_driver PRIVATE sorter_dem_world)
+
+# What leaving out unused subsystems saves: a never-firing sorting run with and without
+# pruning, and the grid air field such a run no longer reads.
+add_executable(sorting_pruning_bench sorting_pruning_bench.cc)
+target_link_libraries(sorting_pruning_bench PRIVATE sorter_sorting_run sorter_storage benchmark::benchmark)

@@ -21,7 +21,7 @@ target_link_libraries(sorter_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # empty, every part is built (a plain variable, so a new part reaches old build dirs).
 set(SORTER_ENGINE_ONLY "" CACHE STRING "engine parts to build alone (developer switch); empty = all")
 set(SORTER_ENGINE_PARTS geometry dem/neighbor dem/motion dem/contact dem/clump dem/world dem/transport dem/calibration dem/scene
-    fluid sorting/valves sorting/rates sorting/detection sorting/run)
+    fluid sorting/valves sorting/rates sorting/detection sorting/run runs/convergence)
 if(SORTER_ENGINE_ONLY)
   set(SORTER_ENGINE_PARTS ${SORTER_ENGINE_ONLY})
 endif()

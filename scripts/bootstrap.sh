@@ -11,6 +11,7 @@ packages=(
   libcli11-dev
   python3 python3-numpy python3-h5py python3-matplotlib
   libcpp-httplib-dev chromium python3-grpcio python3-protobuf
+  libssl-dev openssl
 )
 
 missing=()

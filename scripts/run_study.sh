@@ -3,7 +3,7 @@
 # on an SQLite file in data/ with local workers, submits the seed's adjustment study,
 # shows its progress, prints the adjustment table and the HDF5 path, plots the table next to
 # the HDF5 file, and stops the server. Any other scenario runs the same way (its tables are
-# printed, and adjustment, transport and sorting results are plotted).
+# printed, and adjustment, transport, sorting and convergence results are plotted).
 #
 #   scripts/run_study.sh [SCENARIO.json]      (default: scenarios/seed_adjustment.json)
 set -euo pipefail
@@ -37,12 +37,13 @@ echo "sorterd listening on $ADDRESS (data in $DATA/, log $LOG)"
 # Pictures next to the HDF5 file, by run kind: the adjustment table (seed Figs. 11-12) and
 # the integrators' work-precision; Fig. 8 of a transport study; a sorting run's rates and
 # nozzle activity. (A sweep's table is printed above; its points are sorting jobs.)
-KIND=$(/usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(next((k for k in ("adjustment","transport","sortingRun","sweep","scene") if k in d), ""))' "$SCENARIO")
+KIND=$(/usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(next((k for k in ("adjustment","transport","sortingRun","sweep","scene","convergence") if k in d), ""))' "$SCENARIO")
 PLOT=""
 case "$KIND" in
   adjustment) PLOT=clients/python/plot_adjustment.py ;;
   transport) PLOT=clients/python/plot_transport.py ;;
   sortingRun) PLOT=clients/python/plot_sorting.py ;;
+  convergence) PLOT=clients/python/plot_convergence.py ;;
 esac
 H5=$(sed -n 's/^HDF5: //p' "$DATA/last_study.txt" | tail -n1)
 if [ -n "$PLOT" ] && [ -n "$H5" ] && [ -f "$H5" ]; then

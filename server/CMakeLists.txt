@@ -3,6 +3,8 @@
 add_library(sorter_server_lib STATIC
   grpc_status.cc
   tenant.cc
+  auth_config.cc
+  job_quotas.cc
   validation_checker.cc
   scenario_validation.cc
   dem_settings_validation.cc
@@ -14,6 +16,8 @@ add_library(sorter_server_lib STATIC
   sweep_aggregation.cc
   sweep_jobs.cc
   scene_validation.cc
+  calibration_validation.cc
+  convergence_validation.cc
   job_convert.cc
   job_events.cc
   sorter_service.cc
@@ -25,10 +29,16 @@ target_include_directories(sorter_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_server_lib
   PUBLIC sorter_proto grpc_health_proto sorter_storage sorter_result_tables sorter_snapshot_file sorter_dem_contact
          gRPC::grpc++ gRPC::grpc++_reflection Threads::Threads)
+# Auth (tenant.h, auth_config.h): token hashes are SHA-256 from OpenSSL's libcrypto.
+find_package(OpenSSL REQUIRED)
+target_link_libraries(sorter_server_lib PUBLIC OpenSSL::Crypto sorter_rpc_client)
 # The sorting run kind: its geometry rules use the engine's 2D sorter shapes
 # (engine/adjust/sorter_geometry_2d.h; sorter_engine links Eigen and OpenMP only), and
 # ListActivations pages the nozzle log of result files.
 target_link_libraries(sorter_server_lib PUBLIC sorter_engine sorter_nozzle_log_file)
+# The calibration kinds refuse drum speeds past centrifuging with the engine's formula
+# (CriticalDrumSpeedRpm) and take their defaults from the engine's config structs.
+target_link_libraries(sorter_server_lib PUBLIC sorter_dem_calibration)
 
 # CLI11 costs seconds per translation unit (STACK.md pitfall 9): only main.cc includes it.
 add_executable(sorterd main.cc)

@@ -43,6 +43,8 @@ Status HttpServer::Start(int* bound_port) {
       res.status = r.status;
       res.set_header("Cache-Control", "no-store");
       if (r.status == 405) res.set_header("Allow", "GET, HEAD");
+      // RFC 7235: a 401 names the scheme the client should use (the tenant's bearer token).
+      if (r.status == 401) res.set_header("WWW-Authenticate", "Bearer realm=\"sorter\"");
       res.set_content(std::move(r.body), r.content_type.c_str());
       return;
     }

@@ -11,6 +11,14 @@
 // handler runs at an arbitrary point. Shutdown order: workers first (they still reach the
 // server to fail or cancel their jobs), then the server (in-flight calls get 2 s), then
 // the reaper; the store closes last.
+//
+// Auth and TLS (DESIGN.md §6, README "Authentication and tenants"): without --auth-config
+// every caller is tenant "local" and nothing asks for a token, which is meant for a
+// single-user local install. With it, callers need a tenant's bearer token and workers a
+// worker token; the local workers get a fresh random one through their environment. With
+// --tls-cert the gRPC port speaks TLS, and the local workers connect over a Unix socket in
+// --data instead (a plaintext socket only this user can reach, see below), so they need no
+// certificate.
 #include <grpcpp/grpcpp.h>
 #include <pthread.h>
 #include <signal.h>
@@ -19,12 +27,14 @@
 #include <cstring>
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <thread>
 
+#include "server/auth_config.h"
 #include "server/http_api.h"
 #include "server/http_server.h"
 #include "server/job_events.h"
@@ -109,7 +119,53 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 65535));
   app.add_option("--http-host", http_host, "address the HTTP server listens on (default: --host)");
   app.add_option("--http-cors-origin", http_cors_origin, "origin allowed to read the HTTP API cross-origin (default: none)");
+  std::string auth_config_path;
+  std::string hash_token;
+  sorter::server::ServerTlsFiles tls;
+  int max_request_bytes = sorter::server::kMaxReceiveMessageBytes;
+  app.add_option("--auth-config", auth_config_path,
+                 "tenants, token hashes and quotas (JSON of sorter.v1.AuthConfig); without it every caller is "
+                 "tenant \"local\" and no token is needed (single-user local install)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--hash-token", hash_token, "print the SHA-256 hash of TOKEN for --auth-config and exit; - reads it from stdin");
+  app.add_option("--tls-cert", tls.cert, "PEM certificate chain: serve gRPC over TLS")->check(CLI::ExistingFile);
+  app.add_option("--tls-key", tls.key, "PEM private key of --tls-cert")->check(CLI::ExistingFile);
+  app.add_option("--tls-client-ca", tls.client_ca, "PEM CA bundle: require client certificates signed by it (mutual TLS)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--max-request-bytes", max_request_bytes, "largest gRPC request accepted; larger is RESOURCE_EXHAUSTED")
+      ->capture_default_str()
+      ->check(CLI::Range(1 << 16, 1 << 30));
   CLI11_PARSE(app, argc, argv);
+  if (!hash_token.empty()) {
+    if (hash_token == "-" && !std::getline(std::cin, hash_token)) hash_token.clear();
+    if (hash_token.empty()) {
+      std::cerr << "error: --hash-token: the token is empty" << std::endl;
+      return 1;
+    }
+    std::cout << sorter::server::Sha256Hex(hash_token) << std::endl;
+    return 0;
+  }
+  std::unique_ptr<sorter::server::AuthConfig> auth;
+  if (!auth_config_path.empty()) {
+    if (sorter::Status s = sorter::server::AuthConfig::Load(auth_config_path, &auth); !s.ok()) {
+      std::cerr << "error: " << s.message() << std::endl;
+      return 1;
+    }
+    // Local workers read it from the environment (sorter-worker --token), not from argv,
+    // which other users can see. setenv() now, before any thread exists.
+    const std::string token = sorter::server::RandomTokenHex();
+    if (token.empty()) {
+      std::cerr << "error: cannot generate the local workers' token" << std::endl;
+      return 1;
+    }
+    auth->AddWorkerTokenHash("local", sorter::server::Sha256Hex(token));
+    ::setenv("SORTER_WORKER_TOKEN", token.c_str(), 1);
+  }
+  std::shared_ptr<grpc::ServerCredentials> credentials;
+  if (sorter::Status s = sorter::server::MakeServerCredentials(tls, &credentials); !s.ok()) {
+    std::cerr << "error: " << s.message() << std::endl;
+    return 1;
+  }
   if (worker_threads == 0) {
     const int hw = static_cast<int>(std::thread::hardware_concurrency());
     worker_threads = std::max(1, workers > 0 ? hw / workers : hw);
@@ -148,18 +204,33 @@ int main(int argc, char** argv) {
   sorter_options.results_dir = results.string();
   sorter_options.engine_version = kEngineVersion;
   sorter_options.sweeps = &sweeps;
+  sorter_options.auth = auth.get();
   sorter::server::SorterServiceImpl sorter_service(store.get(), &events, sorter_options);
   sorter::server::WorkerServiceOptions worker_options;
   worker_options.results_dir = results.string();
   worker_options.lease = std::chrono::milliseconds(static_cast<int64_t>(lease_seconds * 1000));
   worker_options.on_job_finished = on_job_finished;
+  worker_options.auth = auth.get();
   sorter::server::WorkerServiceImpl worker_service(store.get(), &events, worker_options);
 
   sorter::server::InitGrpcServerPlugins();
   grpc::ServerBuilder builder;
-  sorter::server::ConfigureServerBuilder(&builder);
+  sorter::server::ConfigureServerBuilder(&builder, max_request_bytes);
   int selected_port = 0;
-  builder.AddListeningPort(JoinHostPort(host, port), grpc::InsecureServerCredentials(), &selected_port);
+  builder.AddListeningPort(JoinHostPort(host, port), credentials, &selected_port);
+  // Under TLS the local workers use a Unix socket in the data folder: it is reachable only
+  // through the file system (the folder's permissions), and they still need the worker
+  // token when auth is on. gRPC replaces a stale socket file of a previous run.
+  const bool local_socket = !tls.cert.empty() && workers > 0;
+  const std::string socket_target = "unix:" + std::filesystem::absolute(data / "worker.sock").string();
+  if (local_socket) {
+    if (socket_target.size() > 100) {
+      std::cerr << "error: --data path too long for the local workers' Unix socket (" << socket_target
+                << "); use a shorter --data with --tls-cert" << std::endl;
+      return 1;
+    }
+    builder.AddListeningPort(socket_target, grpc::InsecureServerCredentials());
+  }
   builder.RegisterService(&sorter_service);
   builder.RegisterService(&worker_service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
@@ -196,7 +267,7 @@ int main(int argc, char** argv) {
   reaper.Start();
   sorter::server::LocalWorkersOptions local_options;
   local_options.binary = sorter::server::WorkerBinaryNextToSelf();
-  local_options.server_address = WorkerTarget(host, selected_port);
+  local_options.server_address = local_socket ? socket_target : WorkerTarget(host, selected_port);
   local_options.count = workers;
   local_options.threads = worker_threads;
   sorter::server::LocalWorkers local_workers(local_options);

@@ -1,5 +1,7 @@
 #include "server/scenario_validation.h"
 
+#include "server/calibration_validation.h"
+#include "server/convergence_validation.h"
 #include "server/scene_validation.h"
 #include "server/sorting_validation.h"
 #include "server/sweep_validation.h"
@@ -275,9 +277,11 @@ void CheckScenario(Checker& c, const std::string& p, const v1::Scenario& s) {
   if (s.has_jet()) CheckJet(c, Field(p, "jet"), s.jet(), s);
   if (s.has_air()) CheckAir(c, Field(p, "air"), s.air());
   const std::string mp = Field(p, "materials");
-  // A scene names its particle materials in its own shapes (scene.proto); every other run
-  // kind draws its particles from these.
-  if (s.materials_size() == 0 && s.run_case() != v1::Scenario::kScene) {
+  // A scene names its particle materials in its own shapes (scene.proto), the calibration
+  // kinds in their CalibrationMaterial, a convergence collision its own spheres; every
+  // other run kind draws its particles from these.
+  const bool own_particles = s.run_case() == v1::Scenario::kConvergence && s.convergence().has_collision();
+  if (s.materials_size() == 0 && s.run_case() != v1::Scenario::kScene && !IsCalibrationKind(s) && !own_particles) {
     c.Fail(mp, "at least 1 material is required");
   } else if (c.MaxSize(mp, s.materials_size(), kMaxMaterials, "materials")) {
     std::set<std::string> names;
@@ -298,8 +302,18 @@ void CheckScenario(Checker& c, const std::string& p, const v1::Scenario& s) {
     case v1::Scenario::kScene: CheckScene(c, Field(p, "scene"), s.scene(), s); break;
     case v1::Scenario::kSortingRun: CheckSortingRun(c, Field(p, "sorting_run"), s.sorting_run(), s); break;
     case v1::Scenario::kSweep: CheckSweep(c, Field(p, "sweep"), s.sweep(), s); break;
+    case v1::Scenario::kStaticRepose:
+      CheckStaticReposeRun(c, Field(p, "static_repose"), s.static_repose(), s);
+      break;
+    case v1::Scenario::kRotatingDrum:
+      CheckRotatingDrumRun(c, Field(p, "rotating_drum"), s.rotating_drum(), s);
+      break;
+    case v1::Scenario::kPlateImpact: CheckPlateImpactRun(c, Field(p, "plate_impact"), s.plate_impact(), s); break;
+    case v1::Scenario::kCalibration: CheckCalibrationRun(c, Field(p, "calibration"), s.calibration(), s); break;
+    case v1::Scenario::kConvergence: CheckConvergence(c, Field(p, "convergence"), s.convergence(), s); break;
     case v1::Scenario::RUN_NOT_SET:
-      c.Fail(Field(p, "run"), "required; supported kinds: adjustment, transport, scene, sorting, sweep");
+      c.Fail(Field(p, "run"), "required; supported kinds: adjustment, transport, scene, sorting, sweep, static_repose, "
+                              "rotating_drum, plate_impact, calibration, convergence");
       break;
   }
 }
@@ -323,6 +337,11 @@ std::string RunKindOf(const v1::Scenario& scenario) {
     case v1::Scenario::kScene: return "scene";
     case v1::Scenario::kSortingRun: return "sorting";
     case v1::Scenario::kSweep: return "sweep";
+    case v1::Scenario::kStaticRepose: return "static_repose";
+    case v1::Scenario::kRotatingDrum: return "rotating_drum";
+    case v1::Scenario::kPlateImpact: return "plate_impact";
+    case v1::Scenario::kCalibration: return "calibration";
+    case v1::Scenario::kConvergence: return "convergence";
     case v1::Scenario::RUN_NOT_SET: return "";
   }
   return "";

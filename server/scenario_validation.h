@@ -34,10 +34,14 @@ inline constexpr int kMaxPopulation = 10000;
 inline constexpr int kMaxReportedViolations = 20;
 
 // The run kinds this server accepts, in Capabilities order.
-inline constexpr const char* kSupportedRunKinds[] = {"adjustment", "transport", "scene", "sorting", "sweep"};
+inline constexpr const char* kSupportedRunKinds[] = {"adjustment",    "transport",     "scene",
+                                                     "sorting",       "sweep",         "static_repose",
+                                                     "rotating_drum", "plate_impact",  "calibration",
+                                                     "convergence"};
 
 // The run kind named by the scenario's `run` oneof ("adjustment", "transport", "scene",
-// "sorting" for `sorting_run`, "sweep"), or "" when unset.
+// "sorting" for `sorting_run`, "sweep", "static_repose", "rotating_drum", "plate_impact",
+// "calibration", "convergence"), or "" when unset.
 std::string RunKindOf(const v1::Scenario& scenario);
 
 // Checks a job spec; field paths start with "spec.".

@@ -10,6 +10,7 @@
 #include "server/clock.h"
 #include "server/grpc_status.h"
 #include "server/job_convert.h"
+#include "server/job_quotas.h"
 #include "server/scenario_validation.h"
 #include "server/tenant.h"
 #include "storage/result_tables.h"
@@ -55,10 +56,14 @@ SorterServiceImpl::SorterServiceImpl(storage::JobStore* store, JobEvents* events
       results_dir_abs_(AbsolutePath(options_.results_dir)) {}
 
 grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::CreateJobRequest* req, v1::Job* resp) {
-  // Validate before anything touches the store: a bad request queues nothing.
+  // Authenticate, then validate before anything touches the store: a bad request queues
+  // nothing, and an unauthenticated caller learns nothing about its request.
+  Tenant tenant;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
   if (Status s = ValidateCreateJobRequest(*req); !s.ok()) return ToGrpcStatus(s);
+  if (grpc::Status s = CheckQuotas(store_, tenant, req->spec().scenario()); !s.ok()) return s;
   storage::NewJob job;
-  job.tenant = TenantOf(*ctx);
+  job.tenant = tenant.name;
   job.request_id = req->request_id();
   job.kind = RunKindOf(req->spec().scenario());
   job.label = req->spec().label();
@@ -84,18 +89,22 @@ grpc::Status SorterServiceImpl::GetJob(grpc::ServerContext* ctx, const v1::GetJo
   const std::string id = JobIdFromName(req->id());
   if (id.empty()) return InvalidId();
   storage::JobRecord record;
-  if (Status s = store_->Get(TenantOf(*ctx), id, &record); !s.ok()) return ToGrpcStatus(s);
+  Tenant tenant;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
+  if (Status s = store_->Get(tenant.name, id, &record); !s.ok()) return ToGrpcStatus(s);
   return ToGrpcStatus(ToApiJob(record, resp));
 }
 
 grpc::Status SorterServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req,
                                          v1::ListJobsResponse* resp) {
+  Tenant tenant;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
   if (req->page_size() < 0 || req->page_size() > kMaxPageSize) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                         "page_size: must be in [0, 1000] (0 = 50), got " + std::to_string(req->page_size()));
   }
   storage::ListFilter filter;
-  filter.tenant = TenantOf(*ctx);
+  filter.tenant = tenant.name;
   filter.page_size = req->page_size() == 0 ? kDefaultPageSize : req->page_size();
   if (Status s = DecodePageToken(req->page_token(), &filter.after_seq); !s.ok()) return ToGrpcStatus(s);
   JobFilter parsed;
@@ -126,7 +135,9 @@ grpc::Status SorterServiceImpl::CancelJob(grpc::ServerContext* ctx, const v1::Ca
   const std::string id = JobIdFromName(req->id());
   if (id.empty()) return InvalidId();
   storage::JobRecord record;
-  const std::string tenant = TenantOf(*ctx);
+  Tenant caller;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &caller); !s.ok()) return s;
+  const std::string& tenant = caller.name;
   if (Status s = store_->RequestCancel(tenant, id, NowMicros(), &record); !s.ok()) return ToGrpcStatus(s);
   events_->Notify(id);
   if (options_.sweeps != nullptr && (record.child_count > 0 || !record.parent_id.empty())) {
@@ -145,7 +156,9 @@ grpc::Status SorterServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::Wat
                                          grpc::ServerWriter<v1::Job>* writer) {
   const std::string id = JobIdFromName(req->id());
   if (id.empty()) return InvalidId();
-  const std::string tenant = TenantOf(*ctx);
+  Tenant caller;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &caller); !s.ok()) return s;
+  const std::string& tenant = caller.name;
 
   // See job_events.h for why the version is taken before each read.
   uint64_t seen = events_->Version(id);
@@ -180,7 +193,9 @@ grpc::Status SorterServiceImpl::GetResults(grpc::ServerContext* ctx, const v1::G
   const std::string id = JobIdFromName(req->id());
   if (id.empty()) return InvalidId();
   storage::JobRecord record;
-  if (Status s = store_->Get(TenantOf(*ctx), id, &record); !s.ok()) return ToGrpcStatus(s);
+  Tenant tenant;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
+  if (Status s = store_->Get(tenant.name, id, &record); !s.ok()) return ToGrpcStatus(s);
   // A sweep keeps its table when some points failed or it was cancelled.
   const bool ended_sweep_with_table =
       record.child_count > 0 && storage::IsTerminal(record.state) && !record.result_file.empty();
@@ -208,8 +223,10 @@ grpc::Status SorterServiceImpl::GetResults(grpc::ServerContext* ctx, const v1::G
   return grpc::Status::OK;
 }
 
-grpc::Status SorterServiceImpl::GetCapabilities(grpc::ServerContext* /*ctx*/, const v1::GetCapabilitiesRequest* /*req*/,
+grpc::Status SorterServiceImpl::GetCapabilities(grpc::ServerContext* ctx, const v1::GetCapabilitiesRequest* /*req*/,
                                                 v1::Capabilities* resp) {
+  Tenant tenant;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
   resp->set_engine_version(options_.engine_version);
   for (const char* kind : kSupportedRunKinds) resp->add_run_kinds(kind);
   const google::protobuf::EnumDescriptor* integrators = v1::Integrator_descriptor();
@@ -227,7 +244,9 @@ grpc::Status SorterServiceImpl::ListActivations(grpc::ServerContext* ctx, const 
   if (id.empty()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "job: required");
   if (Status s = CheckListActivationsRequest(*req, id); !s.ok()) return ToGrpcStatus(s);
   storage::JobRecord record;
-  if (Status s = store_->Get(TenantOf(*ctx), id, &record); !s.ok()) return ToGrpcStatus(s);
+  Tenant tenant;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
+  if (Status s = store_->Get(tenant.name, id, &record); !s.ok()) return ToGrpcStatus(s);
   if (record.state != storage::JobState::kSucceeded) {
     const auto state = static_cast<v1::JobState>(static_cast<int>(record.state));
     return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <string>
 
+#include "server/auth_config.h"
 #include "server/job_events.h"
 #include "server/sweep_jobs.h"
 #include "sorter/v1/sorter_service.grpc.pb.h"
@@ -23,6 +24,9 @@ struct SorterServiceOptions {
   // Sweep jobs (creation, cancel of the children, aggregation); must outlive the service.
   // Null: CreateJob refuses sweeps with UNIMPLEMENTED.
   SweepJobs* sweeps = nullptr;
+  // Tenants and their tokens and quotas (server/tenant.h); must outlive the service.
+  // Null: auth off, every caller is tenant "local" (a single-user local install).
+  const AuthConfig* auth = nullptr;
 };
 
 class SorterServiceImpl final : public v1::SorterService::Service {

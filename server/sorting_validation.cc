@@ -93,6 +93,7 @@ void CheckScalars(Checker& c, const std::string& p, const v1::SortingRun& run, d
   if (run.has_rate_sample_interval()) {
     c.Real(Field(p, "rate_sample_interval"), run.rate_sample_interval(), CC(1e-3, *duration), "s (up to duration)");
   }
+  if (run.has_recheck_sample()) c.Int(Field(p, "recheck_sample"), run.recheck_sample(), 0, 1000);
   if (run.has_target_interval_width()) {
     c.Real(Field(p, "target_interval_width"), run.target_interval_width(), CC(0, 1), "");
   }

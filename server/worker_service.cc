@@ -13,6 +13,7 @@
 #include "server/grpc_status.h"
 #include "server/job_convert.h"
 #include "server/scenario_validation.h"
+#include "server/tenant.h"
 #include "storage/result_tables.h"
 #include "storage/snapshot_file.h"
 
@@ -105,8 +106,9 @@ double WorkerServiceImpl::LeaseSeconds() const {
   return std::chrono::duration<double>(options_.lease).count();
 }
 
-grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* /*ctx*/, const v1::LeaseJobRequest* req,
+grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* ctx, const v1::LeaseJobRequest* req,
                                          v1::LeaseJobResponse* resp) {
+  if (grpc::Status s = CheckWorker(options_.auth, *ctx); !s.ok()) return s;
   if (req->worker_id().empty()) return Invalid("worker_id: required");
   resp->set_lease_seconds(LeaseSeconds());
   // The store leases by priority and age only, not by kind: every worker of this build
@@ -156,8 +158,9 @@ grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* /*ctx*/, const v1:
   return grpc::Status::OK;
 }
 
-grpc::Status WorkerServiceImpl::Heartbeat(grpc::ServerContext* /*ctx*/, const v1::HeartbeatRequest* req,
+grpc::Status WorkerServiceImpl::Heartbeat(grpc::ServerContext* ctx, const v1::HeartbeatRequest* req,
                                           v1::HeartbeatResponse* resp) {
+  if (grpc::Status s = CheckWorker(options_.auth, *ctx); !s.ok()) return s;
   if (grpc::Status s = RequireLeaseFields(req->worker_id(), req->job_id(), req->lease_token()); !s.ok()) return s;
   int stage = req->stage();
   if (stage == v1::JOB_STAGE_UNSPECIFIED) {
@@ -192,9 +195,10 @@ grpc::Status WorkerServiceImpl::Heartbeat(grpc::ServerContext* /*ctx*/, const v1
   return grpc::Status::OK;
 }
 
-grpc::Status WorkerServiceImpl::CompleteJob(grpc::ServerContext* /*ctx*/,
+grpc::Status WorkerServiceImpl::CompleteJob(grpc::ServerContext* ctx,
                                             grpc::ServerReader<v1::CompleteJobChunk>* reader,
                                             v1::CompleteJobResponse* /*resp*/) {
+  if (grpc::Status s = CheckWorker(options_.auth, *ctx); !s.ok()) return s;
   v1::CompleteJobChunk first;
   if (!reader->Read(&first) || !first.has_header()) {
     return Invalid("the first message of CompleteJob must be the header");
@@ -309,8 +313,9 @@ void WorkerServiceImpl::WriteSnapshotIndex(const std::string& final_path, const 
   }
 }
 
-grpc::Status WorkerServiceImpl::FailJob(grpc::ServerContext* /*ctx*/, const v1::FailJobRequest* req,
+grpc::Status WorkerServiceImpl::FailJob(grpc::ServerContext* ctx, const v1::FailJobRequest* req,
                                         v1::FailJobResponse* /*resp*/) {
+  if (grpc::Status s = CheckWorker(options_.auth, *ctx); !s.ok()) return s;
   if (grpc::Status s = RequireLeaseFields(req->worker_id(), req->job_id(), req->lease_token()); !s.ok()) return s;
   const int64_t now = NowMicros();
   Status s;

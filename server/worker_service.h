@@ -21,6 +21,7 @@
 #include <set>
 #include <string>
 
+#include "server/auth_config.h"
 #include "server/job_events.h"
 #include "sorter/v1/worker_service.grpc.pb.h"
 #include "storage/job_store.h"
@@ -35,6 +36,8 @@ struct WorkerServiceOptions {
   // fail, acknowledged cancel), once the store committed it; sorterd passes
   // SweepJobs::OnJobFinished so that a sweep finishes with its last point. May be empty.
   std::function<void(const std::string& job_id)> on_job_finished;
+  // Worker tokens (server/tenant.h CheckWorker); must outlive the service. Null: auth off.
+  const AuthConfig* auth = nullptr;
 };
 
 class WorkerServiceImpl final : public v1::WorkerService::Service {

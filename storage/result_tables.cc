@@ -3,6 +3,7 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/reflection.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -43,6 +44,14 @@ const std::map<std::string, std::string>& Units() {
       {"measured_particle_velocity", "m/s"}, {"line_scan_velocity", "m/s"}, {"nozzle_x", "m"},
       {"nozzle_z", "m"},              {"jet_angle_deg", "deg"},       {"reject_x", "m"},
       {"reject_z", "m"},              {"opening_angle_deg", "deg"},   {"edge_velocity", "m/s"},
+      {"jets_built_at", "s"},         {"fluid_seconds", "s"},         {"mean_crossing_shift", "m"},
+      {"max_crossing_shift", "m"},
+      // calibration kinds (calibration.proto); "simulated_time" is above
+      {"angle_deg", "deg"},           {"mean_angle_deg", "deg"},      {"std_angle_deg", "deg"},
+      {"angle_std_deg", "deg"},       {"centroid_angle_deg", "deg"},  {"mean_centroid_angle_deg", "deg"},
+      {"foot_radius", "m"},           {"lift_end_time", "s"},         {"radius", "m"},
+      {"height", "m"},                {"speed_rpm", "rpm"},           {"critical_speed_rpm", "rpm"},
+      {"end_time", "s"},
   };
   return units;
 }
@@ -199,9 +208,64 @@ Status WriteResultFile(const std::string& final_path, const std::string& job_id,
         w.WriteTable("/sorting/rate_series", RowsToTable(v1::SortingRateSampleRow::descriptor(), so.rate_series())));
     RETURN_IF_ERROR(w.WriteTable("/sorting/fates", RowsToTable(v1::ParticleFateRow::descriptor(), so.fates())));
     RETURN_IF_ERROR(w.SetNumberAttribute("/sorting", "nozzle_log_rows", static_cast<double>(so.nozzle_log_rows())));
+    if (so.has_error_budget()) {
+      pb::RepeatedPtrField<v1::SortingErrorBudget> budget;
+      *budget.Add() = so.error_budget();
+      RETURN_IF_ERROR(w.WriteTable("/sorting/error_budget", RowsToTable(v1::SortingErrorBudget::descriptor(), budget)));
+    }
+    if (!so.warnings().empty()) {
+      Table warnings;
+      warnings.text.push_back({"warning", "a condition the run completed under", {}});
+      for (const std::string& text : so.warnings()) warnings.text.back().values.push_back(text);
+      RETURN_IF_ERROR(w.WriteTable("/sorting/warnings", warnings));
+    }
   }
   if (results.has_sweep()) {
     RETURN_IF_ERROR(w.WriteTable("/sweep/table", RowsToTable(v1::SweepRow::descriptor(), results.sweep().rows())));
+  }
+  if (results.has_static_repose()) {
+    const v1::StaticReposeResult& x = results.static_repose();
+    RETURN_IF_ERROR(w.WriteTable("/static_repose/runs", RowsToTable(v1::StaticReposeRunRow::descriptor(), x.runs())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/static_repose/profile", RowsToTable(v1::StaticReposeProfileRow::descriptor(), x.profile())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/static_repose/summary", RowsToTable(v1::StaticReposeSummaryRow::descriptor(), x.summary())));
+  }
+  if (results.has_rotating_drum()) {
+    const v1::RotatingDrumResult& x = results.rotating_drum();
+    RETURN_IF_ERROR(
+        w.WriteTable("/rotating_drum/points", RowsToTable(v1::RotatingDrumPointRow::descriptor(), x.points())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/rotating_drum/speeds", RowsToTable(v1::RotatingDrumSpeedRow::descriptor(), x.speeds())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/rotating_drum/summary", RowsToTable(v1::RotatingDrumSummaryRow::descriptor(), x.summary())));
+  }
+  if (results.has_plate_impact()) {
+    const v1::PlateImpactResult& x = results.plate_impact();
+    RETURN_IF_ERROR(w.WriteTable("/plate_impact/runs", RowsToTable(v1::PlateImpactRunRow::descriptor(), x.runs())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/plate_impact/summary", RowsToTable(v1::PlateImpactSummaryRow::descriptor(), x.summary())));
+  }
+  if (results.has_calibration()) {
+    const v1::CalibrationResult& x = results.calibration();
+    RETURN_IF_ERROR(w.WriteTable("/calibration/pairs", RowsToTable(v1::CalibrationPairRow::descriptor(), x.pairs())));
+    RETURN_IF_ERROR(w.WriteTable("/calibration/stages", RowsToTable(v1::CalibrationStageRow::descriptor(), x.stages())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/calibration/parameters", RowsToTable(v1::CalibrationParameterRow::descriptor(), x.parameters())));
+    RETURN_IF_ERROR(w.WriteTable("/calibration/verification",
+                                 RowsToTable(v1::CalibrationVerificationRow::descriptor(), x.verification())));
+    RETURN_IF_ERROR(w.WriteTable("/calibration/sensitivity",
+                                 RowsToTable(v1::CalibrationSensitivityRow::descriptor(), x.sensitivity())));
+    RETURN_IF_ERROR(
+        w.WriteTable("/calibration/summary", RowsToTable(v1::CalibrationSummaryRow::descriptor(), x.summary())));
+  }
+  if (results.has_convergence()) {
+    const v1::ConvergenceResult& x = results.convergence();
+    RETURN_IF_ERROR(w.WriteTable("/convergence/table", RowsToTable(v1::ConvergenceRow::descriptor(), x.rows())));
+    RETURN_IF_ERROR(w.WriteTable("/convergence/orders", RowsToTable(v1::ConvergenceOrderRow::descriptor(), x.orders())));
+    RETURN_IF_ERROR(w.SetStringAttribute("/convergence", "subject", x.subject()));
+    RETURN_IF_ERROR(w.SetStringAttribute("/convergence", "reference", x.reference()));
+    RETURN_IF_ERROR(w.SetNumberAttribute("/convergence", "reference_uncertainty", x.reference_uncertainty()));
   }
   return w.Commit();
 }
@@ -308,10 +372,80 @@ Status ReadResultFile(const std::string& path, v1::Results* out, std::string* sc
     RETURN_IF_ERROR(TableToRows(table, so->mutable_fates()));
     RETURN_IF_ERROR(r.ReadNumberAttribute("/sorting", "nozzle_log_rows", &number));
     so->set_nozzle_log_rows(static_cast<int64_t>(number));
+    // Both are optional: a run without a recheck or warnings (or a file written before they
+    // existed) has no such table.
+    std::vector<std::string> groups;
+    RETURN_IF_ERROR(r.ListGroups("/sorting", &groups));
+    auto has = [&groups](const char* name) { return std::find(groups.begin(), groups.end(), name) != groups.end(); };
+    if (has("error_budget")) {
+      RETURN_IF_ERROR(r.ReadTable("/sorting/error_budget", &table));
+      pb::RepeatedPtrField<v1::SortingErrorBudget> budget;
+      RETURN_IF_ERROR(TableToRows(table, &budget));
+      if (!budget.empty()) *so->mutable_error_budget() = budget[0];
+    }
+    if (has("warnings")) {
+      RETURN_IF_ERROR(r.ReadTable("/sorting/warnings", &table));
+      if (const TextColumn* w = table.FindText("warning")) {
+        for (const std::string& text : w->values) so->add_warnings(text);
+      }
+    }
   } else if (kind == "sweep") {
     Table table;
     RETURN_IF_ERROR(r.ReadTable("/sweep/table", &table));
     RETURN_IF_ERROR(TableToRows(table, results.mutable_sweep()->mutable_rows()));
+  } else if (kind == "static_repose") {
+    v1::StaticReposeResult* x = results.mutable_static_repose();
+    Table table;
+    RETURN_IF_ERROR(r.ReadTable("/static_repose/runs", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_runs()));
+    RETURN_IF_ERROR(r.ReadTable("/static_repose/profile", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_profile()));
+    RETURN_IF_ERROR(r.ReadTable("/static_repose/summary", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_summary()));
+  } else if (kind == "rotating_drum") {
+    v1::RotatingDrumResult* x = results.mutable_rotating_drum();
+    Table table;
+    RETURN_IF_ERROR(r.ReadTable("/rotating_drum/points", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_points()));
+    RETURN_IF_ERROR(r.ReadTable("/rotating_drum/speeds", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_speeds()));
+    RETURN_IF_ERROR(r.ReadTable("/rotating_drum/summary", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_summary()));
+  } else if (kind == "plate_impact") {
+    v1::PlateImpactResult* x = results.mutable_plate_impact();
+    Table table;
+    RETURN_IF_ERROR(r.ReadTable("/plate_impact/runs", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_runs()));
+    RETURN_IF_ERROR(r.ReadTable("/plate_impact/summary", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_summary()));
+  } else if (kind == "calibration") {
+    v1::CalibrationResult* x = results.mutable_calibration();
+    Table table;
+    RETURN_IF_ERROR(r.ReadTable("/calibration/pairs", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_pairs()));
+    RETURN_IF_ERROR(r.ReadTable("/calibration/stages", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_stages()));
+    RETURN_IF_ERROR(r.ReadTable("/calibration/parameters", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_parameters()));
+    RETURN_IF_ERROR(r.ReadTable("/calibration/verification", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_verification()));
+    RETURN_IF_ERROR(r.ReadTable("/calibration/sensitivity", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_sensitivity()));
+    RETURN_IF_ERROR(r.ReadTable("/calibration/summary", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_summary()));
+  } else if (kind == "convergence") {
+    v1::ConvergenceResult* x = results.mutable_convergence();
+    Table table;
+    RETURN_IF_ERROR(r.ReadTable("/convergence/table", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_rows()));
+    RETURN_IF_ERROR(r.ReadTable("/convergence/orders", &table));
+    RETURN_IF_ERROR(TableToRows(table, x->mutable_orders()));
+    RETURN_IF_ERROR(r.ReadStringAttribute("/convergence", "subject", &text));
+    x->set_subject(text);
+    RETURN_IF_ERROR(r.ReadStringAttribute("/convergence", "reference", &text));
+    x->set_reference(text);
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/convergence", "reference_uncertainty", &number));
+    x->set_reference_uncertainty(number);
   } else {
     return Status::FailedPrecondition(path + ": run kind '" + kind + "' is not known to this build");
   }

@@ -15,7 +15,7 @@ target_link_libraries(sorter_worker_lib PUBLIC sorter_engine sorter_dem_transpor
 target_compile_definitions(sorter_worker_lib PRIVATE SORTER_GIT_COMMIT="${SORTER_GIT_COMMIT}")
 
 add_executable(sorter-worker worker_main.cc)
-target_link_libraries(sorter-worker PRIVATE sorter_worker_lib CLI11::CLI11)
+target_link_libraries(sorter-worker PRIVATE sorter_worker_lib sorter_rpc_client CLI11::CLI11)
 add_executable(sorter-sim sim_main.cc)
 target_link_libraries(sorter-sim PRIVATE sorter_worker_lib CLI11::CLI11)
 set_target_properties(sorter-worker sorter-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -28,3 +28,11 @@ target_link_libraries(sorter_worker_lib PUBLIC sorter_dem_scene sorter_snapshot_
 # nozzle log.
 target_sources(sorter_worker_lib PRIVATE sorting_convert.cc sorting_result_convert.cc run_sorting.cc)
 target_link_libraries(sorter_worker_lib PUBLIC sorter_sorting_run sorter_nozzle_log_file)
+
+# The calibration run kinds (run_calibration.cc): the engine's calibration experiments.
+target_sources(sorter_worker_lib PRIVATE calibration_convert.cc calibration_result_convert.cc run_calibration.cc)
+target_link_libraries(sorter_worker_lib PUBLIC sorter_dem_calibration)
+
+# The convergence run kind (run_convergence.cc): work-precision tables of the engine's subjects.
+target_sources(sorter_worker_lib PRIVATE convergence_convert.cc convergence_result_convert.cc run_convergence.cc)
+target_link_libraries(sorter_worker_lib PUBLIC sorter_convergence)

@@ -7,7 +7,9 @@
 
 #include "engine/core/version.h"
 #include "storage/result_tables.h"
+#include "worker/run_calibration.h"
 #include "worker/run_common.h"
+#include "worker/run_convergence.h"
 
 #ifndef SORTER_GIT_COMMIT
 #define SORTER_GIT_COMMIT "unknown"
@@ -78,12 +80,19 @@ Status RunScenario(const v1::Scenario& scenario, const RunRequest& request, engi
     case v1::Scenario::kTransport: return RunTransportJob(scenario, request, observer, results);
     case v1::Scenario::kScene: return RunSceneJob(scenario, request, observer, results);
     case v1::Scenario::kSortingRun: return RunSortingJob(scenario, request, observer, results);
+    case v1::Scenario::kStaticRepose: return RunStaticReposeJob(scenario, request, observer, results);
+    case v1::Scenario::kRotatingDrum: return RunRotatingDrumJob(scenario, request, observer, results);
+    case v1::Scenario::kPlateImpact: return RunPlateImpactJob(scenario, request, observer, results);
+    case v1::Scenario::kCalibration: return RunCalibrationJob(scenario, request, observer, results);
+    case v1::Scenario::kConvergence: return RunConvergenceJob(scenario, request, observer, results);
     // The server never hands out a sweep's parent: its points run as sorting jobs.
     case v1::Scenario::kSweep:
       return Status::InvalidArgument("scenario.sweep: a sweep does not run on a worker; its points run as sorting jobs");
     case v1::Scenario::RUN_NOT_SET: break;
   }
-  return Status::InvalidArgument("scenario.run: required; supported kinds: adjustment, transport, scene, sorting");
+  return Status::InvalidArgument(
+      "scenario.run: required; supported kinds: adjustment, transport, scene, sorting, static_repose, rotating_drum, "
+      "plate_impact, calibration, convergence");
 }
 
 }  // namespace sorter::worker

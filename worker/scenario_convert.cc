@@ -40,6 +40,11 @@ std::string RunKindOf(const v1::Scenario& s) {
     case v1::Scenario::kTransport: return "transport";
     case v1::Scenario::kScene: return "scene";
     case v1::Scenario::kSortingRun: return "sorting";
+    case v1::Scenario::kStaticRepose: return "static_repose";
+    case v1::Scenario::kRotatingDrum: return "rotating_drum";
+    case v1::Scenario::kPlateImpact: return "plate_impact";
+    case v1::Scenario::kCalibration: return "calibration";
+    case v1::Scenario::kConvergence: return "convergence";
     default: return "";
   }
 }

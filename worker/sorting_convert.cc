@@ -5,6 +5,7 @@
 
 #include "engine/dem/transport/builtin_clump_libraries.h"
 #include "engine/fluid/grid_field.h"
+#include "engine/sorting/run/sorting_setup.h"
 #include "storage/grid_field_file.h"
 #include "worker/dem_settings_convert.h"
 #include "worker/scenario_convert.h"
@@ -164,7 +165,6 @@ bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::s
 
   if (!AdjustmentOf(s, &c.adjustment, error)) return false;
   c.jet = c.adjustment.jet;
-  if (!s.jet().grid_file().empty() && !LoadGridField(s.jet().grid_file(), &c.field, error)) return false;
   const v1::NozzleBar& nb = s.sorter().nozzle_bar();
   c.nozzle_count = static_cast<int>(SORTER_OR(nb, nozzle_count, static_cast<uint32_t>(c.nozzle_count)));
   c.nozzle_pitch = SORTER_OR(nb, pitch, c.nozzle_pitch);
@@ -215,6 +215,11 @@ bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::s
   c.warmup = SORTER_OR(r, warmup, c.warmup);
   c.rate_sample_interval = SORTER_OR(r, rate_sample_interval, c.rate_sample_interval);
   c.target_interval_width = SORTER_OR(r, target_interval_width, c.target_interval_width);
+  c.recheck_sample = static_cast<int>(SORTER_OR(r, recheck_sample, static_cast<uint32_t>(c.recheck_sample)));
+  // A run that can never fire a valve never reads its air field (PHYSICS.md §7), so a
+  // large imported grid costs it nothing.
+  if (!s.jet().grid_file().empty() && es::SortingRunCanFire(c) && !LoadGridField(s.jet().grid_file(), &c.field, error))
+    return false;
   *out = std::move(c);
   return true;
 }
@@ -311,6 +316,7 @@ v1::Scenario FromSortingRunConfig(const es::SortingRunConfig& c, const v1::Scena
                                                                       : v1::DRAG_AREA_PROJECTION);
   r->set_rate_sample_interval(c.rate_sample_interval);
   r->set_target_interval_width(c.target_interval_width);
+  r->set_recheck_sample(static_cast<uint32_t>(c.recheck_sample));
   for (const es::SortingParticle& p : c.particles) {
     v1::SortingParticle* q = r->add_particles();
     q->set_material(c.materials[static_cast<size_t>(p.material)].name);

@@ -41,6 +41,12 @@ v1::SortingResult ToSortingResult(const es::SortingRunResult& r) {
   p->set_sphere_steps(s.sphere_steps);
   p->set_wall_time_seconds(s.wall_time_seconds);
   p->set_sphere_steps_per_second(s.sphere_steps_per_second);
+  p->set_feed_inlet_built(s.subsystems.feed_inlet);
+  p->set_tracker_built(s.subsystems.tracker);
+  p->set_jets_built(s.subsystems.jets);
+  p->set_jets_built_at(s.subsystems.jets_built_at);
+  p->set_fluid_seconds(s.subsystems.fluid_seconds);
+  p->set_coupled_clump_steps(s.subsystems.coupled_clump_steps);
   for (const es::RateRow& e : r.rates) {
     v1::SortingRateRow* q = out.add_rates();
     q->set_particle_class(e.particle_class);
@@ -84,6 +90,18 @@ v1::SortingResult ToSortingResult(const es::SortingRunResult& r) {
     q->set_edge_velocity(e.edge_velocity);
   }
   out.set_nozzle_log_rows(static_cast<int64_t>(r.nozzle_log.size()));
+  const es::SortingErrorBudget& b = r.error_budget;
+  v1::SortingErrorBudget* q = out.mutable_error_budget();
+  q->set_sampled(b.sampled);
+  q->set_fate_changes(b.fate_changes);
+  q->set_fate_change_share(b.fate_change_share);
+  q->set_fate_change_lo(b.fate_change_lo);
+  q->set_fate_change_hi(b.fate_change_hi);
+  q->set_mean_crossing_shift(b.mean_crossing_shift);
+  q->set_max_crossing_shift(b.max_crossing_shift);
+  q->set_interaction_changes(b.interaction_changes);
+  q->set_wall_time_seconds(b.wall_time_seconds);
+  for (const std::string& w : r.warnings) out.add_warnings(w);
   return out;
 }
 

@@ -78,7 +78,10 @@ int WorkerLoop::Run() {
   while (!stop_.load()) {
     v1::LeaseJobRequest request;
     request.set_worker_id(options_.worker_id);
-    for (const char* kind : {"adjustment", "transport", "scene", "sorting"}) request.add_run_kinds(kind);
+    for (const char* kind : {"adjustment", "transport", "scene", "sorting", "static_repose", "rotating_drum",
+                             "plate_impact", "calibration", "convergence"}) {
+      request.add_run_kinds(kind);
+    }
     v1::LeaseJobResponse response;
     grpc::ClientContext ctx;
     ctx.set_deadline(Deadline(10));

@@ -12,13 +12,15 @@ add_library(sorterctl_lib STATIC
   number_format.cc
   sweep_format.cc
   sorting_format.cc
+  calibration_format.cc
+  convergence_format.cc
   activations_command.cc
   terminal.cc
   text_table.cc
   text_width.cc
   watch_job.cc)
 target_include_directories(sorterctl_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorterctl_lib PUBLIC sorter_proto)
+target_link_libraries(sorterctl_lib PUBLIC sorter_proto sorter_rpc_client)
 
 # CLI11 is header-only and slow to compile: only main.cc includes it.
 add_executable(sorterctl main.cc)

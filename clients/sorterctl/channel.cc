@@ -1,7 +1,5 @@
 #include "clients/sorterctl/channel.h"
 
-#include <grpcpp/create_channel.h>
-#include <grpcpp/security/credentials.h>
 #include <grpcpp/support/channel_arguments.h>
 
 namespace sorter::cli {
@@ -22,10 +20,11 @@ constexpr const char* kServiceConfig = R"json({
 
 }  // namespace
 
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target) {
+bool MakeChannel(const rpc::ClientChannelOptions& options, std::shared_ptr<grpc::Channel>* channel,
+                 std::string* error) {
   grpc::ChannelArguments args;
   args.SetServiceConfigJSON(kServiceConfig);
-  return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+  return rpc::MakeClientChannel(options, args, channel, error);
 }
 
 }  // namespace sorter::cli

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <string>
 
 #include "clients/sorterctl/activations_command.h"
@@ -23,6 +24,18 @@ int main(int argc, char** argv) {
   app.add_option("--server", server, "HOST:PORT of the sorter service")
       ->envname("SORTER_SERVER")
       ->capture_default_str();
+  // Auth and TLS (README "Authentication and tenants"): needed only when the server has
+  // --auth-config or --tls-cert.
+  sorter::rpc::ClientChannelOptions channel_options;
+  app.add_option("--token", channel_options.token, "bearer token of your tenant (prefer the environment variable)")
+      ->envname("SORTER_TOKEN");
+  app.add_flag("--tls", channel_options.tls, "connect with TLS, checking the server against the system's CAs");
+  app.add_option("--tls-ca", channel_options.tls_ca, "PEM file of the CA that signed the server certificate (implies --tls)")
+      ->envname("SORTER_TLS_CA");
+  app.add_option("--tls-cert", channel_options.tls_cert, "PEM client certificate, for servers that require one");
+  app.add_option("--tls-key", channel_options.tls_key, "PEM private key of --tls-cert");
+  app.add_option("--tls-server-name", channel_options.tls_server_name,
+                 "name to check in the server certificate (default: the host of --server)");
 
   const cli::Console console = cli::StdConsole();
   const cli::GlobalOptions global;
@@ -107,6 +120,12 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? cli::exit_code::kOk : cli::exit_code::kUsage;
   }
 
-  const auto stub = sorter::v1::SorterService::NewStub(cli::MakeChannel(server));
+  channel_options.target = server;
+  std::shared_ptr<grpc::Channel> channel;
+  if (std::string error; !cli::MakeChannel(channel_options, &channel, &error)) {
+    std::cerr << "sorterctl: " << error << std::endl;
+    return cli::exit_code::kUsage;
+  }
+  const auto stub = sorter::v1::SorterService::NewStub(channel);
   return run(*stub);
 }

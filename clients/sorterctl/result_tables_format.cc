@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <vector>
 
+#include "clients/sorterctl/calibration_format.h"
+#include "clients/sorterctl/convergence_format.h"
 #include "clients/sorterctl/sorting_format.h"
 #include "clients/sorterctl/sweep_format.h"
 #include "clients/sorterctl/text_table.h"
@@ -238,6 +240,16 @@ std::string FormatResultsText(const v1::Results& results) {
     out += FormatSweepTable(results.sweep());
   } else if (results.has_sorting()) {
     out += FormatSortingTables(results.sorting());
+  } else if (results.has_static_repose()) {
+    out += FormatStaticReposeTables(results.static_repose());
+  } else if (results.has_rotating_drum()) {
+    out += FormatRotatingDrumTables(results.rotating_drum());
+  } else if (results.has_plate_impact()) {
+    out += FormatPlateImpactTables(results.plate_impact());
+  } else if (results.has_calibration()) {
+    out += FormatCalibrationTables(results.calibration());
+  } else if (results.has_convergence()) {
+    out += FormatConvergenceTables(results.convergence());
   } else {
     out += "(no result tables for this run kind)\n";
   }
@@ -276,6 +288,7 @@ std::string FormatResultsCsv(const v1::Results& results) {
   if (results.has_transport()) return FormatTransportEdgeCsv(results.transport());
   if (results.has_sweep()) return FormatSweepCsv(results.sweep());
   if (results.has_sorting()) return FormatSortingRatesCsv(results.sorting());
+  if (results.has_convergence()) return RowsCsv(v1::ConvergenceRow::descriptor(), results.convergence().rows());
   return FormatAdjustmentCsv(results.adjustment());
 }
 

@@ -84,6 +84,11 @@ std::string FormatSortingTables(const v1::SortingResult& result) {
     line("wall", Fixed(s.wall_time_seconds(), 1) + " s, " + Fixed(1e-6 * s.sphere_steps_per_second(), 2) +
                      " Msphere-steps/s");
     line("nozzle log", Count(result.nozzle_log_rows()) + " rows (sorterctl activations JOB)");
+    line("subsystems", std::string("feed inlet ") + (s.feed_inlet_built() ? "yes" : "no") + ", tracker " +
+                           (s.tracker_built() ? "yes" : "no") + ", jets " +
+                           (s.jets_built() ? "from t = " + Fixed(s.jets_built_at(), 3) + " s, " +
+                                                 Fixed(s.fluid_seconds(), 2) + " s in drag"
+                                           : std::string("never built (no valve fired)")));
     out += "sorting summary\n" + text;
   }
   if (!result.rates().empty()) {
@@ -110,7 +115,21 @@ std::string FormatSortingTables(const v1::SortingResult& result) {
     if (!out.empty()) out += "\n";
     out += "sorting rates\n" + table.Render();
   }
+  if (const v1::SortingErrorBudget& b = result.error_budget(); b.sampled() > 0) {
+    // The step's share of the error beside the rates' statistical one.
+    out += "error budget: rates above carry their 95 % intervals; halving the step changed the fate of " +
+           Count(b.fate_changes()) + " of " + Count(b.sampled()) + " particles flown again alone (" +
+           RateWithInterval(b.fate_change_share(), b.fate_change_lo(), b.fate_change_hi()) + " %)";
+    if (std::isfinite(b.mean_crossing_shift())) {
+      out += ", opening crossings moved " + Millis(b.mean_crossing_shift()) + " mm on average (max " +
+             Millis(b.max_crossing_shift()) + " mm)";
+    }
+    out += "; " + Count(b.interaction_changes()) + " fates differ alone from the full run (collisions in flight); " +
+           Fixed(b.wall_time_seconds(), 2) + " s\n";
+  }
   if (out.empty()) out = "(no sorting rows)\n";
+  // Warnings last, where a reader of the tables ends up.
+  for (const std::string& w : result.warnings()) out += "warning: " + w + "\n";
   return out;
 }
 

@@ -47,6 +47,8 @@ AnalyticTwinJetField::AnalyticTwinJetField(const TwinJetConfig& config)
   assert(ValidateTwinJetConfig(config).ok());
 }
 
+double AnalyticTwinJetField::MaxSpeed() const { return std::sqrt(2.0) * jet_.exit_velocity(); }
+
 double AnalyticTwinJetField::Speed(double s, double y, double n) const {
   const double rh = jet_.HalfWidth(s);
   const double g = -kLn2 / (rh * rh);

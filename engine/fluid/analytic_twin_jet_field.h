@@ -43,6 +43,8 @@ class AnalyticTwinJetField final : public SingleNozzleField {
 
   bool Velocity(const Eigen::Vector3d& p_local, Eigen::Vector3d* u_local) const override;
   Aabb LocalBounds() const override;
+  // sqrt(2) u0: two overlapping outlets each at most the exit velocity.
+  double MaxSpeed() const override;
 
   // Reichardt speed at (s, y, n) without the region test, m/s.
   double Speed(double s, double y, double n) const;

@@ -60,6 +60,8 @@ EngineError GridField::Create(GridFieldData data, std::shared_ptr<const GridFiel
 GridField::GridField(GridFieldData data) : data_(std::move(data)) {
   bounds_.min = Eigen::Vector3d(data_.x.front(), data_.y.front(), data_.z.front());
   bounds_.max = Eigen::Vector3d(data_.x.back(), data_.y.back(), data_.z.back());
+  for (size_t n = 0; n + 2 < data_.u.size(); n += 3)
+    max_speed_ = std::max(max_speed_, Eigen::Vector3d(data_.u[n], data_.u[n + 1], data_.u[n + 2]).norm());
 }
 
 bool GridField::Velocity(const Eigen::Vector3d& p, Eigen::Vector3d* u) const {

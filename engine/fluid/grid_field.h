@@ -36,6 +36,7 @@ class GridField final : public SingleNozzleField {
 
   bool Velocity(const Eigen::Vector3d& p_local, Eigen::Vector3d* u_local) const override;
   Aabb LocalBounds() const override { return bounds_; }
+  double MaxSpeed() const override { return max_speed_; }  // the fastest node (trilinear: no faster between)
 
   const GridFieldData& data() const { return data_; }
   int nx() const { return static_cast<int>(data_.x.size()); }
@@ -50,6 +51,7 @@ class GridField final : public SingleNozzleField {
   explicit GridField(GridFieldData data);
   GridFieldData data_;
   Aabb bounds_;
+  double max_speed_ = 0.0;  // m/s
 };
 
 // The checks of GridField::Create alone; `prefix` names the arrays ("<prefix>.x").

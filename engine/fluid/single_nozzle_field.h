@@ -37,6 +37,10 @@ class SingleNozzleField {
   // A box (nozzle frame, m) that contains the whole coupling region: Velocity() returns
   // false everywhere outside it.
   virtual Aabb LocalBounds() const = 0;
+
+  // m/s, an upper bound of |u| anywhere in the field (the DEM world's runaway guard bounds
+  // clump speeds by it, engine/dem/world/dem_world.h).
+  virtual double MaxSpeed() const = 0;
 };
 
 }  // namespace sorter::engine::fluid

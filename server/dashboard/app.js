@@ -104,6 +104,7 @@ async function showJob(view, id) {
   if (results.sorting) await showSorting(body, id, results.sorting);
   else if (results.sweep) showSweep(body, results.sweep);
   else if (results.adjustment) showAdjustment(body, results.adjustment);
+  else if (results.convergence) showConvergence(body, results.convergence);
   else body.append(h("pre", {}, JSON.stringify(results, null, 1).slice(0, 20000)));
   body.setAttribute("data-ready", "true");
 }
@@ -144,7 +145,8 @@ async function showSorting(body, id, sorting) {
   const charts = h("div", { class: "charts" },
     figure(rateBars(rates), "Bars: share of each class's particles with a fate in the right container, the wrong one, or lost; whiskers: Wilson 95 % interval of the rate."),
     figure(conv, "Running TNR and TPR after the warm-up with their Wilson 95 % bands, sampled every rate_sample_interval."));
-  body.append(h("h2", {}, "Rates"), table, charts);
+  const warnings = (sorting.warnings || []).map((w) => h("p", { class: "warning" }, `warning: ${w}`));
+  body.append(h("h2", {}, "Rates"), ...warnings, table, errorBudget(sorting.errorBudget), charts);
   body.append(h("h2", {}, "Arrangement and run"), summaryTable(s));
   body.append(h("h2", {}, "Nozzle activity"));
   const activity = h("div", { class: "charts", id: "nozzle-activity" }, "loading the nozzle log…");
@@ -152,14 +154,27 @@ async function showSorting(body, id, sorting) {
   await showActivations(activity, id, num(s.simulatedTime));
 }
 
+// The discretisation part of the error beside the rates' statistical one (README "Error
+// budget"): particles flown again alone at the step and at half of it.
+function errorBudget(b) {
+  if (!b || !(num(b.sampled) > 0)) return h("p", { id: "error-budget" }, "error budget: no particles rechecked");
+  const shift = Number.isFinite(num(b.meanCrossingShift)) ? `; opening crossings moved ${(1000 * num(b.meanCrossingShift)).toFixed(3)} mm on average (max ${(1000 * num(b.maxCrossingShift)).toFixed(3)} mm)` : "";
+  return h("p", { id: "error-budget" },
+    `error budget: halving the step changed the fate of ${b.fateChanges || 0} of ${b.sampled} particles flown again alone ` +
+    `(${pct(num(b.fateChangeShare))}, 95 % interval ${pct(num(b.fateChangeLo))} – ${pct(num(b.fateChangeHi))})${shift}; ` +
+    `${b.interactionChanges || 0} fates differ alone from the full run (collisions in flight); recheck ${num(b.wallTimeSeconds).toFixed(2)} s.`);
+}
+
 function summaryTable(s) {
   const fields = [["beltVelocity", "belt velocity (m/s)"], ["massFlow", "mass flow (kg/s)"], ["model", "model"], ["valveMode", "valve mode"],
     ["measuredParticleVelocity", "measured particle velocity (m/s)"], ["nozzleX", "nozzle x (m)"], ["jetAngleDeg", "jet angle β (°)"],
     ["rejectX", "reject x (m)"], ["openingAngleDeg", "opening angle α (°)"], ["acceptX", "accept x (m)"], ["activationX", "activation x_A (m)"],
     ["activationDuration", "activation Δt (s)"], ["inserted", "particles inserted"], ["activations", "activations"], ["narrowed", "narrowed"],
-    ["blocked", "blocked"], ["simulatedTime", "simulated time (s)"], ["wallTimeSeconds", "wall time (s)"]];
+    ["blocked", "blocked"], ["simulatedTime", "simulated time (s)"], ["wallTimeSeconds", "wall time (s)"],
+    ["jetsBuilt", "jets built (a valve fired)"], ["fluidSeconds", "wall time in jet drag (s)"]];
   return h("table", { id: "summary" }, fields.map(([k, label]) => h("tr", {}, h("th", {}, label),
-    h("td", { class: "num", "data-field": k }, typeof s[k] === "number" ? String(Number(s[k].toPrecision(6))) : String(s[k] ?? "")))));
+    h("td", { class: "num", "data-field": k }, k === "jetsBuilt" ? (s[k] ? "yes" : "no")
+      : typeof s[k] === "number" ? String(Number(s[k].toPrecision(6))) : String(s[k] ?? "")))));
 }
 
 // Activation counts over time and the distribution of effective open durations, split
@@ -246,6 +261,31 @@ function showAdjustment(body, adj) {
       { title: "End-point error vs run time", xLabel: "wall time (s)", yLabel: "error (m)", logX: true, logY: true, markers: true }),
       `${wp.material} at ${wp.beltVelocity} m/s; reference uncertainty ${wp.referenceUncertainty} m.`));
   }
+}
+
+// The convergence run kind: error against step and against wall time, one line per
+// quantity and integrator, and the fitted orders beside the formal ones.
+function showConvergence(body, conv) {
+  const rows = (conv.rows || []).filter((r) => num(r.error) > 0);
+  const keys = [...new Set(rows.map((r) => `${r.quantity}|${r.integrator || ""}`))];
+  const series = (x) => keys.map((k) => {
+    const [q, i] = k.split("|");
+    return { name: i ? `${q} (${i})` : q,
+      points: rows.filter((r) => r.quantity === q && (r.integrator || "") === i).map((r) => [x(r), num(r.error)]) };
+  });
+  const chart = (x, id, title, xLabel) => Charts.lines(series(x).filter((s) => s.points.every((p) => p[0] > 0)),
+    { id, title, xLabel, yLabel: "error", logX: true, logY: true, markers: true, width: 460, height: 300 });
+  body.append(h("h2", {}, `Convergence: ${conv.subject}`),
+    h("p", {}, `Reference: ${conv.reference} (uncertainty ${num(conv.referenceUncertainty).toPrecision(3)}).`),
+    h("div", { class: "charts" },
+      figure(chart((r) => num(r.timeStep), "convergence-step", "Error against step", "time step (s)"), "Each quantity's error at each rung of the ladder; on log axes the slope is the observed order."),
+      figure(chart((r) => num(r.wallTimeSeconds), "convergence-work", "Error against run time", "wall time (s)"), "Work precision: what each halving of the step buys for its cost.")),
+    h("table", { id: "convergence-orders" },
+      h("tr", {}, ["quantity", "integrator", "fitted order", "formal order", "rows fitted", "smooth", "note"].map((c) => h("th", {}, c))),
+      (conv.orders || []).map((o) => h("tr", {}, h("td", {}, o.quantity), h("td", {}, o.integrator || ""),
+        h("td", { class: "num" }, Number.isFinite(num(o.fittedOrder)) ? num(o.fittedOrder).toFixed(2) : "–"),
+        h("td", { class: "num" }, Number.isFinite(num(o.formalOrder)) ? num(o.formalOrder).toFixed(0) : "–"),
+        h("td", { class: "num" }, String(o.rowsFitted || 0)), h("td", {}, o.smooth ? "yes" : "no"), h("td", {}, o.note || "")))));
 }
 
 // ---- routing ---------------------------------------------------------------------------

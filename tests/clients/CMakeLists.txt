@@ -21,3 +21,13 @@ gtest_discover_tests(sweep_clients_tests DISCOVERY_TIMEOUT 30)
 add_executable(sorting_clients_tests sorting_format_test.cc)
 target_link_libraries(sorting_clients_tests PRIVATE sorterctl_lib GTest::gtest_main)
 gtest_discover_tests(sorting_clients_tests DISCOVERY_TIMEOUT 30)
+
+# sorterctl's tables of the calibration run kinds (clients/sorterctl/calibration_format.h).
+add_executable(calibration_clients_tests calibration_format_test.cc)
+target_link_libraries(calibration_clients_tests PRIVATE sorterctl_lib GTest::gtest_main)
+gtest_discover_tests(calibration_clients_tests DISCOVERY_TIMEOUT 30)
+
+# sorterctl's convergence tables (clients/sorterctl/convergence_format.h).
+add_executable(convergence_clients_tests convergence_format_test.cc)
+target_link_libraries(convergence_clients_tests PRIVATE sorterctl_lib GTest::gtest_main)
+gtest_discover_tests(convergence_clients_tests DISCOVERY_TIMEOUT 30)

@@ -10,6 +10,10 @@ add_test(NAME plot_sorting
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_sorting_test.sh $<TARGET_FILE:sorter-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(plot_sorting PROPERTIES TIMEOUT 120)
 
+add_test(NAME plot_convergence
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_convergence_test.sh $<TARGET_FILE:sorter-sim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(plot_convergence PROPERTIES TIMEOUT 120)
+
 # The Python client package and the nightly sweep script against a real sorterd
 # (clients/python/sorter_client, clients/python/nightly_sweep.py).
 if(TARGET sorterd AND TARGET sorter_python_stubs)

@@ -17,3 +17,8 @@ target_link_libraries(engine_physics_tests PRIVATE sorter_engine GTest::gtest_ma
 # One ctest entry for the whole binary: the seed-trend tests share one full study run.
 add_test(NAME engine_physics_tests COMMAND engine_physics_tests)
 set_tests_properties(engine_physics_tests PROPERTIES LABELS physics TIMEOUT 600)
+
+# The catalogue of stiff and extreme scenes (issue 5): `ctest -L stress`.
+if(TARGET sorter_sorting_run)
+  add_subdirectory(stress)
+endif()

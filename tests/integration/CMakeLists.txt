@@ -70,3 +70,43 @@ if(TARGET sorterd AND TARGET sorter_python_stubs AND SORTER_CHROMIUM)
   set_tests_properties(dashboard_browser PROPERTIES LABELS browser TIMEOUT 60
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/clients/python")
 endif()
+
+# The calibration run kinds end to end (a real DEM run of
+# scenarios/calibration/small_rotating_drum.json), GetResults and sorterctl's tables.
+if(TARGET sorterd AND TARGET sorterctl)
+  add_executable(e2e_calibration_tests server_process.cc e2e_calibration_test.cc)
+  target_link_libraries(e2e_calibration_tests PRIVATE sorter_worker_lib sorter_proto GTest::gtest_main)
+  add_dependencies(e2e_calibration_tests sorterd sorter-worker sorterctl)
+  target_compile_definitions(e2e_calibration_tests PRIVATE
+    SORTERCTL_PATH="$<TARGET_FILE:sorterctl>"
+    SORTERD_PATH="$<TARGET_FILE:sorterd>"
+    SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  gtest_discover_tests(e2e_calibration_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "e2e;physics" TIMEOUT 300)
+endif()
+
+# Auth, tenants, quotas (e2e_auth_test.cc) and TLS (e2e_tls_test.cc, certificates made with
+# the openssl CLI at test time) on real processes; together well under a minute.
+find_program(SORTER_OPENSSL openssl)
+if(TARGET sorterd AND TARGET sorterctl)
+  add_executable(e2e_auth_tests server_process.cc e2e_auth_test.cc)
+  target_link_libraries(e2e_auth_tests PRIVATE sorter_proto sorter_http_lib GTest::gtest_main)
+  add_dependencies(e2e_auth_tests sorterd sorter-worker sorterctl)
+  target_compile_definitions(e2e_auth_tests PRIVATE
+    SORTERD_PATH="$<TARGET_FILE:sorterd>"
+    SORTERCTL_PATH="$<TARGET_FILE:sorterctl>"
+    SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  gtest_discover_tests(e2e_auth_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 120)
+  if(SORTER_OPENSSL)
+    add_executable(e2e_tls_tests server_process.cc e2e_tls_test.cc)
+    target_link_libraries(e2e_tls_tests PRIVATE sorter_proto sorter_rpc_client GTest::gtest_main)
+    target_include_directories(e2e_tls_tests PRIVATE ${PROJECT_SOURCE_DIR})
+    add_dependencies(e2e_tls_tests sorterd sorter-worker sorterctl)
+    target_compile_definitions(e2e_tls_tests PRIVATE
+      SORTERD_PATH="$<TARGET_FILE:sorterd>"
+      SORTERCTL_PATH="$<TARGET_FILE:sorterctl>"
+      OPENSSL_PATH="${SORTER_OPENSSL}"
+      SORTER_WORKER_PATH="$<TARGET_FILE:sorter-worker>"
+      SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+    gtest_discover_tests(e2e_tls_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 120)
+  endif()
+endif()

@@ -23,14 +23,18 @@ bool ServerProcess::Start(const std::string& data_dir, int workers, std::string*
     *error = "pipe failed";
     return false;
   }
-  const std::string workers_arg = std::to_string(workers);
+  std::vector<std::string> args = {SORTERD_PATH, "--data", data_dir, "--port", "0", "--workers", std::to_string(workers),
+                                   "--worker-threads", "1", "--lease-seconds", "3"};
+  args.insert(args.end(), extra_args_.begin(), extra_args_.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   pid_ = fork();
   if (pid_ == 0) {
     dup2(out[1], 1);
     close(out[0]);
     close(out[1]);
-    execl(SORTERD_PATH, SORTERD_PATH, "--data", data_dir.c_str(), "--port", "0", "--workers", workers_arg.c_str(),
-          "--worker-threads", "1", "--lease-seconds", "3", static_cast<char*>(nullptr));
+    execv(argv[0], argv.data());
     _exit(127);
   }
   close(out[1]);

@@ -56,3 +56,23 @@ gtest_discover_tests(list_activations_tests DISCOVERY_TIMEOUT 30)
 add_executable(http_api_tests http_status_test.cc http_api_test.cc http_server_test.cc)
 target_link_libraries(http_api_tests PRIVATE sorter_server_lib sorter_http_lib GTest::gtest_main Threads::Threads)
 gtest_discover_tests(http_api_tests DISCOVERY_TIMEOUT 30)
+
+# The calibration run kinds' validation (server/calibration_validation.h) on
+# scenarios/calibration, and the worker's effective scenarios re-validated.
+add_executable(calibration_validation_tests calibration_validation_test.cc)
+target_link_libraries(calibration_validation_tests PRIVATE sorter_server_lib sorter_worker_lib GTest::gtest_main)
+target_compile_definitions(calibration_validation_tests PRIVATE SORTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(calibration_validation_tests DISCOVERY_TIMEOUT 30)
+
+# The convergence run kind's validation (server/convergence_validation.h) on the
+# scenarios/convergence_*.json files: ladders, subjects, each refusal naming its field.
+add_executable(convergence_validation_tests convergence_validation_test.cc)
+target_link_libraries(convergence_validation_tests PRIVATE sorter_server_lib GTest::gtest_main)
+target_compile_definitions(convergence_validation_tests PRIVATE SORTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(convergence_validation_tests DISCOVERY_TIMEOUT 30)
+
+# The tenants configuration and quota sizes (server/auth_config.h, server/job_quotas.h).
+add_executable(auth_config_tests auth_config_test.cc)
+target_link_libraries(auth_config_tests PRIVATE sorter_server_lib GTest::gtest_main)
+target_compile_definitions(auth_config_tests PRIVATE SORTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(auth_config_tests DISCOVERY_TIMEOUT 30)

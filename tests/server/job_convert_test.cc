@@ -141,7 +141,7 @@ TEST(JobFilterParse, Accepted) {
 }
 
 TEST(JobFilterParse, RefusedWithGrammar) {
-  for (const char* bad : {"state", "state=DONE", "state=UNSPECIFIED", "kind=convergence", "owner=me",
+  for (const char* bad : {"state", "state=DONE", "state=UNSPECIFIED", "kind=no_such_kind", "owner=me",
                           "state=QUEUED AND state=RUNNING", "state=QUEUED OR kind=adjustment", "state==QUEUED",
                           "state=QUEUED AND", "AND kind=adjustment"}) {
     JobFilter f;

@@ -316,7 +316,8 @@ TEST(SorterService, Capabilities) {
   ASSERT_GRPC_OK(server.sorter().GetCapabilities(&ctx, v1::GetCapabilitiesRequest(), &caps));
   EXPECT_EQ(caps.engine_version(), "0.1.0");
   EXPECT_EQ(std::vector<std::string>(caps.run_kinds().begin(), caps.run_kinds().end()),
-            (std::vector<std::string>{"adjustment", "transport", "scene", "sorting", "sweep"}));
+            (std::vector<std::string>{"adjustment", "transport", "scene", "sorting", "sweep", "static_repose",
+                                      "rotating_drum", "plate_impact", "calibration", "convergence"}));
   EXPECT_EQ(std::vector<std::string>(caps.integrators().begin(), caps.integrators().end()),
             (std::vector<std::string>{"INTEGRATOR_FORWARD_EULER", "INTEGRATOR_HEUN", "INTEGRATOR_RK4",
                                       "INTEGRATOR_DORMAND_PRINCE45"}));

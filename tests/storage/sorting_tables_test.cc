@@ -34,6 +34,18 @@ v1::Results SampleSortingResults(int64_t nozzle_log_rows) {
   p->set_created_utc("2024-05-01T12:34:56Z");
   p->set_host("h");
   v1::SortingResult* so = r.mutable_sorting();
+  so->add_warnings("expected belt coverage 62 % is above optical sorting's limit of 50 %");
+  so->add_warnings("second warning");
+  v1::SortingErrorBudget* b = so->mutable_error_budget();
+  b->set_sampled(32);
+  b->set_fate_changes(1);
+  b->set_fate_change_share(1.0 / 32);
+  b->set_fate_change_lo(0.0055);
+  b->set_fate_change_hi(0.157);
+  b->set_mean_crossing_shift(4.1e-5);
+  b->set_max_crossing_shift(std::numeric_limits<double>::quiet_NaN());
+  b->set_interaction_changes(3);
+  b->set_wall_time_seconds(1.45);
   v1::SortingSummaryRow* s = so->add_summary();
   s->set_belt_velocity(1.1);
   s->set_mass_flow(0.1);
@@ -181,6 +193,10 @@ TEST(SortingTables, RoundTripFieldForFieldWithUnits) {
   EXPECT_EQ(fates.FindNumeric("edge_velocity")->units, "m/s");
   EXPECT_EQ(fates.FindNumeric("mass")->units, "kg");
   EXPECT_NE(fates.FindText("fate"), nullptr);
+  Table budget;
+  ASSERT_TRUE(r.ReadTable("/sorting/error_budget", &budget).ok());
+  EXPECT_EQ(budget.FindNumeric("mean_crossing_shift")->units, "m");
+  EXPECT_EQ(budget.FindNumeric("wall_time_seconds")->units, "s");
 }
 
 TEST(SortingTables, NozzleLogOfAQuarterMillionRowsReadsBackInPages) {

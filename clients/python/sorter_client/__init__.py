@@ -12,10 +12,10 @@ The generated stubs (sorter/v1/*_pb2*.py) are made at build time from proto/ by 
 protoc and grpc_python_plugin (clients/python/CMakeLists.txt writes them to
 <build>/python); put that folder and clients/python on PYTHONPATH.
 """
-from sorter_client.arrays import activation_arrays, rows_to_arrays, sorting_arrays, sweep_arrays
+from sorter_client.arrays import activation_arrays, convergence_arrays, rows_to_arrays, sorting_arrays, sweep_arrays
 from sorter_client.client import JobFailed, SorterClient, is_terminal
 
 __all__ = [
     "SorterClient", "JobFailed", "is_terminal",
-    "rows_to_arrays", "sorting_arrays", "sweep_arrays", "activation_arrays",
+    "rows_to_arrays", "sorting_arrays", "sweep_arrays", "activation_arrays", "convergence_arrays",
 ]

@@ -44,6 +44,14 @@ def sorting_arrays(results):
     return {name: _table(s, name) for name in ("summary", "rates", "rate_series", "fates")}
 
 
+def convergence_arrays(results):
+    """A sorter.v1.Results of a convergence job -> {"rows", "orders"} (the work-precision table)."""
+    if not results.HasField("convergence"):
+        raise ValueError(f"{results.job} holds no convergence result")
+    c = results.convergence
+    return {name: _table(c, name) for name in ("rows", "orders")}
+
+
 def sweep_arrays(results):
     """A sorter.v1.Results of a sweep -> the sweep table's columns."""
     if not results.HasField("sweep"):

@@ -65,7 +65,7 @@ EngineError FitStage(const std::string& name, const std::vector<ParameterFit>& f
   if (!failure.ok()) return failure;
   out->fitted = r.x;
   out->misfit = r.value;
-  out->evaluations = r.evaluations;
+  out->evaluations = r.evaluations - r.repeated;  // experiment runs; a revisited point costs none
   out->converged = r.converged;
   return Apply(fits, r.x, table);
 }
@@ -160,6 +160,18 @@ EngineError ValidateCalibration(const CalibrationConfig& c, size_t expected_drum
   for (double u : c.uncertainties.drum_angles_deg) positive = positive && u > 0.0;
   if (!positive) return EngineError::Invalid("calibration.uncertainties: every uncertainty must be > 0");
   if (c.search.max_evaluations < 3) return EngineError::Invalid("calibration.search.max_evaluations: must be >= 3");
+  if (c.search.start_grid < 0 || c.search.start_grid == 1 || c.search.start_grid > 11)
+    return EngineError::Invalid("calibration.search.start_grid: must be 0 (off) or in [2, 11]");
+  for (const auto* stage : {&c.static_repose, &c.drum, &c.plate}) {
+    if (stage->empty() || c.search.start_grid == 0) continue;
+    const double grid = std::pow(c.search.start_grid, static_cast<double>(stage->size()));
+    if (grid + static_cast<double>(stage->size()) + 1.0 > c.search.max_evaluations) {
+      return EngineError::Invalid(Format(
+          "calibration.search.start_grid: %d points per parameter make %.0f grid points for a stage of %zu "
+          "parameters, leaving no room for the search within max_evaluations = %d",
+          c.search.start_grid, grid, stage->size(), c.search.max_evaluations));
+    }
+  }
   if (!(c.search.initial_step > 0.0 && c.search.initial_step <= 1.0))
     return EngineError::Invalid("calibration.search.initial_step: must be in (0, 1]");
   return EngineError::Ok();

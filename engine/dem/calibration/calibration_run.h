@@ -96,7 +96,7 @@ struct CalibrationStageResult {
   std::string stage;               // "static_repose", "rotating_drum", "plate_impact"
   std::vector<double> fitted;      // one per ParameterFit of the stage
   double misfit = 0.0;             // at the fitted point
-  int evaluations = 0;
+  int evaluations = 0;             // experiment runs (a point the search revisits is not rerun)
   bool converged = false;
 };
 

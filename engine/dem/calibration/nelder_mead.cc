@@ -17,14 +17,43 @@ NelderMeadResult MinimiseNelderMead(const std::function<double(const std::vector
     for (size_t i = 0; i < n; ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
     return x;
   };
+  // Clamping sends a simplex that wants to leave the box to the same face point again and
+  // again; each value is a DEM run, so a point seen before is answered from memory (the
+  // objective is deterministic). It still counts against the budget, so the loop ends.
+  std::vector<std::pair<std::vector<double>, double>> seen;
   auto eval = [&](const std::vector<double>& x) {
     ++result.evaluations;
-    return f(x);
+    for (const auto& [p, v] : seen) {
+      if (p == x) {
+        ++result.repeated;
+        return v;
+      }
+    }
+    seen.emplace_back(x, f(x));
+    return seen.back().second;
   };
-  std::vector<std::vector<double>> simplex{clamp(x0)};
+  std::vector<double> start = clamp(x0);
+  double step_fraction = o.initial_step;
+  if (o.start_grid >= 2) {
+    double best = eval(start);
+    std::vector<int> index(n, 0);
+    while (true) {
+      std::vector<double> x(n);
+      for (size_t i = 0; i < n; ++i) x[i] = lo[i] + (hi[i] - lo[i]) * index[i] / (o.start_grid - 1);
+      if (const double v = eval(x); v < best) {
+        best = v;
+        start = x;
+      }
+      size_t i = 0;
+      while (i < n && ++index[i] == o.start_grid) index[i++] = 0;
+      if (i == n) break;
+    }
+    step_fraction = std::min(step_fraction, 0.5 / (o.start_grid - 1));
+  }
+  std::vector<std::vector<double>> simplex{start};
   for (size_t i = 0; i < n; ++i) {
     std::vector<double> x = simplex[0];
-    const double step = o.initial_step * (hi[i] - lo[i]);
+    const double step = step_fraction * (hi[i] - lo[i]);
     x[i] += x[i] + step <= hi[i] ? step : -step;  // toward the side with room
     simplex.push_back(clamp(x));
   }

@@ -8,7 +8,8 @@
 // steps a fraction of each range from the start point, toward the far side of the range.
 // Coefficients are the standard ones (reflection 1, expansion 2, contraction 1/2,
 // shrink 1/2). It stops at max_evaluations or when the simplex's values and extent
-// (relative to the ranges) are both below their tolerances.
+// (relative to the ranges) are both below their tolerances. Optionally a coarse grid
+// picks the start (NelderMeadOptions::start_grid).
 #pragma once
 
 #include <functional>
@@ -21,12 +22,20 @@ struct NelderMeadOptions {
   double initial_step = 0.25;      // of each range, in (0, 1]
   double value_tolerance = 1e-6;   // spread of the simplex's values
   double extent_tolerance = 1e-3;  // simplex size as a fraction of the ranges
+  // Points per parameter of a coarse grid over the box, evaluated before the simplex; the
+  // best of the grid and x0 starts it, with its steps cut to half a grid spacing. A
+  // DEM response can be flat or noisy in parts of a range (a pile's angle saturates at
+  // high friction), and a simplex started in such a part walks off along the noise; the
+  // grid finds the part where the response carries information. 0 = start at x0. The
+  // grid has start_grid^n points, all counted against max_evaluations.
+  int start_grid = 0;
 };
 
 struct NelderMeadResult {
   std::vector<double> x;  // best point found
   double value = 0.0;
-  int evaluations = 0;
+  int evaluations = 0;      // objective values used, repeated ones included
+  int repeated = 0;         // of those, points seen before (answered without calling f)
   bool converged = false;  // stopped by the tolerances rather than the budget
 };
 

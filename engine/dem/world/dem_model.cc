@@ -33,6 +33,8 @@ EngineError DemModel::Build(DemModelConfig config, DemModel* out) {
   if (!(config.time_step > 0.0) || !std::isfinite(config.time_step))
     return EngineError::Invalid("dem.time_step: must be > 0");
   if (!(config.contact_time > 0.0)) return EngineError::Invalid("dem.contact_time: must be > 0");
+  if (!(config.max_speed >= 0.0) || !std::isfinite(config.max_speed))
+    return EngineError::Invalid("dem.max_speed: must be >= 0 (0 = derived from the scene)");
   // The stiffest contact lasts t_c (every pair is given the same duration), so it sets
   // the step: refuse rather than run an unstable or inaccurate scene.
   const double safe = config.contact_time / config.min_steps_per_contact;

@@ -46,6 +46,11 @@ struct DemModelConfig {
   double skin = 0.5e-3;                     // m, Verlet skin
   // Clumps whose centre leaves this box are removed as lost. Empty = never.
   geometry::Aabb domain;
+  // m/s, run-time runaway guard (DemWorld::Step): a clump faster than this (centre speed,
+  // or spin times its reach) stops the run with kNumerical. 0 = derive it from the scene
+  // (dem_world.h, "Run-time guards"); > 0 overrides. Legitimate motion never comes near
+  // the derived bound; a contact integrated with too large a step runs away exponentially.
+  double max_speed = 0.0;
 };
 
 class DemModel {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "engine/dem/contact/tangential_coulomb.h"
 #include "engine/dem/motion/rigid_body.h"
@@ -49,7 +50,19 @@ const char* StageName(Stage s) {
 
 DemWorld::DemWorld(const DemModel& model, int threads)
     : model_(model), threads_(std::max(1, threads)), neighbours_({model.config().skin}) {
-  for (const auto& plate : model.config().walls.plates) plate_normal_.push_back(plate.Normal());
+  for (const auto& plate : model.config().walls.plates) {
+    plate_normal_.push_back(plate.Normal());
+    wall_speed_ = std::max(wall_speed_, plate.properties.surface_velocity.norm());
+  }
+  for (const auto& mesh : model.config().walls.meshes)
+    wall_speed_ = std::max(wall_speed_, mesh.properties.surface_velocity.norm());
+  const geometry::Aabb& domain = model.config().domain;
+  if (!domain.empty()) domain_diagonal_ = (domain.max - domain.min).norm();
+  for (const ClumpShape& s : model.config().shapes) {
+    double reach = 0.0;
+    for (size_t k = 0; k < s.offsets.size(); ++k) reach = std::max(reach, s.offsets[k].norm() + s.radii[k]);
+    shape_reach_.push_back(reach);
+  }
   for (const ClumpShape& s : model.config().shapes) {
     const Eigen::Vector3d& j = s.principal_moments;
     point_sphere_.push_back(s.offsets.size() == 1 && s.offsets[0] == Eigen::Vector3d::Zero() && j.x() == j.y() &&
@@ -156,6 +169,8 @@ EngineError DemWorld::AddClump(int shape, const Eigen::Vector3d& position, const
 uint32_t DemWorld::Append(const NewClump& clump) {
   const uint32_t new_id = next_id_++;
   const ClumpShape& shape = model_.config().shapes[clump.shape];
+  added_speed_ = std::max(added_speed_, clump.velocity.norm() + clump.body_rate.norm() * shape_reach_[clump.shape]);
+  energy_baseline_valid_ = false;
   state_.id.push_back(new_id);
   state_.shape.push_back(clump.shape);
   state_.position.push_back(clump.position);
@@ -303,6 +318,7 @@ bool DemWorld::UpdateSpheres(bool sides) {
 EngineError DemWorld::Step() {
   {
     StageTimer t(&profile_, Stage::kInsert);
+    if (!energy_baseline_valid_) ResetEnergyBaseline();
     if (EngineError e = InsertStage(); !e.ok()) return e;
     if (!layout_valid_) UpdateSphereLayout();
     SelectStepThreads();
@@ -323,7 +339,71 @@ EngineError DemWorld::Step() {
   ++profile_.steps;
   profile_.sphere_steps += static_cast<long long>(spheres);
   profile_.contacts += static_cast<long long>(contact_count_);
+  if (e.ok() && state_.step % kGuardInterval == 0) {
+    StageTimer t(&profile_, Stage::kRemove);
+    e = GuardStage();
+  }
   return e;
+}
+
+double DemWorld::SpeedBound() const {
+  const DemModelConfig& cfg = model_.config();
+  if (cfg.max_speed > 0.0) return cfg.max_speed;
+  double v = std::max({1.0, wall_speed_, added_speed_});
+  for (const ClumpForcing* f : forcings_) v = std::max(v, f->MaxSpeed());
+  const double g = cfg.gravity.norm();
+  // The largest fall inside the domain; without one, free fall for the time run so far.
+  v = domain_diagonal_ > 0.0 ? std::max(v, std::sqrt(2.0 * g * domain_diagonal_)) : v + g * state_.time;
+  return kSpeedBoundFactor * v;
+}
+
+void DemWorld::ResetEnergyBaseline() {
+  energy_baseline_valid_ = true;
+  if (!sources_.empty() || !forcings_.empty() || wall_speed_ > 0.0) return;  // not closed: no energy check
+  const auto& cfg = model_.config();
+  double length = domain_diagonal_;
+  if (length == 0.0) {
+    geometry::Aabb extent;
+    for (const Eigen::Vector3d& x : state_.position) extent.Extend(x);
+    if (!extent.empty()) length = (extent.max - extent.min).norm();
+  }
+  double mass = 0.0;
+  for (int shape : state_.shape) mass += cfg.shapes[shape].mass;
+  const double kinetic = KineticEnergy();
+  energy_baseline_ = kinetic + PotentialEnergy();
+  energy_tolerance_ = kEnergyTolerance * (kinetic + mass * (cfg.gravity.norm() * length + 0.5));
+}
+
+EngineError DemWorld::GuardStage() {
+  const DemModelConfig& cfg = model_.config();
+  const double bound = SpeedBound();
+  double fastest = 0.0;
+  size_t who = 0;
+  bool spin = false;
+  for (size_t c = 0; c < state_.size(); ++c) {
+    const double v = state_.velocity[c].norm(), w = state_.body_rate[c].norm() * shape_reach_[state_.shape[c]];
+    if (v > fastest) fastest = v, who = c, spin = false;
+    if (w > fastest) fastest = w, who = c, spin = true;
+  }
+  const std::string cause = Format(
+      "likely cause: the step (%.3g s, %.1f steps per %.3g s contact) is too large for the contact stiffness, "
+      "or clumps started overlapping or too fast",
+      cfg.time_step, cfg.contact_time / cfg.time_step, cfg.contact_time);
+  if (fastest > bound) {
+    return EngineError::Numerical(Format("t = %.6f s: clump %u %s %.4g m/s, above the run-time bound of %.4g m/s; %s",
+                                         state_.time, state_.id[who], spin ? "spins at a surface speed of" : "moves at",
+                                         fastest, bound, cause.c_str()));
+  }
+  const bool closed = sources_.empty() && forcings_.empty() && wall_speed_ == 0.0;
+  if (!closed || !energy_baseline_valid_ || state_.size() == 0) return EngineError::Ok();
+  const double energy = KineticEnergy() + PotentialEnergy();
+  if (energy > energy_baseline_ + energy_tolerance_) {
+    return EngineError::Numerical(Format(
+        "t = %.6f s: the mechanical energy of a closed scene (no source, forcing or moving wall) rose from %.6g J "
+        "to %.6g J, more than the tolerance of %.3g J; clump %u is the fastest at %.4g m/s; %s",
+        state_.time, energy_baseline_, energy, energy_tolerance_, state_.id[who], fastest, cause.c_str()));
+  }
+  return EngineError::Ok();
 }
 
 void DemWorld::IntegrateFirstHalf() { Integrate(/*drift=*/true); }
@@ -425,6 +505,7 @@ size_t DemWorld::RemoveClumps(const std::vector<uint32_t>& ids) {
   std::sort(sorted.begin(), sorted.end());
   const size_t before = state_.size();
   Compact([&](size_t c) { return !std::binary_search(sorted.begin(), sorted.end(), state_.id[c]); });
+  if (state_.size() != before) energy_baseline_valid_ = false;
   return before - state_.size();
 }
 

@@ -9,7 +9,35 @@
 //   kIntegrate2   half kick with the new forces
 //   kForcing      velocity updates from outside the contact model (drag of the jets): each
 //                 registered ClumpForcing in turn, on the state after the full step
-//   kRemove       NaN/Inf guard; clumps leaving the domain are removed as lost
+//   kRemove       NaN/Inf guard; clumps leaving the domain are removed as lost; every
+//                 kGuardInterval steps the runaway guard (below)
+//
+// Run-time guards. A step too large for the contact stiffness is refused by DemModel, but
+// a scene can still diverge (a step near the limit with a stiff multi-contact bed, a
+// forcing gone wrong). Two detectors stop such a run with kNumerical naming the simulated
+// time, the clump, the measured value, the bound and the likely cause:
+//  - NaN/Inf: every step, in the second half kick's pass (no extra pass).
+//  - Runaway: every kGuardInterval steps, O(clumps) (dem_bench, 5000-sphere bed: remove
+//    stage 0.004 % -> 0.03 % of the step, the step unchanged within the noise):
+//    * speed bound: no clump's centre speed, nor its spin times its reach (farthest sphere
+//      surface from the centre of mass), may exceed max_speed. Derived unless
+//      DemModelConfig::max_speed is set:
+//        max_speed = kSpeedBoundFactor * max(1 m/s, fastest wall surface, fastest clump
+//                    ever added or inserted, sqrt(2 |g| L) + |g| t if the domain is empty,
+//                    every forcing's MaxSpeed()),
+//      L the domain's diagonal (the largest fall inside it). Every legitimate source of
+//      speed is in the max (a clump can gain at most a few times the fastest of them in a
+//      collision chain), so a factor of 10 never fires on sound physics, while a runaway
+//      contact grows its energy by a constant factor per contact and crosses it within a
+//      few contacts. A forcing that does not state its MaxSpeed (the default, +inf) turns
+//      the speed bound off: no false alarm for an unknown energy input.
+//    * energy of a closed scene: with no source, no forcing and no moving wall, KE + PE
+//      (gravity) can only fall (contacts dissipate, or store elastic energy that the sum
+//      does not count). A rise above the value when the clump set last changed by more
+//      than kEnergyTolerance * (KE0 + sum m (|g| L + (1 m/s)^2 / 2)) (L as above, or the
+//      clumps' initial extent with an empty domain) stops the run. The tolerance covers
+//      velocity Verlet's bounded energy error (~(pi dt / t_c)^2 / 8 of the contact energy,
+//      < 1 % at 20 steps per contact) and the discrete onset of contacts.
 //
 // Each stage is one function, timed into StepProfile. Contact forces see the half-step
 // velocities, as in LAMMPS's velocity Verlet.
@@ -32,6 +60,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "engine/dem/neighbor/verlet_list.h"
@@ -92,6 +121,9 @@ class ClumpForcing {
  public:
   virtual ~ClumpForcing() = default;
   virtual void Apply(double time, double dt, DemState* state) = 0;
+  // m/s, the fastest speed this forcing can give a clump (a drag relaxation: the fastest
+  // air), for the world's runaway guard. +inf (the default) = unknown: the speed bound off.
+  virtual double MaxSpeed() const { return std::numeric_limits<double>::infinity(); }
 };
 
 struct RemovedClump {
@@ -121,8 +153,16 @@ class DemWorld {
   // ignored. Returns how many were removed.
   size_t RemoveClumps(const std::vector<uint32_t>& ids);
 
-  // One step. kNumerical (time, particle, cause) when the state turns NaN/Inf.
+  // One step. kNumerical (time, particle, cause) when the state turns NaN/Inf or the
+  // runaway guard fires (see "Run-time guards" above).
   EngineError Step();
+
+  // Run-time guard constants (see "Run-time guards" above).
+  static constexpr long long kGuardInterval = 100;  // steps between runaway checks
+  static constexpr double kSpeedBoundFactor = 10.0;
+  static constexpr double kEnergyTolerance = 0.05;
+  // m/s, the speed bound the next runaway check applies (+inf: off).
+  double SpeedBound() const;
 
   // Changes the number of workers from the next step on (a benchmark times one settled
   // bed at several thread counts). The run stays reproducible for the same sequence of
@@ -185,6 +225,10 @@ class DemWorld {
   // Half kick of every clump with its current force and torque, then (first half) drift.
   void Integrate(bool drift);
   EngineError RemoveStage();
+  // The runaway guard (speed bound, closed-scene energy); called every kGuardInterval steps.
+  EngineError GuardStage();
+  // KE + PE now and the energy tolerance of a closed scene, when the clump set changed.
+  void ResetEnergyBaseline();
   // Keeps the clumps for which keep(c) is true, in order; the rest are dropped.
   template <typename Keep>
   void Compact(Keep keep);
@@ -256,6 +300,15 @@ class DemWorld {
   long long first_bad_ = 1LL << 62;
   bool outside_ = false;
   std::vector<Eigen::Vector3d> plate_normal_;  // by plate, from the model
+
+  // Runaway guard state (GuardStage).
+  std::vector<double> shape_reach_;     // m, by shape: farthest sphere surface from the com
+  double wall_speed_ = 0.0;             // m/s, fastest wall surface
+  double added_speed_ = 0.0;            // m/s, fastest clump added or inserted (with spin)
+  double domain_diagonal_ = 0.0;        // m, 0 with an empty domain
+  bool energy_baseline_valid_ = false;  // reset when clumps are added or removed by id
+  double energy_baseline_ = 0.0;        // J, KE + PE when the clump set last changed
+  double energy_tolerance_ = 0.0;       // J
   VerletList neighbours_;
 
   // Law: the fused kernel (linear spring-dashpot, Coulomb spring, no or constant-torque

@@ -46,4 +46,14 @@ double ContainerCapture::furthest_x() const {
   return x;
 }
 
+bool FateOfCapture(Capture capture, Fate* fate) {
+  switch (capture) {
+    case Capture::kReject: *fate = Fate::kRejectContainer; return true;
+    case Capture::kAccept: *fate = Fate::kAcceptContainer; return true;
+    case Capture::kRejectWall: *fate = Fate::kLost; return true;
+    case Capture::kNone: break;
+  }
+  return false;
+}
+
 }  // namespace sorter::engine::sorting

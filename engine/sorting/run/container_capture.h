@@ -19,10 +19,14 @@
 #include <Eigen/Core>
 
 #include "engine/adjust/sorter_geometry_2d.h"
+#include "engine/sorting/rates/particle_fate.h"
 
 namespace sorter::engine::sorting {
 
 enum class Capture { kNone, kReject, kAccept, kRejectWall };
+
+// The fate a capture decides (hitting the reject box from outside is lost); false for kNone.
+bool FateOfCapture(Capture capture, Fate* fate);
 
 struct ContainerCaptureConfig {
   RejectContainerPlacement reject;

@@ -35,6 +35,8 @@ class JetDragForcing : public dem::ClumpForcing {
   void SetValves(const ValveBank* valves, bool permanently_open);
 
   void Apply(double time, double dt, dem::DemState* state) override;
+  // The relaxation never carries a clump past the air, so the fastest air bounds it.
+  double MaxSpeed() const override { return bar_ != nullptr ? bar_->field().MaxSpeed() : 0.0; }
 
   long long coupled_clump_steps() const { return coupled_; }
 

@@ -121,6 +121,13 @@ struct SortingRunConfig {
   double target_interval_width = 0.0;
   uint64_t seed = 1;
   int threads = 1;
+  // Build the jets only when first needed (the default). false builds them at the start,
+  // as a scene without pruning would: for the pruning benchmark and its test, which must
+  // show that results do not depend on it.
+  bool prune_unused_subsystems = true;
+  // Particles flown again alone at dt and dt/2 for the error budget (flight_recheck.h),
+  // drawn from those that left the belt after the warm-up; 0 = no recheck.
+  int recheck_sample = 32;
 };
 
 // One commanded nozzle window (the nozzle log).
@@ -165,6 +172,18 @@ struct RateSampleRow {
   long long activations = 0;
 };
 
+// Which parts of the scene the run built (PHYSICS.md §7: a scene gets only the subsystems
+// it uses). The jets are built at the first valve command, so a run that never fires has
+// no air field, no nozzle bar and no forcing stage.
+struct SortingSubsystems {
+  bool feed_inlet = false;          // mass_flow > 0
+  bool tracker = false;             // the tracking model's multi-target tracker
+  bool jets = false;                // air field, nozzle bar and drag forcing
+  double jets_built_at = 0.0;       // s, when they were built (0 = from the start); NaN = never
+  double fluid_seconds = 0.0;       // wall time in the drag forcing stage
+  long long coupled_clump_steps = 0;  // clump-steps that felt air
+};
+
 struct SortingSummary {
   double belt_velocity = 0.0, mass_flow = 0.0;
   std::string model, valve_mode;
@@ -180,6 +199,21 @@ struct SortingSummary {
   bool stopped_at_target = false;
   long long steps = 0, sphere_steps = 0;
   double wall_time_seconds = 0.0, sphere_steps_per_second = 0.0;
+  SortingSubsystems subsystems;
+};
+
+// The run's error budget beside its rates (whose 95 % intervals are in RateRow): the
+// discretisation part from a half-step rerun of a sample of particles (flight_recheck.h)
+// and what it cost.
+struct SortingErrorBudget {
+  int sampled = 0;                    // particles flown again; 0 = off, or none left the belt
+  int fate_changes = 0;               // fate alone at dt != fate alone at dt/2
+  double fate_change_share = 0.0;     // fate_changes / sampled; NaN when nothing was sampled
+  double fate_change_lo = 0.0, fate_change_hi = 0.0;  // Wilson 95 %
+  double mean_crossing_shift = 0.0;   // m, |opening crossing at dt - at dt/2|, same fate; NaN = none
+  double max_crossing_shift = 0.0;    // m
+  int interaction_changes = 0;        // fate alone at dt != the full run's (collisions in flight)
+  double wall_time_seconds = 0.0;     // the recheck's own cost
 };
 
 struct SortingRunResult {
@@ -189,7 +223,11 @@ struct SortingRunResult {
   std::vector<NozzleLogRow> nozzle_log;
   std::vector<ParticleFateRow> fates;
   AdjustmentRow adjustment_row;           // the optimiser's row when optimised
+  SortingErrorBudget error_budget;
   int threads = 1;
+  // Conditions the run completed under but a user should know of (feed_occupancy.h: a
+  // feed above optical sorting's operating limit).
+  std::vector<std::string> warnings;
 };
 
 }  // namespace sorter::engine::sorting

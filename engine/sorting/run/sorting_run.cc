@@ -15,6 +15,8 @@
 #include "engine/dem/world/dem_world.h"
 #include "engine/fluid/analytic_twin_jet_field.h"
 #include "engine/fluid/nozzle_bar.h"
+#include "engine/sorting/run/feed_occupancy.h"
+#include "engine/sorting/run/flight_recheck.h"
 #include "engine/sorting/detection/detection_noise.h"
 #include "engine/sorting/detection/icv_predictor.h"
 #include "engine/sorting/detection/line_scan_predictor.h"
@@ -47,6 +49,8 @@ struct ParticleInfo {
   int commands = 0;
   bool has_fate = false;
   double edge_velocity = kNaN;
+  Fate fate = Fate::kInFlight;
+  bool cleared_edge = false;    // noted as a candidate for the error budget's recheck
   Eigen::Vector3d previous = Eigen::Vector3d::Zero();
 };
 
@@ -64,7 +68,11 @@ class SortingRunner {
                                                                             c.seed, 20});
       world_.AddSource(inlet_.get());
     }
-    world_.AddForcing(&drag_);
+    for (const dem::ClumpShape& shape : shapes.shapes) {
+      double r = 0.0;
+      for (size_t k = 0; k < shape.radii.size(); ++k) r = std::max(r, shape.offsets[k].norm() + shape.radii[k]);
+      bounding_radius_.push_back(r);
+    }
   }
 
   EngineError Run(RunObserver& observer, dem::SnapshotSink* snapshots, double snapshot_interval,
@@ -73,6 +81,8 @@ class SortingRunner {
  private:
   EngineError PlaceParticles();
   EngineError Arrange(const SortingArrangement& a);
+  void EnsureJets(double t);
+  void BuildJets();
   EngineError Optimise(SortingRunResult* out);
   void NoteNewParticles();
   void Sense(double t_prev, double t);
@@ -84,6 +94,7 @@ class SortingRunner {
   Measurement Measure(size_t c, uint32_t id);
   std::string ProgressDetail(double t) const;
   void Finish(double wall_seconds, SortingRunResult* out);
+  EngineError Recheck(SortingRunResult* out);
 
   const SortingRunConfig& c_;
   const SortingShapes& shapes_;
@@ -96,7 +107,11 @@ class SortingRunner {
   SortingArrangement arrangement_;
   bool optimised_ = false;
   AdjustmentRow adjustment_row_;
+  // The jets (field, bar, drag forcing) exist only once a valve is commanded (or the bar
+  // is permanently open): a run that never fires spends no time and memory on air.
+  fluid::NozzleBarConfig bar_config_;
   std::unique_ptr<fluid::NozzleBar> bar_;
+  double jets_built_at_ = kNaN;
   std::unique_ptr<ContainerCapture> capture_;
   ValveBank valves_;
   NozzleBarLayout layout_;
@@ -108,6 +123,8 @@ class SortingRunner {
   double measured_velocity_ = 0.0;
 
   std::vector<ParticleInfo> info_;
+  std::vector<double> bounding_radius_;    // m, by shape
+  std::vector<FlightStart> flight_starts_;  // every particle that cleared the edge while counting
   size_t removed_seen_ = 0;
   FateCounter fates_;
   std::vector<ParticleFateRow> fate_rows_;
@@ -143,10 +160,8 @@ EngineError SortingRunner::Arrange(const SortingArrangement& a) {
   bar.outlet_z = a.nozzle.z;
   bar.jet_angle_deg = a.nozzle.jet_angle_deg;
   if (EngineError e = fluid::ValidateNozzleBarConfig(bar); !e.ok()) return e;
-  std::shared_ptr<const fluid::SingleNozzleField> field = c_.field;
-  if (!field) field = std::make_shared<fluid::AnalyticTwinJetField>(c_.jet);
-  bar_ = std::make_unique<fluid::NozzleBar>(bar, std::move(field));
-  drag_.SetBar(bar_.get());
+  bar_config_ = bar;
+  if (bar_) BuildJets();  // the arrangement moved the bar after the jets were needed
   const double half_bar = 0.5 * c_.nozzle_count * c_.nozzle_pitch;
   capture_ = std::make_unique<ContainerCapture>(
       ContainerCaptureConfig{a.reject, a.accept, a.accept_x, bar.y_centre - half_bar, bar.y_centre + half_bar});
@@ -172,6 +187,20 @@ EngineError SortingRunner::Arrange(const SortingArrangement& a) {
     }
   }
   return EngineError::Ok();
+}
+
+void SortingRunner::BuildJets() {
+  std::shared_ptr<const fluid::SingleNozzleField> field = c_.field;
+  if (!field) field = std::make_shared<fluid::AnalyticTwinJetField>(c_.jet);
+  bar_ = std::make_unique<fluid::NozzleBar>(bar_config_, std::move(field));
+  drag_.SetBar(bar_.get());
+}
+
+void SortingRunner::EnsureJets(double t) {
+  if (bar_) return;
+  BuildJets();
+  world_.AddForcing(&drag_);
+  jets_built_at_ = t;
 }
 
 // Clumps get ids in insertion order and the world keeps its arrays in that order (new
@@ -255,6 +284,7 @@ void SortingRunner::Actuate(const ArrivalPrediction& p, double now) {
   if (!p.reject) return;
   const std::vector<int> nozzles = ChooseNozzles(layout_, p.y_at_arrival, p.y_extent, c_.detection.max_nozzles);
   const double start = std::max(p.arrival_time, now);
+  if (!nozzles.empty()) EnsureJets(now);
   for (int n : nozzles) {
     // Validated inputs make Command's refusals impossible; a refusal would be a bug here,
     // so it is not silently dropped but shows as a missing log row in the tests.
@@ -269,6 +299,7 @@ void SortingRunner::RecordFate(uint32_t id, Fate fate, double t) {
   ParticleInfo& info = info_[id];
   if (info.has_fate) return;
   info.has_fate = true;
+  info.fate = fate;
   if (!counting_) return;
   const int material = shapes_.material_of_shape[info.shape];
   const double mass = shapes_.mass_of_shape[info.shape];
@@ -303,12 +334,14 @@ void SortingRunner::DecideFates(double t) {
         warmup_velocity_count_[m] += 1.0;
       }
     }
+    if (counting_ && c_.recheck_sample > 0 && !info.cleared_edge && p.x() > bounding_radius_[info.shape]) {
+      info.cleared_edge = true;
+      flight_starts_.push_back({id, info.shape, t, p, s.velocity[c], s.orientation[c], s.body_rate[c]});
+    }
     if (p.x() > 0.0 || info.previous.x() > 0.0) {
-      switch (capture_->Classify(info.previous, p)) {
-        case Capture::kReject: RecordFate(id, Fate::kRejectContainer, t); captured_.push_back(id); break;
-        case Capture::kAccept: RecordFate(id, Fate::kAcceptContainer, t); captured_.push_back(id); break;
-        case Capture::kRejectWall: RecordFate(id, Fate::kLost, t); captured_.push_back(id); break;
-        case Capture::kNone: break;
+      if (Fate fate; FateOfCapture(capture_->Classify(info.previous, p), &fate)) {
+        RecordFate(id, fate, t);
+        captured_.push_back(id);
       }
     }
     info.previous = p;
@@ -408,6 +441,7 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
   warmup_velocity_sum_.assign(c_.materials.size(), 0.0);
   warmup_velocity_count_.assign(c_.materials.size(), 0.0);
   if (EngineError e = Arrange(c_.arrangement); !e.ok()) return e;
+  if (c_.valves.permanently_open || !c_.prune_unused_subsystems) EnsureJets(0.0);
   if (EngineError e = PlaceParticles(); !e.ok()) return e;
   if (snapshots) {
     std::vector<std::string> names;
@@ -466,7 +500,27 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
     }
   }
   Finish(std::chrono::duration<double>(Clock::now() - t0).count(), out);
-  return EngineError::Ok();
+  return Recheck(out);
+}
+
+// A sample of the particles that cleared the edge and got a fate (those still in flight at
+// the end are in no rate), drawn with a generator of its own so that the run's draws (and
+// so its results) do not depend on the sample size.
+EngineError SortingRunner::Recheck(SortingRunResult* out) {
+  std::vector<FlightStart> sample;
+  for (FlightStart& f : flight_starts_) {
+    f.run_fate = info_[f.id].fate;
+    if (f.run_fate != Fate::kInFlight) sample.push_back(f);
+  }
+  std::mt19937_64 pick(c_.seed ^ 0x7ec4'ec4f'11e5ULL);
+  const size_t n = std::min(sample.size(), static_cast<size_t>(std::max(0, c_.recheck_sample)));
+  for (size_t k = 0; k < n; ++k) {
+    std::uniform_int_distribution<size_t> d(k, sample.size() - 1);
+    std::swap(sample[k], sample[d(pick)]);
+  }
+  sample.resize(n);
+  const FlightScene scene{&c_, &shapes_, capture_.get(), bar_.get(), &valves_.log()};
+  return RecheckFlights(scene, model_, sample, &out->error_budget);
 }
 
 void SortingRunner::Finish(double wall_seconds, SortingRunResult* out) {
@@ -538,6 +592,12 @@ void SortingRunner::Finish(double wall_seconds, SortingRunResult* out) {
   }
   m.simulated_time = t;
   const dem::StepProfile& prof = world_.profile();
+  m.subsystems.feed_inlet = inlet_ != nullptr;
+  m.subsystems.tracker = tracker_ != nullptr;
+  m.subsystems.jets = bar_ != nullptr;
+  m.subsystems.jets_built_at = jets_built_at_;
+  m.subsystems.fluid_seconds = prof.seconds[static_cast<size_t>(dem::Stage::kForcing)];
+  m.subsystems.coupled_clump_steps = drag_.coupled_clump_steps();
   m.steps = prof.steps;
   m.sphere_steps = prof.sphere_steps;
   m.wall_time_seconds = wall_seconds;
@@ -559,6 +619,7 @@ EngineError RunSorting(const SortingRunConfig& config, RunObserver& observer, So
   SortingRunResult result;
   SortingRunner runner(config, shapes, model);
   if (EngineError e = runner.Run(observer, snapshots, snapshot_interval, &result); !e.ok()) return e;
+  result.warnings = FeedOccupancyWarnings(config, shapes);
   *out = std::move(result);
   return EngineError::Ok();
 }

@@ -181,6 +181,13 @@ EngineError BuildSortingModel(const SortingRunConfig& c, const SortingShapes& sh
   return dem::DemModel::Build(std::move(m), out);
 }
 
+bool SortingRunCanFire(const SortingRunConfig& config) {
+  if (config.valves.permanently_open || config.detection.misclassification > 0.0) return true;
+  for (const SortingMaterial& m : config.materials)
+    if (m.reject) return true;
+  return false;
+}
+
 TrackerConfig TrackerConfigFor(const SortingRunConfig& c, double activation_x, double mean_velocity) {
   DetectionNoise camera;
   camera.position_sigma = c.detection.position_noise;

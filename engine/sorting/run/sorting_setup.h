@@ -24,6 +24,11 @@ EngineError ValidateSortingRun(const SortingRunConfig& config);
 // The arrangement's own checks (also run on the optimiser's result).
 EngineError ValidateArrangement(const SortingRunConfig& config, const SortingArrangement& a, const char* where);
 
+// Whether the run can ever command a valve: the bar is permanently open, or some particle
+// may be classified reject (a reject material, or misclassification > 0). A run that
+// cannot fire needs no air field (the worker does not even read a grid file for it).
+bool SortingRunCanFire(const SortingRunConfig& config);
+
 // Walls (belt, side walls, chute with side walls), materials, the step, and a domain that
 // holds the containers of any arrangement the optimiser may choose.
 EngineError BuildSortingModel(const SortingRunConfig& config, const SortingShapes& shapes, dem::DemModel* out);

@@ -30,6 +30,7 @@ class EchoField final : public SingleNozzleField {
     b.max = Eigen::Vector3d::Constant(1.0);
     return b;
   }
+  double MaxSpeed() const override { return 1.0; }  // |u| = |p| <= 1
 };
 
 // A field that is uniform (1, 0, 0) along its axis within a box.
@@ -46,6 +47,7 @@ class UniformField final : public SingleNozzleField {
     b.max = Eigen::Vector3d(0.05, 0.01, 0.002);
     return b;
   }
+  double MaxSpeed() const override { return 1.0; }
 };
 
 NozzleBarConfig Config(double beta_deg) {

@@ -13,3 +13,7 @@ gtest_discover_tests(dem_calibration_trend_tests DISCOVERY_TIMEOUT 30 PROPERTIES
 # The Tab. 1 measurement (minutes): built with the tests, run by hand, not by ctest.
 add_executable(dem_calibration_tab1_report tab1_report.cc)
 target_link_libraries(dem_calibration_tab1_report PRIVATE sorter_dem_calibration)
+
+# Tab. 1 recovered by the calibration's first stage (tens of minutes): run by hand.
+add_executable(dem_calibration_recovery recovery_report.cc)
+target_link_libraries(dem_calibration_recovery PRIVATE sorter_dem_calibration)

@@ -15,3 +15,11 @@ gtest_discover_tests(sorting_trend_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS 
 add_executable(sorting_determinism_tests sorting_determinism_test.cc)
 target_link_libraries(sorting_determinism_tests PRIVATE sorter_sorting_run GTest::gtest_main)
 gtest_discover_tests(sorting_determinism_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 600)
+
+add_executable(sorting_pruning_tests sorting_pruning_test.cc)
+target_link_libraries(sorting_pruning_tests PRIVATE sorter_sorting_run GTest::gtest_main)
+gtest_discover_tests(sorting_pruning_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 600)
+
+add_executable(sorting_error_budget_tests sorting_error_budget_test.cc)
+target_link_libraries(sorting_error_budget_tests PRIVATE sorter_sorting_run GTest::gtest_main)
+gtest_discover_tests(sorting_error_budget_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 600)

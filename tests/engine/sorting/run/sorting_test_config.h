@@ -39,4 +39,15 @@ inline SortingRunConfig TestSortingConfig(double belt_velocity, double reject_sh
   return c;
 }
 
+// A 4 cm wide belt with a 30 g/s feed: a few dozen particles in 0.8 s, fates after 0.5 s.
+inline SortingRunConfig NarrowBeltConfig(double reject_share) {
+  SortingRunConfig c = TestSortingConfig(1.5, reject_share);
+  c.geometry.belt_width = 0.04;
+  c.feed_box = geometry::Aabb{Eigen::Vector3d(-0.64, 0.005, 0.17), Eigen::Vector3d(-0.56, 0.035, 0.30)};
+  c.mass_flow = 0.03;
+  c.duration = 0.8;
+  c.warmup = 0.5;
+  return c;
+}
+
 }  // namespace sorter::engine::sorting::testing

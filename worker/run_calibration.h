@@ -1,0 +1,22 @@
+// The calibration run kinds (calibration.proto) as worker jobs: static_repose,
+// rotating_drum, plate_impact and calibration (worker/job_runner.cc dispatches here).
+#pragma once
+
+#include "engine/core/run_observer.h"
+#include "sorter/v1/results.pb.h"
+#include "sorter/v1/scenario.pb.h"
+#include "storage/status.h"
+#include "worker/job_runner.h"
+
+namespace sorter::worker {
+
+Status RunStaticReposeJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+                          v1::Results* results);
+Status RunRotatingDrumJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+                          v1::Results* results);
+Status RunPlateImpactJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+                         v1::Results* results);
+Status RunCalibrationJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+                         v1::Results* results);
+
+}  // namespace sorter::worker
