@@ -17,6 +17,7 @@
 #include "server_process.h"
 #include "sorter/v1/sorter_service.grpc.pb.h"
 #include "storage/job_store.h"
+#include "tests/common/scenario_json.h"
 
 namespace sorter::testing {
 namespace {
@@ -25,14 +26,7 @@ using Clock = std::chrono::steady_clock;
 
 const std::string kSmallSweep = std::string(SORTER_SCENARIO_DIR) + "/small_sweep.json";
 
-v1::Scenario LoadScenario(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  v1::Scenario s;
-  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(text.str(), &s).ok()) << path;
-  return s;
-}
+v1::Scenario LoadScenario(const std::string& path) { return test_util::LoadScenarioJson(path); }
 
 class Client {
  public:

@@ -32,12 +32,7 @@ EngineError FlyAlone(const FlightScene& scene, const dem::DemModel& model, const
   const SortingRunConfig& c = *scene.config;
   dem::DemWorld world(model, 1);
   ValveBank valves;
-  ValveBankConfig vc;
-  vc.nozzle_count = c.nozzle_count;
-  vc.mode = c.valves.mode;
-  vc.open_lag = c.valves.open_lag;
-  vc.close_lag = c.valves.close_lag;
-  if (EngineError e = ValveBank::Build(vc, &valves); !e.ok()) return e;
+  if (EngineError e = ValveBank::Build(ValveBankConfigOf(c), &valves); !e.ok()) return e;
   for (const ValveCommand& v : *scene.log) {
     if (v.issued_at < start.time - kReplayLookback || v.issued_at > start.time + kMaxFlightTime) continue;
     // The log's commands were accepted in this order, so replaying them cannot be refused.

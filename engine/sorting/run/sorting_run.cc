@@ -429,12 +429,7 @@ EngineError SortingRunner::Snapshot(dem::SnapshotSink* sink) {
 EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapshots, double snapshot_interval,
                                SortingRunResult* out) {
   const auto t0 = Clock::now();
-  ValveBankConfig valve_config;
-  valve_config.nozzle_count = c_.nozzle_count;
-  valve_config.mode = c_.valves.mode;
-  valve_config.open_lag = c_.valves.open_lag;
-  valve_config.close_lag = c_.valves.close_lag;
-  if (EngineError e = ValveBank::Build(valve_config, &valves_); !e.ok()) return e;
+  if (EngineError e = ValveBank::Build(ValveBankConfigOf(c_), &valves_); !e.ok()) return e;
   drag_.SetValves(&valves_, c_.valves.permanently_open);
   noise_.position_sigma = c_.detection.position_noise;
   noise_.misclassification_rate = 0.0;  // per particle, NoteNewParticles

@@ -181,6 +181,15 @@ EngineError BuildSortingModel(const SortingRunConfig& c, const SortingShapes& sh
   return dem::DemModel::Build(std::move(m), out);
 }
 
+ValveBankConfig ValveBankConfigOf(const SortingRunConfig& config) {
+  ValveBankConfig v;
+  v.nozzle_count = config.nozzle_count;
+  v.mode = config.valves.mode;
+  v.open_lag = config.valves.open_lag;
+  v.close_lag = config.valves.close_lag;
+  return v;
+}
+
 bool SortingRunCanFire(const SortingRunConfig& config) {
   if (config.valves.permanently_open || config.detection.misclassification > 0.0) return true;
   for (const SortingMaterial& m : config.materials)

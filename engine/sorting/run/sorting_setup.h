@@ -24,6 +24,9 @@ EngineError ValidateSortingRun(const SortingRunConfig& config);
 // The arrangement's own checks (also run on the optimiser's result).
 EngineError ValidateArrangement(const SortingRunConfig& config, const SortingArrangement& a, const char* where);
 
+// The valve bank of the run's nozzles and valve settings.
+ValveBankConfig ValveBankConfigOf(const SortingRunConfig& config);
+
 // Whether the run can ever command a valve: the bar is permanently open, or some particle
 // may be classified reject (a reject material, or misclassification > 0). A run that
 // cannot fire needs no air field (the worker does not even read a grid file for it).
