@@ -9,4 +9,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}
 PYTHONPATH="$BUILD/python:clients/python" /usr/bin/python3 tests/integration/dashboard_browser_test.py \
-  --sorterd "$BUILD/bin/sorterd" --scenarios scenarios --out docs --views sorting,jobs,sweep,adjustment
+  --sorterd "$BUILD/bin/sorterd" --scenarios scenarios --out docs --views sorting,jobs,sweep,adjustment,convergence

@@ -8,7 +8,7 @@ table and heat maps of scenarios/small_sweep.json. Screenshots of the views are 
 into --out.
 
     dashboard_browser_test.py --sorterd build/bin/sorterd --scenarios scenarios --out DIR
-        [--views sorting,jobs,sweep,adjustment]      (default sorting,jobs,sweep)
+        [--views sorting,jobs,sweep,adjustment,convergence]   (default sorting,jobs,sweep,convergence)
 
 Chromium runs with --dump-dom / --screenshot and a virtual time budget: the page's
 fetches complete and its scripts run before the DOM is taken, with no DevTools client
@@ -122,6 +122,10 @@ def same_number(a, b):
 def check_sorting_page(dom, results, rows, checks):
     s = results.sorting
     checks.true("the job page finished rendering (data-ready)", dom.find(id="results", data_ready="true"))
+    budget = dom.by_id("error-budget")
+    b = s.error_budget
+    want = f"{b.fate_changes} of {b.sampled} particles" if b.sampled > 0 else "no particles rechecked"
+    checks.true(f"the error budget says '{want}'", budget is not None and want in budget["text"])
     metric_of = {"reject": "tnr", "accept": "tpr"}
     for rate in s.rates:
         metric = metric_of[rate.particle_class]
@@ -231,6 +235,25 @@ def check_sweep_page(dom, results, checks):
                         abs(got - want) <= 1e-12 or same_number(got, want))  # summation order may differ
 
 
+def check_convergence_page(dom, results, checks):
+    """The fitted and formal orders as shown (app.js showConvergence) against ConvergenceResult,
+    and both log-log charts with a line per quantity and integrator."""
+    c = results.convergence
+    checks.true("the convergence page finished rendering", dom.find(id="results", data_ready="true"))
+    trs = [e for e in dom.elements if e["tag"] == "tr" and any(a["attrs"].get("id") == "convergence-orders" for a in e["ancestors"])]
+    shown = [[e["text"] for e in dom.elements if e["tag"] == "td" and tr in e["ancestors"]] for tr in trs[1:]]
+    checks.equal("convergence order rows", len(shown), len(c.orders))
+    for i, (cells, o) in enumerate(zip(shown, c.orders)):
+        want = f"{o.fitted_order:.2f}" if math.isfinite(o.fitted_order) else "\u2013"
+        checks.equal(f"order row {i} quantity", cells[0], o.quantity)
+        checks.equal(f"order row {i} fitted order", cells[2], want)
+    keys = {(r.quantity, r.integrator) for r in c.rows if r.error > 0}
+    for chart in ("convergence-step", "convergence-work"):
+        series = [e for e in dom.elements if e["tag"] == "g" and e["attrs"].get("class") == "series"
+                  and any(a["tag"] == "svg" and a["attrs"].get("id") == chart for a in e["ancestors"])]
+        checks.equal(f"{chart}: one line per quantity and integrator", len(series), len(keys))
+
+
 def check_job_list(dom, job, checks):
     rows = [e for e in dom.find(data_job=job.id) if e["tag"] == "tr"]
     checks.true(f"the job list shows job {job.id}", len(rows) == 1)
@@ -251,7 +274,8 @@ def main():
     p.add_argument("--sorterd", required=True)
     p.add_argument("--scenarios", required=True, help="the repository's scenarios/ folder")
     p.add_argument("--out", required=True, help="folder for the screenshots")
-    p.add_argument("--views", default="sorting,jobs,sweep", help="comma list of sorting, jobs, sweep, adjustment")
+    p.add_argument("--views", default="sorting,jobs,sweep,convergence",
+                   help="comma list of sorting, jobs, sweep, adjustment, convergence")
     args = p.parse_args()
     if chromium() is None:
         print("chromium not found (scripts/bootstrap.sh installs Debian's chromium)", file=sys.stderr)
@@ -268,6 +292,10 @@ def main():
         if "adjustment" in views:
             adj = run_job(client, os.path.join(args.scenarios, "small_adjustment.json"), "small adjustment study")
             browse(base + "#/jobs/" + adj.id, os.path.join(args.out, "dashboard_adjustment.png"))
+        if "convergence" in views:
+            conv = run_job(client, os.path.join(args.scenarios, "convergence_collision.json"), "collision convergence")
+            check_convergence_page(TreeDom(browse(base + "#/jobs/" + conv.id)), client.results(conv.id), checks)
+            browse(base + "#/jobs/" + conv.id, os.path.join(args.out, "dashboard_convergence.png"))
         if "sweep" in views:
             sweep = run_job(client, os.path.join(args.scenarios, "small_sweep.json"), "small sweep", timeout=300)
             check_sweep_page(TreeDom(browse(base + "#/jobs/" + sweep.id)), client.results(sweep.id), checks)
