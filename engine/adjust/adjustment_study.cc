@@ -196,7 +196,17 @@ EngineError RunAdjustmentStudy(const AdjustmentStudyConfig& config, RunObserver&
       const Evaluation tim_eval = EvaluateTiming(model, placed, timing);
       if (geo_eval.numerical_failure || tim_eval.numerical_failure || !Finite(geo.best_value) ||
           !Finite(tim.best_value)) {
-        return EngineError::Numerical(Format("%s: the flight integration produced NaN/Inf; reduce the time step", label.c_str()));
+        const Evaluation& bad = geo_eval.numerical_failure ? geo_eval : tim_eval;
+        if (bad.failed_particle < 0) {
+          return EngineError::Numerical(
+              Format("%s: the optimiser's objective is not finite; reduce the time step", label.c_str()));
+        }
+        const Particle2D& p = model.particles[static_cast<size_t>(bad.failed_particle)];
+        return EngineError::Numerical(Format(
+            "%s: the flight of representative particle %d (%.3g kg, %.3g m^2) met NaN/Inf at t = %.4g s after the "
+            "belt edge (%s); reduce the time step",
+            label.c_str(), bad.failed_particle, p.mass, p.area, bad.failure_time,
+            geo_eval.numerical_failure ? "O.1, jet permanently open" : "O.2, pulsed jet"));
       }
 
       AdjustmentRow row;

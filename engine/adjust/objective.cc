@@ -135,6 +135,17 @@ double MeanDeflectionAngleDeg(const AdjustmentModel& model, const std::vector<Fl
   return sum / static_cast<double>(flights.size());
 }
 
+// The first flight that met NaN/Inf, for the error that names it.
+static void NoteFailure(const std::vector<FlightResult>& flights, Evaluation* e) {
+  for (size_t k = 0; k < flights.size(); ++k) {
+    if (!flights[k].numerical_failure) continue;
+    e->numerical_failure = true;
+    e->failed_particle = static_cast<int>(k);
+    e->failure_time = flights[k].time;
+    return;
+  }
+}
+
 Evaluation EvaluateGeometry(const AdjustmentModel& model, const PlacedSorter& placed) {
   Evaluation e;
   const double n = static_cast<double>(model.particles.size());
@@ -150,9 +161,10 @@ Evaluation EvaluateGeometry(const AdjustmentModel& model, const PlacedSorter& pl
   e.term_distance = std::abs(placed.axis_distance - model.target_outlet_distance);
   double sum_crossing = 0.0, sum_angle = 0.0, score = n * model.weights.distance * e.term_distance;
   int crossing_line = 0;
-  for (const FlightResult& f : FlyAll(model, placed, nullptr)) {
+  const std::vector<FlightResult> flights = FlyAll(model, placed, nullptr);
+  NoteFailure(flights, &e);
+  for (const FlightResult& f : flights) {
     e.steps += f.steps;
-    e.numerical_failure |= f.numerical_failure;
     if (!f.crossed_opening_line) {
       e.penalty += model.penalties.miss;
       continue;
@@ -187,9 +199,10 @@ Evaluation EvaluateTiming(const AdjustmentModel& model, const PlacedSorter& plac
   }
   double sum_crossing = 0.0, sum_angle = 0.0;
   int crossing_line = 0;
-  for (const FlightResult& f : FlyAll(model, placed, &timing)) {
+  const std::vector<FlightResult> flights = FlyAll(model, placed, &timing);
+  NoteFailure(flights, &e);
+  for (const FlightResult& f : flights) {
     e.steps += f.steps;
-    e.numerical_failure |= f.numerical_failure;
     e.penalty += WindowMiss(model, placed, f);
     if (!f.crossed_opening_line) continue;
     ++crossing_line;

@@ -102,6 +102,8 @@ struct Evaluation {
   int in_window = 0;            // paths crossing inside the margin window
   long steps = 0;               // integrator steps spent
   bool numerical_failure = false;
+  int failed_particle = -1;     // the first flight that met NaN/Inf: index into model.particles
+  double failure_time = 0.0;    // s after leaving the belt edge, where that flight stopped
 };
 
 // O.1: jet permanently open.
