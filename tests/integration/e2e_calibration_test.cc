@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "job_rpc.h"
 #include "server_process.h"
 #include "sorter/v1/sorter_service.grpc.pb.h"
 #include "storage/result_tables.h"
@@ -43,30 +44,11 @@ TEST(EndToEndCalibration, SmallRotatingDrumGivesAnglesBelowTheCriticalSpeed) {
     EXPECT_NE(s.error_message().find("149.55 rpm"), std::string::npos) << s.error_message();
   }
 
-  v1::Job job;
-  {
-    grpc::ClientContext ctx;
-    const grpc::Status s = stub->CreateJob(&ctx, create, &job);
-    ASSERT_TRUE(s.ok()) << s.error_message();
-  }
+  v1::Job job, last;
+  ASSERT_NO_FATAL_FAILURE(CreateAndWatchToSuccess(stub.get(), create, 240, &job, &last));
   EXPECT_EQ(job.run_kind(), "rotating_drum");
-  v1::WatchJobRequest watch;
-  watch.set_id(job.id());
-  grpc::ClientContext watch_ctx;
-  watch_ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(240));
-  auto reader = stub->WatchJob(&watch_ctx, watch);
-  v1::Job last;
-  for (v1::Job update; reader->Read(&update);) last = update;
-  ASSERT_TRUE(reader->Finish().ok());
-  ASSERT_EQ(last.state(), v1::JOB_STATE_SUCCEEDED) << last.error().message();
-
-  v1::GetResultsRequest get;
-  get.set_id(job.id());
   v1::Results served;
-  {
-    grpc::ClientContext ctx;
-    ASSERT_TRUE(stub->GetResults(&ctx, get, &served).ok());
-  }
+  ASSERT_NO_FATAL_FAILURE(GetJobResults(stub.get(), job.id(), &served));
   ASSERT_TRUE(served.has_rotating_drum());
   const v1::RotatingDrumResult& d = served.rotating_drum();
   ASSERT_EQ(d.points_size(), setup.speeds_rpm_size() * setup.seeds_size());

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "job_rpc.h"
 #include "server_process.h"
 #include "sorter/v1/sorter_service.grpc.pb.h"
 #include "storage/nozzle_log_file.h"
@@ -39,38 +40,19 @@ TEST(EndToEndSorting, SmallRunThroughTheServiceAndItsNozzleLog) {
   ASSERT_TRUE(server.Start(data, 1, &error)) << error;
   auto stub = v1::SorterService::NewStub(grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
 
-  v1::Job job;
-  {
-    grpc::ClientContext ctx;
-    const grpc::Status s = stub->CreateJob(&ctx, create, &job);
-    ASSERT_TRUE(s.ok()) << s.error_message();
-  }
-  EXPECT_EQ(job.run_kind(), "sorting");
-  v1::WatchJobRequest watch;
-  watch.set_id(job.id());
-  grpc::ClientContext watch_ctx;
-  watch_ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
-  auto reader = stub->WatchJob(&watch_ctx, watch);
-  v1::Job last;
+  v1::Job job, last;
   bool rates_in_progress = false;
-  for (v1::Job update; reader->Read(&update);) {
+  ASSERT_NO_FATAL_FAILURE(CreateAndWatchToSuccess(stub.get(), create, 120, &job, &last, [&](const v1::Job& update) {
     const std::string& detail = update.progress().detail();
     rates_in_progress = rates_in_progress || detail.find(" TNR ") != std::string::npos ||
                         detail.find(" TPR ") != std::string::npos;
-    last = update;
-  }
-  ASSERT_TRUE(reader->Finish().ok());
-  ASSERT_EQ(last.state(), v1::JOB_STATE_SUCCEEDED) << last.error().message();
+  }));
+  EXPECT_EQ(job.run_kind(), "sorting");
   EXPECT_TRUE(rates_in_progress) << "the engine's partial rates reach the job's progress; last: "
                                  << last.progress().detail();
 
   v1::Results served;
-  {
-    grpc::ClientContext ctx;
-    v1::GetResultsRequest get;
-    get.set_id(job.id());
-    ASSERT_TRUE(stub->GetResults(&ctx, get, &served).ok());
-  }
+  ASSERT_NO_FATAL_FAILURE(GetJobResults(stub.get(), job.id(), &served));
   ASSERT_TRUE(served.has_sorting());
   const v1::SortingResult& so = served.sorting();
   ASSERT_EQ(so.summary_size(), 1);
