@@ -24,6 +24,7 @@ add_library(sorter_server_lib STATIC
   worker_service.cc
   lease_reaper.cc
   local_workers.cc
+  metrics.cc
   server_setup.cc)
 target_include_directories(sorter_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_server_lib

@@ -25,6 +25,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -161,6 +162,11 @@ class JobStore {
   // Ids of parents that are not terminal although every child is, oldest first: the
   // aggregations a restarted server must finish.
   virtual Status ListFinishableParents(std::vector<std::string>* ids) = 0;
+
+  // --- observability --------------------------------------------------------------------
+  // Number of jobs in each state over all tenants (the /metrics queue-depth gauges);
+  // states with no job are absent.
+  virtual Status CountByState(std::map<JobState, int64_t>* out) = 0;
 };
 
 // Opens (creating if needed) the SQLite store at `path` and migrates its schema to the

@@ -164,6 +164,7 @@ constexpr const char* kExpireToCancelled =
     "UPDATE jobs SET state = 5, end_time_us = ?2, update_time_us = ?2, lease_token = '', "
     "lease_expire_us = 0 WHERE id = ?1 AND state = 2";
 constexpr const char* kSelectState = "SELECT state FROM jobs WHERE id = ?1";
+constexpr const char* kCountByState = "SELECT state, COUNT(*) FROM jobs GROUP BY state";
 
 // Sweeps.
 constexpr const char* kSelectChildren =
@@ -640,6 +641,18 @@ class SqliteJobStore final : public JobStore {
   Status AcknowledgeCancel(const std::string& id, const std::string& lease_token,
                            int64_t now_us) override {
     return FencedUpdate(kAckCancel, id, lease_token, {Arg(id), Arg(lease_token), Arg(now_us)});
+  }
+
+  Status CountByState(std::map<JobState, int64_t>* out) override {
+    out->clear();
+    std::lock_guard lock(mu_);
+    if (Status s = Prepare(kCountByState); !s.ok()) return s;
+    Stmt st(Cached(kCountByState));
+    int rc;
+    while ((rc = st.Step()) == SQLITE_ROW) {
+      (*out)[static_cast<JobState>(sqlite3_column_int(st.get(), 0))] = sqlite3_column_int64(st.get(), 1);
+    }
+    return rc == SQLITE_DONE ? Status::Ok() : Err(rc, "count jobs by state");
   }
 
   Status ExpireLeases(int64_t now_us, std::vector<std::string>* expired_ids) override {
