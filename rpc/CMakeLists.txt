@@ -2,3 +2,7 @@
 add_library(sorter_rpc_client STATIC client_channel.cc)
 target_include_directories(sorter_rpc_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_rpc_client PUBLIC gRPC::grpc++)
+
+# Structured logs (structured_log.h) for sorterd and sorter-worker; no gRPC dependency.
+add_library(sorter_structured_log STATIC structured_log.cc)
+target_include_directories(sorter_structured_log PUBLIC ${PROJECT_SOURCE_DIR})

@@ -32,7 +32,7 @@ target_link_libraries(sorter_server_lib
          gRPC::grpc++ gRPC::grpc++_reflection Threads::Threads)
 # Auth (tenant.h, auth_config.h): token hashes are SHA-256 from OpenSSL's libcrypto.
 find_package(OpenSSL REQUIRED)
-target_link_libraries(sorter_server_lib PUBLIC OpenSSL::Crypto sorter_rpc_client)
+target_link_libraries(sorter_server_lib PUBLIC OpenSSL::Crypto sorter_rpc_client sorter_structured_log)
 # The sorting run kind: its geometry rules use the engine's 2D sorter shapes
 # (engine/adjust/sorter_geometry_2d.h; sorter_engine links Eigen and OpenMP only), and
 # ListActivations pages the nozzle log of result files.

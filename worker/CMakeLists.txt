@@ -11,7 +11,7 @@ add_library(sorter_worker_lib STATIC
   run_transport.cc
   run_scene.cc
   worker_loop.cc)
-target_link_libraries(sorter_worker_lib PUBLIC sorter_engine sorter_dem_transport sorter_proto sorter_result_tables gRPC::grpc++)
+target_link_libraries(sorter_worker_lib PUBLIC sorter_engine sorter_dem_transport sorter_proto sorter_result_tables gRPC::grpc++ sorter_structured_log)
 target_compile_definitions(sorter_worker_lib PRIVATE SORTER_GIT_COMMIT="${SORTER_GIT_COMMIT}")
 
 add_executable(sorter-worker worker_main.cc)
