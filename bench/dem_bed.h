@@ -105,7 +105,7 @@ inline std::unique_ptr<Bed> EmptyBed(const BedSpec& spec, int threads) {
     geometry::WallProperties p;
     p.id = geometry::WallId{static_cast<int>(c.walls.plates.size())};
     p.name = "wall" + std::to_string(c.walls.plates.size());
-    p.material = "W";
+    p.material = std::string("W");  // (not = "W": GCC 12 -O3 warns -Wrestrict falsely on it)
     c.walls.plates.push_back(geometry::MakePlate(centre, u, v, hu, hv, geometry::PlateSides::kOneSided, p));
   };
   const double hx = bed->hx, hy = bed->hy, hz = 0.5 * bed->height;

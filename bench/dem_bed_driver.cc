@@ -12,6 +12,19 @@
 // or end of input ends it. With --lammps-dir it writes DIR/bed_N.data (the settled
 // spheres, positions and velocities) and DIR/bed_N.vars (LAMMPS variables: the same
 // k_n, gamma_n, k_t, friction, box and skin, from our model's own coefficients).
+//
+// Instructions per sphere-step (docs/dem-performance.md): under
+//   printf "1 200\nquit\n" | valgrind --tool=callgrind --instr-atstart=no dem_bed_driver --n 5000 ...
+// only the timed steps are counted.
+
+// Callgrind's client requests (no-ops outside valgrind); without valgrind's headers, none.
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#endif
+
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -140,9 +153,13 @@ int main(int argc, char** argv) {
     if (!bed->world->Step().ok()) return 1;  // untimed: the new thread count's work split
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpu0 = std::clock();
+    // Under `valgrind --tool=callgrind --instr-atstart=no` only the timed steps are counted
+    // (instructions per sphere-step); outside valgrind these are no-ops.
+    CALLGRIND_START_INSTRUMENTATION;
     for (int k = 0; k < steps; ++k) {
       if (!bed->world->Step().ok()) return 1;
     }
+    CALLGRIND_STOP_INSTRUMENTATION;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     std::printf("RESULT threads=%d steps=%d seconds=%.4f cpu_percent=%.1f sphere_steps_per_s=%.6g contacts_per_sphere=%.3f\n",

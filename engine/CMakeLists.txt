@@ -13,7 +13,12 @@ add_library(sorter_engine STATIC
   adjust/adjustment_study.cc
   adjust/seed_materials.cc)
 target_include_directories(sorter_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(sorter_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX sorter_state_stream)
+
+# Checkpoint state as bytes (core/state_stream.h, docs/checkpoints.md): standard library
+# only, so that every part (valves, rates, the DEM world) can save and load its state.
+add_library(sorter_state_stream STATIC core/state_stream.cc)
+target_include_directories(sorter_state_stream PUBLIC ${PROJECT_SOURCE_DIR})
 
 # DEM building blocks (issue: DEM engine). Each is its own small library so that its
 # parts can grow independently; all depend on Eigen only.

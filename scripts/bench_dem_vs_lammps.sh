@@ -15,6 +15,10 @@
 #
 #   scripts/bench_dem_vs_lammps.sh                 # about 6-8 min on 2 cores
 #   SIZES="5000" ROUNDS=1 scripts/bench_dem_vs_lammps.sh
+#   BUILD_DIR=build-perf scripts/bench_dem_vs_lammps.sh   # a Release build dir
+#   DRIVER=/path/to/dem_bed_driver scripts/bench_dem_vs_lammps.sh
+#
+# Results and what the step does: docs/dem-performance.md.
 #
 # The machines here are shared and noisy: every run prints its CPU share; compare the
 # ratios of one run, not absolute numbers across runs.
@@ -45,17 +49,21 @@ fi
 LMP_VERSION=$(lmp -h | sed -n 's/.*Simulator - \(.*\)$/\1/p' | head -1)
 
 # --- our driver ----------------------------------------------------------------------
-if [ ! -f "$BUILD_DIR/build.ninja" ]; then
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSORTER_BUILD_BENCH=ON >/dev/null
+# DRIVER=path: time that binary as it is (no build), e.g. a copy of a Release build.
+if [ -z "${DRIVER:-}" ]; then
+  if [ ! -f "$BUILD_DIR/build.ninja" ]; then
+    cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSORTER_BUILD_BENCH=ON >/dev/null
+  fi
+  cmake --build "$BUILD_DIR" --target dem_bed_driver >/dev/null
+  DRIVER=$ROOT/$BUILD_DIR/bench/dem_bed_driver
 fi
-cmake --build "$BUILD_DIR" --target dem_bed_driver >/dev/null
-DRIVER=$ROOT/$BUILD_DIR/bench/dem_bed_driver
 mkdir -p "$WORK"
 WORK=$(cd "$WORK" && pwd)
 RESULTS=$WORK/results.txt
 : >"$RESULTS"
 
 echo "== $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg); LAMMPS $LMP_VERSION, 2 threads = $LMP2_MODE"
+echo "== ours: $DRIVER"
 
 # One driver per size, kept alive between rounds (the bed stays in memory): requests go
 # in through a FIFO, answers come back through another.

@@ -12,6 +12,8 @@ packages=(
   python3 python3-numpy python3-h5py python3-matplotlib
   libcpp-httplib-dev chromium python3-grpcio python3-protobuf
   libssl-dev openssl
+  python3-yaml python3-kubernetes docker-compose
+  clang-14 libclang-rt-14-dev libomp-14-dev
 )
 
 missing=()

@@ -40,10 +40,14 @@ target_link_libraries(sorter_server_lib PUBLIC sorter_engine sorter_nozzle_log_f
 # The calibration kinds refuse drum speeds past centrifuging with the engine's formula
 # (CriticalDrumSpeedRpm) and take their defaults from the engine's config structs.
 target_link_libraries(sorter_server_lib PUBLIC sorter_dem_calibration)
+# Checkpoints of running jobs (checkpoint_service.h, docs/checkpoints.md).
+target_sources(sorter_server_lib PRIVATE checkpoint_service.cc)
+target_link_libraries(sorter_server_lib PUBLIC sorter_checkpoint_file)
 
 # CLI11 costs seconds per translation unit (STACK.md pitfall 9): only main.cc includes it.
 add_executable(sorterd main.cc)
 target_link_libraries(sorterd PRIVATE sorter_server_lib CLI11::CLI11)
+target_compile_definitions(sorterd PRIVATE SORTER_VERSION="${PROJECT_VERSION}")
 # sorterd starts its local workers from the binary next to itself, so both land in bin/.
 set_target_properties(sorterd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -65,5 +69,5 @@ add_custom_command(OUTPUT ${SORTER_DASHBOARD_CC}
   VERBATIM)
 add_library(sorter_http_lib STATIC http_status.cc http_api.cc http_server.cc ${SORTER_DASHBOARD_CC})
 target_include_directories(sorter_http_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_http_lib PUBLIC sorter_proto sorter_storage gRPC::grpc++ PkgConfig::CPPHTTPLIB Threads::Threads)
+target_link_libraries(sorter_http_lib PUBLIC sorter_proto sorter_storage sorter_structured_log gRPC::grpc++ PkgConfig::CPPHTTPLIB Threads::Threads)
 target_link_libraries(sorterd PRIVATE sorter_http_lib)

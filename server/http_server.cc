@@ -3,8 +3,10 @@
 #include <httplib.h>
 
 #include <chrono>
+#include <exception>
 #include <utility>
 
+#include "rpc/structured_log.h"
 #include "server/http_dashboard.h"
 #include "server/http_status.h"
 
@@ -20,6 +22,14 @@ HttpRequest ToApiRequest(const httplib::Request& req) {
   return out;
 }
 
+constexpr const char* kMetricsContentType = "text/plain; version=0.0.4; charset=utf-8";
+
+void NotFound(const httplib::Request& req, httplib::Response& res) {
+  res.status = 404;
+  res.set_content(ErrorJson(grpc::Status(grpc::StatusCode::NOT_FOUND, "no such page: " + req.path)),
+                  "application/json");
+}
+
 }  // namespace
 
 HttpServer::HttpServer(const HttpApi* api, HttpServerOptions options)
@@ -30,9 +40,36 @@ HttpServer::~HttpServer() { Stop(); }
 Status HttpServer::Start(int* bound_port) {
   const HttpApi* api = api_;
   const std::string cors = options_.cors_origin;
+  const std::function<std::string()> metrics = options_.metrics;
+  const std::function<std::string()> health = options_.health;
+  const bool serve_api = options_.serve_api && api != nullptr;
   // One handler for every method and path: routing is HttpApi's and the asset table's.
-  auto handle = [api, cors](const httplib::Request& req, httplib::Response& res) {
+  auto handle = [api, cors, metrics, health, serve_api](const httplib::Request& req, httplib::Response& res) {
     res.set_header("X-Content-Type-Options", "nosniff");
+    if (req.path == "/healthz" && health && (req.method == "GET" || req.method == "HEAD")) {
+      res.set_header("Cache-Control", "no-store");
+      const std::string problem = health();
+      res.status = problem.empty() ? 200 : 503;
+      res.set_content(problem.empty() ? "ok\n" : problem + "\n", "text/plain; charset=utf-8");
+      return;
+    }
+    if (req.path == "/metrics" && metrics) {
+      // For the scraper: no CORS headers, no token (aggregate numbers only, metrics.h).
+      res.set_header("Cache-Control", "no-store");
+      if (req.method != "GET" && req.method != "HEAD") {
+        res.status = 405;
+        res.set_header("Allow", "GET, HEAD");
+        res.set_content(ErrorJson(grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "/metrics is read-only")),
+                        "application/json");
+        return;
+      }
+      res.set_content(metrics(), kMetricsContentType);
+      return;
+    }
+    if (!serve_api) {
+      NotFound(req, res);
+      return;
+    }
     if (!cors.empty()) {
       res.set_header("Access-Control-Allow-Origin", cors);
       res.set_header("Access-Control-Allow-Headers", "Authorization");
@@ -45,25 +82,42 @@ Status HttpServer::Start(int* bound_port) {
       if (r.status == 405) res.set_header("Allow", "GET, HEAD");
       // RFC 7235: a 401 names the scheme the client should use (the tenant's bearer token).
       if (r.status == 401) res.set_header("WWW-Authenticate", "Bearer realm=\"sorter\"");
+      if (r.status >= 500) {
+        rpc::Log(rpc::LogLevel::kWarn, "http_error",
+                 {{"method", req.method}, {"path", req.path}, {"status", std::to_string(r.status)}});
+      }
       res.set_content(std::move(r.body), r.content_type.c_str());
       return;
     }
     const DashboardAsset* asset = FindDashboardAsset(req.path);
     if (asset == nullptr || (req.method != "GET" && req.method != "HEAD")) {
-      res.status = 404;
-      res.set_content(ErrorJson(grpc::Status(grpc::StatusCode::NOT_FOUND, "no such page: " + req.path)),
-                      "application/json");
+      NotFound(req, res);
       return;
     }
     res.set_header("Content-Security-Policy", "default-src 'self'; style-src 'self' 'unsafe-inline'");
     res.set_content(std::string(asset->body), std::string(asset->content_type).c_str());
   };
+  // A handler that throws (std::bad_alloc rendering a huge page) is a 500 and a log line,
+  // not a dropped connection without a word.
+  server_->set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "unknown exception";
+    try {
+      if (ep) std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    rpc::Log(rpc::LogLevel::kError, "http_handler_exception",
+             {{"method", req.method}, {"path", req.path}, {"error", what}});
+    res.status = 500;
+    res.set_content(ErrorJson(grpc::Status(grpc::StatusCode::INTERNAL, "internal error")), "application/json");
+  });
   server_->Get(".*", handle);
   server_->Post(".*", handle);
   server_->Put(".*", handle);
   server_->Patch(".*", handle);
   server_->Delete(".*", handle);
-  if (!cors.empty()) {
+  if (!cors.empty() && serve_api) {
     // The browser's preflight for a request with an Authorization header.
     server_->Options(".*", [cors](const httplib::Request&, httplib::Response& res) {
       res.set_header("Access-Control-Allow-Origin", cors);
@@ -78,6 +132,9 @@ Status HttpServer::Start(int* bound_port) {
     return Status::IoError("http: cannot listen on " + options_.host + ":" + std::to_string(options_.port));
   }
   *bound_port = port;
+  rpc::Log(rpc::LogLevel::kInfo, "http_listening",
+           {{"address", options_.host + ":" + std::to_string(port)},
+            {"serves", serve_api ? (metrics ? "api,dashboard,metrics" : "api,dashboard") : "metrics"}});
   thread_ = std::thread([this] { server_->listen_after_bind(); });
   // stop() is a no-op until the accept loop runs: wait for it, so Stop() right after
   // Start() cannot leave the thread listening forever.

@@ -1,13 +1,18 @@
 #include "server/job_convert.h"
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <google/protobuf/util/time_util.h>
 
+#include <algorithm>
 #include <cctype>
 #include <limits>
 #include <string_view>
 #include <vector>
 
+#include "server/auth_config.h"
 #include "server/grpc_status.h"
+#include "server/metrics.h"
 #include "server/scenario_validation.h"
 
 namespace sorter::server {
@@ -16,7 +21,7 @@ namespace {
 using google::protobuf::util::TimeUtil;
 
 constexpr std::string_view kFilterGrammar =
-    "grammar: <clause> [AND <clause>], clause: state=<QUEUED|RUNNING|SUCCEEDED|FAILED|CANCELLED> "
+    "grammar: <clause> [AND <clause>], clause: state=<QUEUED|RUNNING|SUCCEEDED|FAILED|CANCELLED|DEAD_LETTER> "
     "or kind=<run kind, e.g. adjustment>";
 
 std::string Upper(std::string_view s) {
@@ -69,12 +74,19 @@ Status ToApiJob(const storage::JobRecord& r, v1::Job* out) {
   if (r.end_time_us != 0) SetTime(r.end_time_us, out->mutable_end_time());
   SetTime(r.update_time_us, out->mutable_update_time());
   out->set_attempts(r.attempts);
-  if (r.state == storage::JobState::kFailed) {
+  const bool ended_badly = r.state == storage::JobState::kFailed || r.state == storage::JobState::kDeadLetter;
+  const bool retry_after_error = r.state == storage::JobState::kQueued && r.error_code != 0;
+  if (ended_badly || retry_after_error) {
     // The store keeps Status codes; the API speaks google.rpc codes.
     const auto code = static_cast<Status::Code>(r.error_code);
-    out->mutable_error()->set_code(static_cast<int>(ToGrpcCode(code)));
+    const bool wall_time = r.state == storage::JobState::kFailed && r.stop_reason == storage::StopReason::kWallTime;
+    out->mutable_error()->set_code(static_cast<int>(wall_time ? grpc::StatusCode::DEADLINE_EXCEEDED : ToGrpcCode(code)));
     out->mutable_error()->set_message(r.error_message);
   }
+  out->set_lost_worker_attempts(r.lost_worker_attempts);
+  out->set_failed_run_attempts(r.failed_run_attempts);
+  if (r.state == storage::JobState::kQueued && r.not_before_us > 0) SetTime(r.not_before_us, out->mutable_not_before());
+  if (!r.cached_from.empty()) out->set_cached_from("jobs/" + r.cached_from);
   out->set_request_id(r.request_id);
   out->set_run_kind(r.kind);
   out->set_result_file(r.result_file);
@@ -82,6 +94,26 @@ Status ToApiJob(const storage::JobRecord& r, v1::Job* out) {
   if (!r.parent_id.empty()) out->set_parent("jobs/" + r.parent_id);
   out->set_point_index(r.parent_id.empty() ? -1 : r.point_index);
   return Status::Ok();
+}
+
+std::string ResultCacheKey(const v1::Scenario& scenario, const std::string& engine_version) {
+  std::string bytes;
+  {
+    google::protobuf::io::StringOutputStream stream(&bytes);
+    google::protobuf::io::CodedOutputStream coded(&stream);
+    coded.SetSerializationDeterministic(true);
+    scenario.SerializeToCodedStream(&coded);
+  }
+  // The version first, with its length, so that no (version, scenario) pair can collide
+  // with another by moving bytes between the two.
+  return Sha256Hex("sorter-result-cache/1\n" + std::to_string(engine_version.size()) + ":" + engine_version + bytes);
+}
+
+void ObserveJobEnd(const storage::JobRecord& r) {
+  if (!storage::IsTerminal(r.state) || r.start_time_us <= 0) return;
+  const int64_t end = r.end_time_us > 0 ? r.end_time_us : r.update_time_us;
+  const double seconds = std::max<int64_t>(0, end - r.start_time_us) * 1e-6;
+  ServerMetrics::Global().ObserveJobDuration(r.kind, storage::JobStateName(r.state), seconds);
 }
 
 std::string JobIdFromName(const std::string& id_or_name) {

@@ -1,7 +1,11 @@
 #include "server/job_quotas.h"
 
+#include <google/protobuf/util/json_util.h>
+
 #include <algorithm>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "engine/sorting/run/sorting_config.h"
@@ -39,27 +43,6 @@ void MeasureRun(const pb::Message& run, JobSize* size) {
   }
 }
 
-// Jobs of the tenant in `state`, counted up to `limit` (pages of at most 1000): the
-// caller only needs to know whether the limit is reached.
-grpc::Status CountUpTo(storage::JobStore* store, const std::string& tenant, storage::JobState state, int64_t limit,
-                       int64_t* count) {
-  storage::ListFilter filter;
-  filter.tenant = tenant;
-  filter.state = state;
-  *count = 0;
-  while (*count < limit) {
-    filter.page_size = static_cast<int>(std::min<int64_t>(1000, limit - *count));
-    storage::ListPage page;
-    if (Status s = store->List(filter, &page); !s.ok()) {
-      return grpc::Status(grpc::StatusCode::INTERNAL, "counting jobs for quotas: " + s.message());
-    }
-    *count += static_cast<int64_t>(page.jobs.size());
-    if (page.next_after_seq == 0) break;
-    filter.after_seq = page.next_after_seq;
-  }
-  return grpc::Status::OK;
-}
-
 grpc::Status Exhausted(const std::string& quota, const Tenant& tenant, const std::string& limit,
                        const std::string& detail) {
   return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -81,7 +64,7 @@ JobSize SizeOfJob(const v1::Scenario& scenario) {
   return size;
 }
 
-grpc::Status CheckQuotas(storage::JobStore* store, const Tenant& tenant, const v1::Scenario& scenario) {
+grpc::Status CheckQuotas(const Tenant& tenant, const v1::Scenario& scenario) {
   const v1::TenantQuotas& q = tenant.quotas;
   const JobSize size = SizeOfJob(scenario);
   if (q.max_particles() > 0 && size.particles > q.max_particles()) {
@@ -96,31 +79,28 @@ grpc::Status CheckQuotas(storage::JobStore* store, const Tenant& tenant, const v
     return Exhausted("max_sweep_points", tenant, std::to_string(q.max_sweep_points()),
                      "this sweep has " + std::to_string(size.points) + " points");
   }
-  if (q.max_queued_jobs() > 0) {
-    int64_t queued = 0;
-    if (grpc::Status s = CountUpTo(store, tenant.name, storage::JobState::kQueued, q.max_queued_jobs(), &queued);
-        !s.ok()) {
-      return s;
-    }
-    if (queued + size.points > q.max_queued_jobs()) {
-      return Exhausted("max_queued_jobs", tenant, std::to_string(q.max_queued_jobs()),
-                       "in use " + std::to_string(queued) + ", this job needs " + std::to_string(size.points) +
-                           " more");
-    }
-  }
-  if (q.max_running_jobs() > 0) {
-    int64_t running = 0;
-    if (grpc::Status s =
-            CountUpTo(store, tenant.name, storage::JobState::kRunning, q.max_running_jobs(), &running);
-        !s.ok()) {
-      return s;
-    }
-    if (running >= q.max_running_jobs()) {
-      return Exhausted("max_running_jobs", tenant, std::to_string(q.max_running_jobs()),
-                       "in use " + std::to_string(running) + "; try again when a job has ended");
-    }
-  }
   return grpc::Status::OK;
+}
+
+storage::LeaseLimits RunningJobLimits(const v1::AuthConfig& config) {
+  storage::LeaseLimits limits;
+  for (const v1::TenantConfig& t : config.tenants()) {
+    if (t.quotas().max_running_jobs() > 0) limits.max_running_per_tenant[t.name()] = t.quotas().max_running_jobs();
+  }
+  return limits;
+}
+
+Status LoadRunningJobLimits(const std::string& auth_config_path, storage::LeaseLimits* out) {
+  std::ifstream in(auth_config_path);
+  if (!in) return Status::IoError("auth config " + auth_config_path + ": cannot open");
+  std::stringstream text;
+  text << in.rdbuf();
+  v1::AuthConfig config;
+  if (!google::protobuf::util::JsonStringToMessage(text.str(), &config).ok()) {
+    return Status::InvalidArgument("auth config " + auth_config_path + ": not a sorter.v1.AuthConfig in JSON");
+  }
+  *out = RunningJobLimits(config);
+  return Status::Ok();
 }
 
 }  // namespace sorter::server

@@ -1,10 +1,17 @@
-// Returns the jobs of lost workers to the queue: a thread that periodically calls
-// JobStore::ExpireLeases (RUNNING with a lapsed lease -> QUEUED, or FAILED/CANCELLED; see
-// storage/FORMAT.md, state machine) and tells the watchers of every job it changed.
+// Returns the jobs of lost workers to the queue and enforces wall-time limits: a thread
+// that periodically
+//  1. asks every RUNNING job past its wall-time limit to stop (JobStore::StopOverdue: the
+//     worker sees cancel_requested at its next heartbeat; its acknowledgement, or the
+//     lapse of its lease, ends the job FAILED with DEADLINE_EXCEEDED), then
+//  2. reclaims lapsed leases (JobStore::ReclaimExpiredLeases: a lost worker's job goes back
+//     to QUEUED with backoff, or to DEAD_LETTER once its lost-worker attempts ran out; a job
+//     that was asked to stop ends as the stop says),
+// and tells the watchers of every job it changed (docs/job-lifecycle.md).
 #pragma once
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -15,10 +22,22 @@
 
 namespace sorter::server {
 
+struct LeaseReaperOptions {
+  std::chrono::milliseconds period{500};
+  // Retries of lost workers (sorterd --max-lost-worker-attempts, --retry-backoff-seconds, ...).
+  storage::RetryPolicy retry;
+  // The wall-time limit of jobs whose spec sets none (sorterd --max-job-wall-seconds);
+  // 0 = no limit.
+  int64_t default_max_wall_us = 0;
+  // Called with every job a pass moved to a terminal state (sweeps: SweepJobs::OnJobFinished);
+  // may be empty. Also called for re-queued jobs, which the hook ignores.
+  std::function<void(const std::string& job_id)> on_job_finished;
+};
+
 class LeaseReaper {
  public:
-  // `store` and `events` must outlive the reaper. `on_job_finished` (may be empty) is called
-  // with every job an expiry moved to a terminal state (sweeps: SweepJobs::OnJobFinished).
+  // `store` and `events` must outlive the reaper.
+  LeaseReaper(storage::JobStore* store, JobEvents* events, LeaseReaperOptions options);
   LeaseReaper(storage::JobStore* store, JobEvents* events,
               std::chrono::milliseconds period = std::chrono::milliseconds(500),
               std::function<void(const std::string& job_id)> on_job_finished = {});
@@ -38,8 +57,7 @@ class LeaseReaper {
 
   storage::JobStore* const store_;
   JobEvents* const events_;
-  const std::chrono::milliseconds period_;
-  const std::function<void(const std::string& job_id)> on_job_finished_;
+  const LeaseReaperOptions options_;
 
   std::mutex mu_;
   std::condition_variable wake_;

@@ -8,14 +8,19 @@
 #include <cerrno>
 #include <climits>
 #include <cstring>
-#include <iostream>
 #include <utility>
 #include <vector>
+
+#include "rpc/structured_log.h"
 
 namespace sorter::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using rpc::Log;
+using rpc::LogLevel;
+
+std::string WorkerName(size_t index) { return "local-" + std::to_string(index); }
 
 std::string DescribeExit(int status) {
   if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
@@ -42,8 +47,11 @@ LocalWorkers::~LocalWorkers() { Stop(); }
 bool LocalWorkers::Start() {
   if (options_.count <= 0) return false;
   if (::access(options_.binary.c_str(), X_OK) != 0) {
-    std::cerr << "error: worker binary " << options_.binary << " is not executable (" << std::strerror(errno)
-              << "); running without local workers (remote workers can still connect)" << std::endl;
+    const int err = errno;
+    Log(LogLevel::kError, "local_workers_unavailable",
+        {{"binary", options_.binary},
+         {"error", std::strerror(err)},
+         {"note", "running without local workers; remote workers can still connect"}});
     return false;
   }
   if (thread_.joinable()) return true;
@@ -69,7 +77,13 @@ pid_t LocalWorkers::Spawn(int index) const {
                                    "--worker-id",
                                    "local-" + std::to_string(index),
                                    "--threads",
-                                   std::to_string(options_.threads)};
+                                   std::to_string(options_.threads),
+                                   "--checkpoint-seconds",
+                                   std::to_string(options_.checkpoint_seconds)};
+  if (!options_.log_format.empty()) {
+    args.push_back("--log-format");
+    args.push_back(options_.log_format);
+  }
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -77,7 +91,9 @@ pid_t LocalWorkers::Spawn(int index) const {
 
   const pid_t pid = ::fork();
   if (pid < 0) {
-    std::cerr << "error: fork for local worker " << index << ": " << std::strerror(errno) << std::endl;
+    const int err = errno;
+    Log(LogLevel::kError, "local_worker_fork_failed",
+        {{"worker", WorkerName(static_cast<size_t>(index))}, {"error", std::strerror(err)}});
     return -1;
   }
   if (pid == 0) {
@@ -97,7 +113,8 @@ pid_t LocalWorkers::Spawn(int index) const {
     [[maybe_unused]] ssize_t ignored = ::write(STDERR_FILENO, kMsg, sizeof kMsg - 1);
     _exit(127);
   }
-  std::cerr << "local worker local-" << index << " started (pid " << pid << ")" << std::endl;
+  Log(LogLevel::kInfo, "local_worker_started",
+      {{"worker", WorkerName(static_cast<size_t>(index))}, {"pid", std::to_string(pid)}});
   return pid;
 }
 
@@ -120,8 +137,11 @@ void LocalWorkers::Supervise() {
       if (slot.pid > 0) {
         int status = 0;
         if (::waitpid(slot.pid, &status, WNOHANG) == slot.pid) {
-          std::cerr << "local worker local-" << i << " (pid " << slot.pid << ") " << DescribeExit(status)
-                    << "; restarting it in " << options_.restart_delay.count() << " ms" << std::endl;
+          Log(LogLevel::kWarn, "local_worker_exited",
+              {{"worker", WorkerName(i)},
+               {"pid", std::to_string(slot.pid)},
+               {"exit", DescribeExit(status)},
+               {"restart_in_ms", std::to_string(options_.restart_delay.count())}});
           slot.pid = -1;
           slot.restart_at = Clock::now() + options_.restart_delay;
         }
@@ -148,7 +168,7 @@ void LocalWorkers::Supervise() {
       if (slot.pid <= 0) continue;
       int status = 0;
       if (::waitpid(slot.pid, &status, WNOHANG) == slot.pid) {
-        std::cerr << "local worker local-" << i << " " << DescribeExit(status) << std::endl;
+        Log(LogLevel::kInfo, "local_worker_stopped", {{"worker", WorkerName(i)}, {"exit", DescribeExit(status)}});
         slot.pid = -1;
       } else {
         alive = true;
@@ -159,8 +179,8 @@ void LocalWorkers::Supervise() {
   }
   for (size_t i = 0; i < slots.size(); ++i) {
     if (slots[i].pid <= 0) continue;
-    std::cerr << "local worker local-" << i << " did not stop within " << options_.stop_timeout.count()
-              << " ms; killing it" << std::endl;
+    Log(LogLevel::kWarn, "local_worker_killed",
+        {{"worker", WorkerName(i)}, {"stop_timeout_ms", std::to_string(options_.stop_timeout.count())}});
     ::kill(slots[i].pid, SIGKILL);
     int status = 0;
     ::waitpid(slots[i].pid, &status, 0);

@@ -22,6 +22,8 @@ struct LocalWorkersOptions {
   std::string server_address;  // host:port the workers connect to
   int count = 2;               // worker processes
   int threads = 1;             // --threads of each worker
+  double checkpoint_seconds = 60;  // --checkpoint-seconds of each worker (docs/checkpoints.md)
+  std::string log_format;      // --log-format of each worker ("text", "json"); "" = the worker's default
   std::chrono::milliseconds restart_delay = std::chrono::seconds(1);  // after an unexpected exit
   std::chrono::milliseconds stop_timeout = std::chrono::seconds(5);   // SIGTERM, then SIGKILL
 };

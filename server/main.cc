@@ -5,6 +5,12 @@
 // stdout carries exactly one line, for scripts:   LISTENING grpc=<host>:<port>
 // Everything else (logs) goes to stderr. With --http-port (the JSON API and dashboard,
 // server/http_server.h) a second line follows it:  LISTENING http=<host>:<port>
+// and with --metrics-port a third:                 LISTENING metrics=<host>:<port>
+//
+// Logs are structured (rpc/structured_log.h): one event per line, `--log-format text`
+// (key=value, the default) or `json` (for a log collector); the local workers get the
+// same format. GET /metrics (Prometheus text, server/metrics.h) is served on the HTTP port,
+// or with --metrics-port on a listener of its own; docs/observability.md.
 //
 // Signals: SIGINT and SIGTERM are blocked in every thread (the mask is set before the
 // first thread starts and is inherited), and main() waits for them with sigwait(), so no
@@ -30,16 +36,22 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
 
+#include "rpc/structured_log.h"
+#include "engine/core/version.h"
 #include "server/auth_config.h"
+#include "server/checkpoint_service.h"
 #include "server/http_api.h"
 #include "server/http_server.h"
 #include "server/job_events.h"
+#include "server/job_quotas.h"
 #include "server/lease_reaper.h"
 #include "server/local_workers.h"
+#include "server/metrics.h"
 #include "server/server_setup.h"
 #include "server/sorter_service.h"
 #include "server/sweep_jobs.h"
@@ -48,7 +60,23 @@
 
 namespace {
 
-constexpr const char* kEngineVersion = "0.1.0";
+// The workers' engine version (they report it in every result's provenance); it is part
+// of every result-cache key.
+constexpr const char* kEngineVersion = sorter::engine::kEngineVersion;
+#ifdef SORTER_VERSION
+constexpr const char* kServerVersion = SORTER_VERSION;
+#else
+constexpr const char* kServerVersion = "unknown";
+#endif
+
+using sorter::rpc::Log;
+using sorter::rpc::LogLevel;
+
+// A start-up error: logged, and main() returns 1.
+int Fail(const std::string& message) {
+  Log(LogLevel::kError, "startup_failed", {{"error", message}});
+  return 1;
+}
 
 // host:port with IPv6 literals bracketed.
 std::string JoinHostPort(const std::string& host, int port) {
@@ -72,7 +100,7 @@ void RemoveStaleUploads(const std::filesystem::path& results_dir) {
   for (const auto& entry : std::filesystem::directory_iterator(results_dir, ec)) {
     const std::string name = entry.path().filename().string();
     if (name.size() > 7 && name.compare(name.size() - 7, 7, ".h5.tmp") == 0 && name.find("-a") != std::string::npos) {
-      std::cerr << "removing stale upload " << entry.path().string() << std::endl;
+      Log(LogLevel::kInfo, "stale_upload_removed", {{"path", entry.path().string()}});
       std::filesystem::remove(entry.path(), ec);
     }
   }
@@ -103,6 +131,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0, 65535));
   app.add_option("--workers", workers, "local worker processes")->capture_default_str()->check(CLI::Range(0, 256));
+  double worker_checkpoint_seconds = 60;
+  app.add_option("--worker-checkpoint-seconds", worker_checkpoint_seconds,
+                 "wall time between checkpoints of a local worker's long runs (sorter-worker --checkpoint-seconds; "
+                 "0 = none; docs/checkpoints.md)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--worker-threads", worker_threads,
                  "threads per local worker (default max(1, hardware threads / workers))")
       ->check(CLI::Range(1, 1024));
@@ -112,6 +146,31 @@ int main(int argc, char** argv) {
   app.add_option("--max-sweep-points", max_sweep_points, "largest sweep grid accepted (points = child jobs)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  // The job lifecycle (docs/job-lifecycle.md): retries, dead letter, wall-time limits.
+  double retry_backoff_seconds = 10;
+  double max_retry_backoff_seconds = 600;
+  int max_lost_worker_attempts = 5;
+  int max_failed_run_attempts = 3;
+  double max_job_wall_seconds = 0;
+  app.add_option("--retry-backoff-seconds", retry_backoff_seconds,
+                 "delay before the first retry of a job; doubles with each retry of the same kind")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0));
+  app.add_option("--max-retry-backoff-seconds", max_retry_backoff_seconds, "upper bound of the retry delay")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 604800.0));
+  app.add_option("--max-lost-worker-attempts", max_lost_worker_attempts,
+                 "leases of one job that may lapse (worker lost) before it is dead-lettered")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--max-failed-run-attempts", max_failed_run_attempts,
+                 "runs of one job that may fail with a transient error before it is dead-lettered")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--max-job-wall-seconds", max_job_wall_seconds,
+                 "wall-time limit of an attempt for jobs that set no spec.max_wall_seconds; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 2592000.0));
   int http_port = -1;
   std::string http_host;
   std::string http_cors_origin;
@@ -135,7 +194,26 @@ int main(int argc, char** argv) {
   app.add_option("--max-request-bytes", max_request_bytes, "largest gRPC request accepted; larger is RESOURCE_EXHAUSTED")
       ->capture_default_str()
       ->check(CLI::Range(1 << 16, 1 << 30));
+  int metrics_port = -1;
+  std::string metrics_host;
+  app.add_option("--metrics-port", metrics_port,
+                 "port of a listener serving only GET /metrics (Prometheus text, no token); 0 picks a free one; "
+                 "default: /metrics on --http-port")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--metrics-host", metrics_host, "address the --metrics-port listener binds (default: --http-host, then --host)");
+  std::string log_format = "text";
+  app.add_option("--log-format", log_format, "log lines on stderr: text (key=value) or json (one object a line)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"text", "json"}));
   CLI11_PARSE(app, argc, argv);
+  const double start_time_seconds =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  {
+    sorter::rpc::LogFormat format = sorter::rpc::LogFormat::kText;
+    sorter::rpc::ParseLogFormat(log_format, &format);
+    sorter::rpc::SetLogFormat(format);
+    sorter::rpc::SetLogComponent("sorterd");
+  }
   if (!hash_token.empty()) {
     if (hash_token == "-" && !std::getline(std::cin, hash_token)) hash_token.clear();
     if (hash_token.empty()) {
@@ -148,23 +226,18 @@ int main(int argc, char** argv) {
   std::unique_ptr<sorter::server::AuthConfig> auth;
   if (!auth_config_path.empty()) {
     if (sorter::Status s = sorter::server::AuthConfig::Load(auth_config_path, &auth); !s.ok()) {
-      std::cerr << "error: " << s.message() << std::endl;
-      return 1;
+      return Fail(s.message());
     }
     // Local workers read it from the environment (sorter-worker --token), not from argv,
     // which other users can see. setenv() now, before any thread exists.
     const std::string token = sorter::server::RandomTokenHex();
-    if (token.empty()) {
-      std::cerr << "error: cannot generate the local workers' token" << std::endl;
-      return 1;
-    }
+    if (token.empty()) return Fail("cannot generate the local workers' token");
     auth->AddWorkerTokenHash("local", sorter::server::Sha256Hex(token));
     ::setenv("SORTER_WORKER_TOKEN", token.c_str(), 1);
   }
   std::shared_ptr<grpc::ServerCredentials> credentials;
   if (sorter::Status s = sorter::server::MakeServerCredentials(tls, &credentials); !s.ok()) {
-    std::cerr << "error: " << s.message() << std::endl;
-    return 1;
+    return Fail(s.message());
   }
   if (worker_threads == 0) {
     const int hw = static_cast<int>(std::thread::hardware_concurrency());
@@ -175,16 +248,12 @@ int main(int argc, char** argv) {
   const std::filesystem::path results = data / "results";
   std::error_code ec;
   std::filesystem::create_directories(results, ec);
-  if (ec) {
-    std::cerr << "error: cannot create " << results.string() << ": " << ec.message() << std::endl;
-    return 1;
-  }
+  if (ec) return Fail("cannot create " + results.string() + ": " + ec.message());
   RemoveStaleUploads(results);
 
   std::unique_ptr<sorter::storage::JobStore> store;
   if (sorter::Status s = sorter::storage::OpenSqliteJobStore((data / "jobs.db").string(), &store); !s.ok()) {
-    std::cerr << "error: job store " << (data / "jobs.db").string() << ": " << s.ToString() << std::endl;
-    return 1;
+    return Fail("job store " + (data / "jobs.db").string() + ": " + s.ToString());
   }
 
   sorter::server::JobEvents events;
@@ -196,9 +265,33 @@ int main(int argc, char** argv) {
   // Sweeps whose last point ended just before a crash are aggregated before serving
   // (sweep_jobs.h, recovery order).
   if (const int resumed = sweeps.ResumeAll(); resumed > 0) {
-    std::cerr << "sorterd: finished " << resumed << " sweep(s) left unaggregated by the previous run" << std::endl;
+    Log(LogLevel::kInfo, "sweeps_resumed", {{"count", std::to_string(resumed)}});
   }
-  const auto on_job_finished = [&sweeps](const std::string& job_id) { sweeps.OnJobFinished(job_id); };
+  // Checkpoints of running jobs (docs/checkpoints.md) in <data>/checkpoints; those of jobs
+  // that ended while the server was down, and unfinished uploads, go now.
+  sorter::server::CheckpointServiceOptions checkpoint_options;
+  checkpoint_options.checkpoints_dir = (data / "checkpoints").string();
+  checkpoint_options.auth = auth.get();
+  sorter::server::CheckpointServiceImpl checkpoint_service(store.get(), checkpoint_options);
+  checkpoint_service.RemoveOrphans();
+  // After every terminal transition (and after retries, which both hooks ignore): a sweep
+  // may finish, and a finished job's checkpoint is deleted.
+  const auto on_job_finished = [&sweeps, &checkpoint_service](const std::string& job_id) {
+    sweeps.OnJobFinished(job_id);
+    checkpoint_service.OnJobFinished(job_id);
+  };
+  sorter::storage::RetryPolicy retry;
+  retry.max_lost_worker_attempts = max_lost_worker_attempts;
+  retry.max_failed_run_attempts = max_failed_run_attempts;
+  retry.backoff_base_us = static_cast<int64_t>(retry_backoff_seconds * 1e6);
+  retry.max_backoff_us = static_cast<int64_t>(max_retry_backoff_seconds * 1e6);
+  // Tenants' max_running_jobs hold when leasing (server/job_quotas.h).
+  sorter::storage::LeaseLimits lease_limits;
+  if (!auth_config_path.empty()) {
+    if (sorter::Status s = sorter::server::LoadRunningJobLimits(auth_config_path, &lease_limits); !s.ok()) {
+      return Fail(s.message());
+    }
+  }
 
   sorter::server::SorterServiceOptions sorter_options;
   sorter_options.results_dir = results.string();
@@ -210,7 +303,10 @@ int main(int argc, char** argv) {
   worker_options.results_dir = results.string();
   worker_options.lease = std::chrono::milliseconds(static_cast<int64_t>(lease_seconds * 1000));
   worker_options.on_job_finished = on_job_finished;
+  worker_options.has_checkpoint = [&checkpoint_service](const std::string& id) { return checkpoint_service.Has(id); };
   worker_options.auth = auth.get();
+  worker_options.retry = retry;
+  worker_options.lease_limits = lease_limits;
   sorter::server::WorkerServiceImpl worker_service(store.get(), &events, worker_options);
 
   sorter::server::InitGrpcServerPlugins();
@@ -225,21 +321,37 @@ int main(int argc, char** argv) {
   const std::string socket_target = "unix:" + std::filesystem::absolute(data / "worker.sock").string();
   if (local_socket) {
     if (socket_target.size() > 100) {
-      std::cerr << "error: --data path too long for the local workers' Unix socket (" << socket_target
-                << "); use a shorter --data with --tls-cert" << std::endl;
-      return 1;
+      return Fail("--data path too long for the local workers' Unix socket (" + socket_target +
+                  "); use a shorter --data with --tls-cert");
     }
     builder.AddListeningPort(socket_target, grpc::InsecureServerCredentials());
   }
   builder.RegisterService(&sorter_service);
   builder.RegisterService(&worker_service);
+  builder.RegisterService(&checkpoint_service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (server == nullptr || selected_port == 0) {
-    std::cerr << "error: cannot listen on " << JoinHostPort(host, port) << std::endl;
-    return 1;
+    return Fail("cannot listen on " + JoinHostPort(host, port));
   }
   sorter::server::SetServing(server.get(), true);
   std::cout << "LISTENING grpc=" << JoinHostPort(host, selected_port) << std::endl;
+  Log(LogLevel::kInfo, "grpc_listening",
+      {{"address", JoinHostPort(host, selected_port)}, {"tls", tls.cert.empty() ? "off" : "on"},
+       {"auth", auth == nullptr ? "off" : "on"}, {"version", kServerVersion}});
+
+  // GET /metrics: counters of this process and the store's counts at scrape time.
+  sorter::server::ServerMetrics::Global().SetWorkerTtl(
+      std::chrono::milliseconds(static_cast<int64_t>(std::max(60.0, 3 * lease_seconds) * 1000)));
+  sorter::storage::JobStore* const metrics_store = store.get();
+  const auto metrics_text = [metrics_store, start_time_seconds] {
+    return sorter::server::ScrapeMetrics(metrics_store, kServerVersion, kEngineVersion, start_time_seconds);
+  };
+  // GET /healthz (the orchestrator's probe): the store answers a query.
+  const auto health_text = [metrics_store]() -> std::string {
+    std::map<sorter::storage::JobState, int64_t> counts;
+    const sorter::Status s = metrics_store->CountByState(&counts);
+    return s.ok() ? "" : "job store: " + s.ToString();
+  };
 
   // The HTTP API calls SorterService over the in-process channel (http_api.h).
   std::unique_ptr<sorter::v1::SorterService::Stub> http_stub;
@@ -254,34 +366,55 @@ int main(int argc, char** argv) {
     http_options.host = http_host.empty() ? host : http_host;
     http_options.port = http_port;
     http_options.cors_origin = http_cors_origin;
+    if (metrics_port < 0) http_options.metrics = metrics_text;
+    http_options.health = health_text;
     http_server = std::make_unique<sorter::server::HttpServer>(http_api.get(), http_options);
     int http_selected = 0;
-    if (sorter::Status s = http_server->Start(&http_selected); !s.ok()) {
-      std::cerr << "error: " << s.ToString() << std::endl;
-      return 1;
-    }
+    if (sorter::Status s = http_server->Start(&http_selected); !s.ok()) return Fail(s.ToString());
     std::cout << "LISTENING http=" << JoinHostPort(http_options.host, http_selected) << std::endl;
   }
+  std::unique_ptr<sorter::server::HttpServer> metrics_server;
+  if (metrics_port >= 0) {
+    sorter::server::HttpServerOptions metrics_options;
+    metrics_options.host = !metrics_host.empty() ? metrics_host : !http_host.empty() ? http_host : host;
+    metrics_options.port = metrics_port;
+    metrics_options.metrics = metrics_text;
+    metrics_options.health = health_text;
+    metrics_options.serve_api = false;
+    metrics_server = std::make_unique<sorter::server::HttpServer>(nullptr, metrics_options);
+    int metrics_selected = 0;
+    if (sorter::Status s = metrics_server->Start(&metrics_selected); !s.ok()) return Fail(s.ToString());
+    std::cout << "LISTENING metrics=" << JoinHostPort(metrics_options.host, metrics_selected) << std::endl;
+  }
 
-  sorter::server::LeaseReaper reaper(store.get(), &events, std::chrono::milliseconds(500), on_job_finished);
+  sorter::server::LeaseReaperOptions reaper_options;
+  reaper_options.period = std::chrono::milliseconds(500);
+  reaper_options.retry = retry;
+  reaper_options.default_max_wall_us = static_cast<int64_t>(max_job_wall_seconds * 1e6);
+  reaper_options.on_job_finished = on_job_finished;
+  sorter::server::LeaseReaper reaper(store.get(), &events, reaper_options);
   reaper.Start();
   sorter::server::LocalWorkersOptions local_options;
   local_options.binary = sorter::server::WorkerBinaryNextToSelf();
   local_options.server_address = local_socket ? socket_target : WorkerTarget(host, selected_port);
   local_options.count = workers;
   local_options.threads = worker_threads;
+  local_options.checkpoint_seconds = worker_checkpoint_seconds;
+  local_options.log_format = log_format;
   sorter::server::LocalWorkers local_workers(local_options);
   if (workers > 0) local_workers.Start();
 
   int signal = 0;
   sigwait(&signals, &signal);
-  std::cerr << "sorterd: received " << ::strsignal(signal) << ", shutting down" << std::endl;
+  Log(LogLevel::kInfo, "shutting_down", {{"signal", ::strsignal(signal)}});
 
   local_workers.Stop();
   if (http_server != nullptr) http_server->Stop();
+  if (metrics_server != nullptr) metrics_server->Stop();
   sorter::server::SetServing(server.get(), false);
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   server->Wait();
   reaper.Stop();
+  Log(LogLevel::kInfo, "stopped");
   return 0;
 }

@@ -66,6 +66,7 @@ void SetServing(grpc::Server* server, bool serving) {
   health->SetServingStatus(serving);
   health->SetServingStatus("sorter.v1.SorterService", serving);
   health->SetServingStatus("sorter.v1.WorkerService", serving);
+  health->SetServingStatus("sorter.v1.CheckpointService", serving);
 }
 
 }  // namespace sorter::server

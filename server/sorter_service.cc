@@ -3,14 +3,18 @@
 #include <google/protobuf/util/message_differencer.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <utility>
 
+#include "rpc/structured_log.h"
 #include "server/activation_paging.h"
 #include "server/clock.h"
 #include "server/grpc_status.h"
 #include "server/job_convert.h"
 #include "server/job_quotas.h"
+#include "server/metrics.h"
 #include "server/scenario_validation.h"
 #include "server/tenant.h"
 #include "storage/result_tables.h"
@@ -24,6 +28,19 @@ constexpr int kMaxPageSize = 1000;
 constexpr std::chrono::milliseconds kCancelCheck(200);
 
 grpc::Status InvalidId() { return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "id: required"); }
+
+// The largest spec.max_wall_seconds accepted: 30 days.
+constexpr double kMaxWallSeconds = 30 * 24 * 3600.0;
+
+grpc::Status CheckMaxWallSeconds(const v1::JobSpec& spec) {
+  const double v = spec.max_wall_seconds();
+  if (std::isfinite(v) && v >= 0 && v <= kMaxWallSeconds) return grpc::Status::OK;
+  char got[64];
+  std::snprintf(got, sizeof got, "%g", v);
+  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                      std::string("spec.max_wall_seconds: must be in [0, 2592000] s (0 = the server's default), got ") +
+                          got);
+}
 
 // What a watcher is told about: a change in any of these is sent, nothing else is.
 bool WatchedFieldsDiffer(const v1::Job& a, const v1::Job& b) {
@@ -61,27 +78,74 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
   Tenant tenant;
   if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
   if (Status s = ValidateCreateJobRequest(*req); !s.ok()) return ToGrpcStatus(s);
-  if (grpc::Status s = CheckQuotas(store_, tenant, req->spec().scenario()); !s.ok()) return s;
+  if (grpc::Status s = CheckMaxWallSeconds(req->spec()); !s.ok()) return s;
+  ServerMetrics& metrics = ServerMetrics::Global();
+  storage::JobRecord record;
+  // Idempotency before quotas: the job of a repeated request_id was accepted once and is
+  // returned even if the tenant is at a quota now. The store answers repeats inside its
+  // create transaction (atomically, also for two first requests racing each other), so
+  // the request_id is looked up here only when a quota refuses: a separate read on every
+  // create would queue behind the store's group commit and halve the create rate.
+  if (grpc::Status quota = CheckQuotas(tenant, req->spec().scenario()); !quota.ok()) {
+    if (!req->request_id().empty()) {
+      bool found = false;
+      if (Status s = store_->GetByRequestId(tenant.name, req->request_id(), &record, &found); !s.ok()) {
+        return ToGrpcStatus(s);
+      }
+      if (found) {
+        metrics.CountCreate(false, false);
+        return ToGrpcStatus(ToApiJob(record, resp));
+      }
+    }
+    return quota;
+  }
+  bool created = false;
+  if (req->spec().scenario().has_sweep()) {
+    if (options_.sweeps == nullptr) {
+      return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "spec.scenario.sweep: this server does not run sweeps");
+    }
+    if (Status s = options_.sweeps->Create(tenant.name, *req, &record, &created, tenant.quotas.max_queued_jobs());
+        !s.ok()) {
+      return ToGrpcStatus(s);
+    }
+    // A sweep whose every point came from the cache is finished already.
+    const bool all_cached = created && record.state == storage::JobState::kSucceeded;
+    metrics.CountCreate(created && !all_cached, all_cached);
+    if (created) {
+      rpc::Log(rpc::LogLevel::kInfo, "job_created",
+               {{"job", record.id},
+                {"tenant", tenant.name},
+                {"kind", record.kind},
+                {"points", std::to_string(record.child_count)},
+                {"cached_points", std::to_string(record.progress.step_index)}});
+    }
+    return ToGrpcStatus(ToApiJob(record, resp));
+  }
   storage::NewJob job;
   job.tenant = tenant.name;
   job.request_id = req->request_id();
   job.kind = RunKindOf(req->spec().scenario());
   job.label = req->spec().label();
   job.priority = req->spec().priority();
+  job.max_wall_us = static_cast<int64_t>(req->spec().max_wall_seconds() * 1e6);
+  job.result_hash = ResultCacheKey(req->spec().scenario(), options_.engine_version);
+  job.use_cache = !req->skip_cache();
+  job.max_queued_jobs = tenant.quotas.max_queued_jobs();
   if (!req->spec().SerializeToString(&job.spec)) {
     return grpc::Status(grpc::StatusCode::INTERNAL, "cannot serialize the job spec");
   }
-  storage::JobRecord record;
-  bool created = false;
-  if (req->spec().scenario().has_sweep()) {
-    if (options_.sweeps == nullptr) {
-      return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "spec.scenario.sweep: this server does not run sweeps");
-    }
-    if (Status s = options_.sweeps->Create(job.tenant, *req, &record, &created); !s.ok()) return ToGrpcStatus(s);
-    return ToGrpcStatus(ToApiJob(record, resp));
-  }
   if (Status s = store_->Create(job, NowMicros(), &record, &created); !s.ok()) return ToGrpcStatus(s);
-  if (created) events_->Notify(record.id);
+  const bool cache_hit = created && !record.cached_from.empty();
+  metrics.CountCreate(created && !cache_hit, cache_hit);
+  if (created) {
+    events_->Notify(record.id);
+    if (cache_hit) {
+      rpc::Log(rpc::LogLevel::kInfo, "job_cache_hit",
+               {{"job", record.id}, {"tenant", tenant.name}, {"kind", record.kind}, {"cached_from", record.cached_from}});
+    } else {
+      rpc::Log(rpc::LogLevel::kInfo, "job_created", {{"job", record.id}, {"tenant", tenant.name}, {"kind", record.kind}});
+    }
+  }
   return ToGrpcStatus(ToApiJob(record, resp));
 }
 
@@ -138,8 +202,15 @@ grpc::Status SorterServiceImpl::CancelJob(grpc::ServerContext* ctx, const v1::Ca
   Tenant caller;
   if (grpc::Status s = TenantOf(options_.auth, *ctx, &caller); !s.ok()) return s;
   const std::string& tenant = caller.name;
+  storage::JobRecord before;
+  if (Status s = store_->Get(tenant, id, &before); !s.ok()) return ToGrpcStatus(s);
   if (Status s = store_->RequestCancel(tenant, id, NowMicros(), &record); !s.ok()) return ToGrpcStatus(s);
   events_->Notify(id);
+  if (!storage::IsTerminal(before.state)) {
+    rpc::Log(rpc::LogLevel::kInfo, "job_cancel_requested", {{"job", id}, {"tenant", tenant}});
+    // A queued retry that ran before ends here; a running job ends when its worker stops.
+    if (record.child_count == 0 && storage::IsTerminal(record.state)) ObserveJobEnd(record);
+  }
   if (options_.sweeps != nullptr && (record.child_count > 0 || !record.parent_id.empty())) {
     // A sweep may have ended now (no child was running), or this was its last live point.
     if (record.child_count > 0) {
@@ -148,6 +219,23 @@ grpc::Status SorterServiceImpl::CancelJob(grpc::ServerContext* ctx, const v1::Ca
       options_.sweeps->OnJobFinished(id);
     }
     if (Status s = store_->Get(tenant, id, &record); !s.ok()) return ToGrpcStatus(s);
+  }
+  return ToGrpcStatus(ToApiJob(record, resp));
+}
+
+grpc::Status SorterServiceImpl::RetryJob(grpc::ServerContext* ctx, const v1::RetryJobRequest* req, v1::Job* resp) {
+  const std::string id = JobIdFromName(req->id());
+  if (id.empty()) return InvalidId();
+  Tenant caller;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &caller); !s.ok()) return s;
+  storage::JobRecord record;
+  if (Status s = store_->Retry(caller.name, id, NowMicros(), &record); !s.ok()) return ToGrpcStatus(s);
+  events_->Notify(id);
+  rpc::Log(rpc::LogLevel::kInfo, "job_retry", {{"job", id}, {"tenant", caller.name}, {"reason", "RetryJob"}});
+  if (options_.sweeps != nullptr && (record.child_count > 0 || !record.parent_id.empty())) {
+    // The points of a sweep run again; a sweep with nothing to re-run is aggregated again.
+    options_.sweeps->OnRetried(record);
+    if (Status s = store_->Get(caller.name, id, &record); !s.ok()) return ToGrpcStatus(s);
   }
   return ToGrpcStatus(ToApiJob(record, resp));
 }

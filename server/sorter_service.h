@@ -2,6 +2,12 @@
 // thread of gRPC's pool). The class holds no state of its own beyond its options: jobs
 // live in the JobStore, change notifications go through JobEvents, so any number of
 // handler threads can run at once.
+//
+// CreateJob, in this order (docs/job-lifecycle.md): authenticate; validate (nothing is
+// stored for a bad request); a repeated request_id returns the existing job (before any
+// quota, so a retried create is never refused); the size quotas (job_quotas.h); then one
+// store transaction does the result cache lookup, the max_queued_jobs check and the
+// insert.
 #pragma once
 
 #include <chrono>
@@ -17,7 +23,9 @@ namespace sorter::server {
 
 struct SorterServiceOptions {
   std::string results_dir;              // where completed jobs' HDF5 files are (DIR/results)
-  std::string engine_version = "0.1.0";  // reported by GetCapabilities
+  // Reported by GetCapabilities, and part of every result-cache key (results of an
+  // unchanged scenario may change with the engine).
+  std::string engine_version = "0.1.0";
   // WatchJob re-reads the job at least this often even without a notification (a change
   // made by another process sharing the database would not notify this one).
   std::chrono::milliseconds watch_poll = std::chrono::seconds(1);
@@ -39,6 +47,8 @@ class SorterServiceImpl final : public v1::SorterService::Service {
   grpc::Status ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req,
                         v1::ListJobsResponse* resp) override;
   grpc::Status CancelJob(grpc::ServerContext* ctx, const v1::CancelJobRequest* req, v1::Job* resp) override;
+  // DEAD_LETTER/FAILED -> QUEUED (docs/job-lifecycle.md, "RetryJob").
+  grpc::Status RetryJob(grpc::ServerContext* ctx, const v1::RetryJobRequest* req, v1::Job* resp) override;
   grpc::Status WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
                         grpc::ServerWriter<v1::Job>* writer) override;
   grpc::Status GetResults(grpc::ServerContext* ctx, const v1::GetResultsRequest* req, v1::Results* resp) override;

@@ -114,10 +114,11 @@ SweepAggregate AggregateSweep(const std::vector<SweepPoint>& points, const std::
                 counts + "); first: point " + std::to_string(first_bad->record.point_index) + " (jobs/" +
                 first_bad->record.id + ") ";
   const storage::JobRecord& bad = first_bad->record;
-  if (bad.state == storage::JobState::kFailed) {
+  if (bad.state == storage::JobState::kFailed || bad.state == storage::JobState::kDeadLetter) {
+    // A dead-lettered point failed too: its retries ran out (the message says which).
     // A failure always carries a code; a record without one must not read as OK.
     out.error_code = bad.error_code != 0 ? bad.error_code : static_cast<int>(Status::Code::kInternal);
-    out.message += "failed: " + bad.error_message;
+    out.message += (bad.state == storage::JobState::kDeadLetter ? "is dead-lettered: " : "failed: ") + bad.error_message;
   } else if (bad.state == storage::JobState::kCancelled) {
     out.error_code = static_cast<int>(Status::Code::kCancelled);
     out.message += "was cancelled";

@@ -4,10 +4,11 @@
 #include <unistd.h>
 
 #include <ctime>
-#include <iostream>
 #include <utility>
 
+#include "rpc/structured_log.h"
 #include "server/clock.h"
+#include "server/job_convert.h"
 #include "server/scenario_validation.h"
 #include "server/sweep_aggregation.h"
 #include "server/sweep_expansion.h"
@@ -37,7 +38,9 @@ std::string HostName() {
   return buf;
 }
 
-void LogError(const std::string& what, const Status& s) { std::cerr << "sweeps: " << what << ": " << s.ToString() << std::endl; }
+void LogError(const std::string& what, const Status& s) {
+  rpc::Log(rpc::LogLevel::kError, "sweep_error", {{"what", what}, {"error", s.ToString()}});
+}
 
 }  // namespace
 
@@ -47,7 +50,7 @@ SweepJobs::SweepJobs(storage::JobStore* store, JobEvents* events, SweepJobsOptio
 std::string SweepJobs::TableFileName(const std::string& parent_id) { return parent_id + "-sweep.h5"; }
 
 Status SweepJobs::Create(const std::string& tenant, const v1::CreateJobRequest& request, storage::JobRecord* out,
-                         bool* created) {
+                         bool* created, int64_t max_queued_jobs) {
   std::vector<SweepChild> children;
   if (Status s = ExpandSweepJob(request.spec(), options_.max_points, &children); !s.ok()) return s;
 
@@ -57,21 +60,51 @@ Status SweepJobs::Create(const std::string& tenant, const v1::CreateJobRequest& 
   parent.kind = RunKindOf(request.spec().scenario());
   parent.label = request.spec().label();
   parent.priority = request.spec().priority();
+  parent.use_cache = !request.skip_cache();
+  parent.max_queued_jobs = max_queued_jobs;
+  const double max_wall_seconds = request.spec().max_wall_seconds();
+  parent.max_wall_us = static_cast<int64_t>(max_wall_seconds * 1e6);
   if (!request.spec().SerializeToString(&parent.spec)) return Status::Internal("cannot serialize the job spec");
 
   std::vector<storage::NewJob> rows;
   rows.reserve(children.size());
-  for (const SweepChild& child : children) {
+  for (SweepChild& child : children) {
     storage::NewJob& row = rows.emplace_back();
     row.tenant = tenant;
     row.kind = RunKindOf(child.spec.scenario());
     row.label = child.spec.label();
     row.priority = child.spec.priority();
+    // The sweep's limit is each point's: the points are what runs.
+    child.spec.set_max_wall_seconds(max_wall_seconds);
+    row.max_wall_us = parent.max_wall_us;
+    row.result_hash = ResultCacheKey(child.spec.scenario(), options_.engine_version);
     if (!child.spec.SerializeToString(&row.spec)) return Status::Internal("cannot serialize a child's job spec");
   }
   if (Status s = store_->CreateWithChildren(parent, rows, NowMicros(), out, created); !s.ok()) return s;
-  if (*created) events_->Notify(out->id);
+  if (!*created) return Status::Ok();
+  events_->Notify(out->id);
+  // Every point from the cache: nothing will run, so aggregate now.
+  if (out->progress.step_index == out->child_count) {
+    bool finished = false;
+    if (Status s = TryFinish(out->id, &finished); !s.ok()) LogError("finishing sweep " + out->id, s);
+    if (finished) {
+      if (Status s = store_->GetById(out->id, out); !s.ok()) return s;
+    }
+  }
   return Status::Ok();
+}
+
+void SweepJobs::OnRetried(const storage::JobRecord& job) {
+  const std::string parent_id = job.child_count > 0 ? job.id : job.parent_id;
+  if (parent_id.empty()) return;
+  events_->Notify(parent_id);
+  if (job.child_count > 0) {
+    std::vector<storage::JobRecord> children;
+    if (Status s = store_->ListChildren(parent_id, &children); !s.ok()) LogError("children of sweep " + parent_id, s);
+    for (const storage::JobRecord& child : children) events_->Notify(child.id);
+  }
+  bool finished = false;
+  if (Status s = TryFinish(parent_id, &finished); !s.ok()) LogError("finishing sweep " + parent_id, s);
 }
 
 void SweepJobs::OnJobFinished(const std::string& job_id) {
@@ -199,7 +232,12 @@ Status SweepJobs::Finish(const storage::JobRecord& parent, const std::vector<sto
     file.clear();
   }
   if (Status s = store_->FinishParent(parent.id, state, error_code, message, file, now, finished); !s.ok()) return s;
-  if (*finished) events_->Notify(parent.id);
+  if (*finished) {
+    events_->Notify(parent.id);
+    storage::JobRecord ended;
+    if (store_->GetById(parent.id, &ended).ok()) ObserveJobEnd(ended);
+    rpc::Log(rpc::LogLevel::kInfo, "sweep_finished", {{"job", parent.id}, {"state", storage::JobStateName(state)}});
+  }
   return Status::Ok();
 }
 

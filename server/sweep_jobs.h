@@ -3,14 +3,22 @@
 //
 // Life of a sweep:
 //   Create        validate and expand (sweep_validation.h), then JobStore::CreateWithChildren:
-//                 the parent and every child in one transaction.
+//                 the parent and every child in one transaction. Each point is looked
+//                 up in the result cache on its own (docs/job-lifecycle.md): a point
+//                 whose scenario already SUCCEEDED for the tenant is created SUCCEEDED
+//                 with that result, so a repeated nightly sweep runs only the points
+//                 that changed (all cached: the sweep is aggregated at once). The
+//                 sweep's max_wall_seconds applies to each point.
 //   run           workers lease the children like any sorting job; the first lease moves
 //                 the parent to RUNNING; the parent's progress is its finished children.
 //   cancel        JobStore::RequestCancel on the parent cancels the queued children and asks
 //                 the running ones to stop; the parent ends CANCELLED when the last of them
 //                 has stopped (at once when none was running).
 //   finish        when the last child reaches a terminal state: read every child's result,
-//                 write the table, then JobStore::FinishParent.
+//                 write the table, then JobStore::FinishParent. A DEAD_LETTER point
+//                 counts as failed.
+//   retry         RetryJob of the parent re-queues its FAILED/DEAD_LETTER points; of a
+//                 point, re-queues it and reopens an ended parent (OnRetried).
 //
 // Recovery order. The table is written before the store records the parent as finished,
 // and both steps can be repeated:
@@ -58,9 +66,15 @@ class SweepJobs {
   SweepJobs& operator=(const SweepJobs&) = delete;
 
   // CreateJob of a sweep. `request` passed ValidateCreateJobRequest. INVALID_ARGUMENT when
-  // the grid is too large or a point is not a valid sorting job; nothing is queued then.
+  // the grid is too large or a point is not a valid sorting job, RESOURCE_EXHAUSTED when
+  // its points would take the tenant past max_queued_jobs (0 = no limit); nothing is
+  // queued then. Points come from the result cache unless request.skip_cache.
   Status Create(const std::string& tenant, const v1::CreateJobRequest& request, storage::JobRecord* out,
-                bool* created);
+                bool* created, int64_t max_queued_jobs = 0);
+
+  // After a RetryJob of a parent or of a child: tells the watchers and finishes the parent
+  // if nothing is left to run (a parent with no failed point, e.g. its table failed).
+  void OnRetried(const storage::JobRecord& job);
 
   // A job changed after a terminal transition (worker complete/fail/cancel, lease expiry,
   // client cancel of a queued job). For a child: tells the parent's watchers and finishes

@@ -3,15 +3,18 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
-#include <iostream>
 #include <utility>
 
+#include "rpc/structured_log.h"
 #include "server/clock.h"
 #include "server/grpc_status.h"
 #include "server/job_convert.h"
+#include "server/metrics.h"
 #include "server/scenario_validation.h"
 #include "server/tenant.h"
 #include "storage/result_tables.h"
@@ -97,7 +100,28 @@ class RemoveOnExit {
   std::string path_;
 };
 
+std::string SecondsText(int64_t us) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", static_cast<double>(us) * 1e-6);
+  return buf;
+}
+
 }  // namespace
+
+bool IsTransientJobError(int google_rpc_code) {
+  switch (static_cast<grpc::StatusCode>(google_rpc_code)) {
+    case grpc::StatusCode::OK:  // a failure without a code: nothing says it would recur
+    case grpc::StatusCode::UNKNOWN:
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+    case grpc::StatusCode::ABORTED:
+    case grpc::StatusCode::INTERNAL:
+    case grpc::StatusCode::UNAVAILABLE:
+    case grpc::StatusCode::DATA_LOSS:
+      return true;
+    default:
+      return false;
+  }
+}
 
 WorkerServiceImpl::WorkerServiceImpl(storage::JobStore* store, JobEvents* events, WorkerServiceOptions options)
     : store_(store), events_(events), options_(std::move(options)) {}
@@ -128,7 +152,8 @@ grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* ctx, const v1::Lea
   const int64_t lease_us = std::chrono::duration_cast<std::chrono::microseconds>(options_.lease).count();
   for (int skip = 0; skip <= kMaxLeaseSkips; ++skip) {
     std::optional<storage::JobRecord> record;
-    if (Status s = store_->LeaseNext(req->worker_id(), lease_us, NowMicros(), &record); !s.ok()) {
+    if (Status s = store_->LeaseNext(req->worker_id(), lease_us, NowMicros(), &record, options_.lease_limits);
+        !s.ok()) {
       return ToGrpcStatus(s);
     }
     if (!record.has_value()) {
@@ -139,11 +164,13 @@ grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* ctx, const v1::Lea
     if (Status s = ToApiJob(*record, resp->mutable_job()); !s.ok()) {
       // No worker could ever run a job whose spec does not parse: fail it now rather than
       // letting it bounce between workers until its attempts run out.
-      std::cerr << "lease: " << s.ToString() << "; failing the job" << std::endl;
+      rpc::Log(rpc::LogLevel::kError, "job_unreadable", {{"job", record->id}, {"error", s.ToString()}});
       if (Status f = store_->Fail(record->id, record->lease_token, static_cast<int>(s.code()), s.message(),
                                   NowMicros());
           !f.ok()) {
-        std::cerr << "lease: cannot fail job " << record->id << ": " << f.ToString() << std::endl;
+        rpc::Log(rpc::LogLevel::kError, "job_fail_error", {{"job", record->id}, {"error", f.ToString()}});
+      } else {
+        ObserveFinished(record->id);
       }
       events_->Notify(record->id);
       if (options_.on_job_finished) options_.on_job_finished(record->id);
@@ -152,6 +179,9 @@ grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* ctx, const v1::Lea
     }
     resp->set_leased(true);
     resp->set_lease_token(record->lease_token);
+    resp->set_has_checkpoint(options_.has_checkpoint && options_.has_checkpoint(record->id));
+    rpc::Log(rpc::LogLevel::kInfo, "job_leased",
+             {{"job", record->id}, {"worker", req->worker_id()}, {"attempt", std::to_string(record->attempts)}});
     return grpc::Status::OK;
   }
   resp->set_leased(false);
@@ -189,6 +219,7 @@ grpc::Status WorkerServiceImpl::Heartbeat(grpc::ServerContext* ctx, const v1::He
       !s.ok()) {
     return ToGrpcStatus(s);
   }
+  ServerMetrics::Global().ObserveSphereStepsPerSecond(req->worker_id(), req->progress().sphere_steps_per_second());
   events_->Notify(req->job_id());
   resp->set_cancel_requested(cancel_requested);
   resp->set_lease_seconds(LeaseSeconds());
@@ -233,6 +264,10 @@ grpc::Status WorkerServiceImpl::CompleteJob(grpc::ServerContext* ctx,
     uploads_.erase(header.job_id());
   }
   events_->Notify(header.job_id());
+  if (result.ok()) {
+    ObserveFinished(header.job_id());
+    rpc::Log(rpc::LogLevel::kInfo, "job_succeeded", {{"job", header.job_id()}, {"worker", header.worker_id()}});
+  }
   if (result.ok() && options_.on_job_finished) options_.on_job_finished(header.job_id());
   return result;
 }
@@ -244,9 +279,23 @@ grpc::Status WorkerServiceImpl::ReceiveResult(grpc::ServerReader<v1::CompleteJob
   const std::string final_path = options_.results_dir + "/" + file_name;
   const std::string tmp_path = final_path + ".tmp";
 
+  // The results folder itself failed (gone, not a folder, full, read-only): running the
+  // job again cannot help, so the job fails now with an error naming the folder and the
+  // cause, instead of its lease lapsing after every attempt ("worker lost"). Fenced like
+  // any Fail: a lease lost meanwhile leaves the job to its current holder.
+  const auto folder_error = [&](const Status& cause) {
+    const std::string message =
+        "cannot store the result in the results folder " + options_.results_dir + ": " + cause.message();
+    if (store_->Fail(id, header.lease_token(), static_cast<int>(Status::Code::kIoError), message, NowMicros()).ok() &&
+        options_.on_job_finished) {
+      options_.on_job_finished(id);
+    }
+    return grpc::Status(grpc::StatusCode::INTERNAL, message);
+  };
+
   RemoveOnExit remove_tmp(tmp_path);
   const int fd = ::open(tmp_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return ToGrpcStatus(ErrnoStatus("create " + tmp_path));
+  if (fd < 0) return folder_error(ErrnoStatus("create " + tmp_path));
   struct CloseFd {
     int fd;
     ~CloseFd() {
@@ -262,16 +311,16 @@ grpc::Status WorkerServiceImpl::ReceiveResult(grpc::ServerReader<v1::CompleteJob
     if (data.size() > header.file_size() - received) {
       return Invalid("upload exceeds the announced file_size of " + std::to_string(header.file_size()) + " bytes");
     }
-    if (Status s = WriteAll(fd, data, tmp_path); !s.ok()) return ToGrpcStatus(s);
+    if (Status s = WriteAll(fd, data, tmp_path); !s.ok()) return folder_error(s);
     received += data.size();
   }
   if (received != header.file_size()) {
     return Invalid("upload ended after " + std::to_string(received) + " of the announced " +
                    std::to_string(header.file_size()) + " bytes");
   }
-  if (::fsync(fd) != 0) return ToGrpcStatus(ErrnoStatus("fsync " + tmp_path));
+  if (::fsync(fd) != 0) return folder_error(ErrnoStatus("fsync " + tmp_path));
   close_fd.fd = -1;
-  if (::close(fd) != 0) return ToGrpcStatus(ErrnoStatus("close " + tmp_path));
+  if (::close(fd) != 0) return folder_error(ErrnoStatus("close " + tmp_path));
 
   // A SUCCEEDED job must have a file GetResults can read: check before publishing it.
   v1::Results results;
@@ -287,11 +336,11 @@ grpc::Status WorkerServiceImpl::ReceiveResult(grpc::ServerReader<v1::CompleteJob
   }
 
   if (::rename(tmp_path.c_str(), final_path.c_str()) != 0) {
-    return ToGrpcStatus(ErrnoStatus("rename " + tmp_path + " to " + final_path));
+    return folder_error(ErrnoStatus("rename " + tmp_path + " to " + final_path));
   }
   remove_tmp.Release();
   RemoveOnExit remove_final(final_path);
-  if (Status s = FsyncDirectory(options_.results_dir); !s.ok()) return ToGrpcStatus(s);
+  if (Status s = FsyncDirectory(options_.results_dir); !s.ok()) return folder_error(s);
   // Fenced: if the lease lapsed during the upload, this fails and the file goes away.
   if (Status s = store_->Complete(id, header.lease_token(), file_name, NowMicros()); !s.ok()) {
     return ToGrpcStatus(s);
@@ -309,7 +358,7 @@ void WorkerServiceImpl::WriteSnapshotIndex(const std::string& final_path, const 
   if (!storage::ListSnapshotFrames(final_path, &frames, &materials).ok() || frames.empty()) return;
   const std::string xdmf = final_path.substr(0, final_path.size() - 3) + ".particles.xdmf";
   if (Status s = storage::WriteXdmfIndex(final_path, xdmf, file_name); !s.ok()) {
-    std::cerr << "sorterd: cannot write the snapshot index " << xdmf << ": " << s.message() << "\n";
+    rpc::Log(rpc::LogLevel::kWarn, "snapshot_index_error", {{"file", xdmf}, {"error", s.message()}});
   }
 }
 
@@ -317,22 +366,62 @@ grpc::Status WorkerServiceImpl::FailJob(grpc::ServerContext* ctx, const v1::Fail
                                         v1::FailJobResponse* /*resp*/) {
   if (grpc::Status s = CheckWorker(options_.auth, *ctx); !s.ok()) return s;
   if (grpc::Status s = RequireLeaseFields(req->worker_id(), req->job_id(), req->lease_token()); !s.ok()) return s;
+  const std::string& id = req->job_id();
   const int64_t now = NowMicros();
   Status s;
   if (req->cancelled()) {
-    s = store_->AcknowledgeCancel(req->job_id(), req->lease_token(), now);
+    // CANCELLED, or FAILED when the stop was for the wall-time limit (the store knows).
+    s = store_->AcknowledgeCancel(id, req->lease_token(), now);
+    if (!s.ok()) return ToGrpcStatus(s);
+    rpc::Log(rpc::LogLevel::kInfo, "job_stopped", {{"job", id}, {"worker", req->worker_id()}});
   } else {
-    // JobError.code is a google.rpc code; the store records Status codes.
-    const Status::Code code = FromGrpcCode(req->error().code());
+    // JobError.code is a google.rpc code; the store records Status codes. The retry class
+    // is decided on the worker's own code, before that mapping merges some of them.
+    const int rpc_code = req->error().code();
+    const Status::Code code = FromGrpcCode(rpc_code);
     const std::string message =
         req->error().message().empty() ? "the worker reported a failure without a message"
                                        : TruncateUtf8(req->error().message(), kMaxErrorMessageBytes);
-    s = store_->Fail(req->job_id(), req->lease_token(), static_cast<int>(code), message, now);
+    if (IsTransientJobError(rpc_code)) {
+      storage::JobState to = storage::JobState::kFailed;
+      s = store_->FailTransient(id, req->lease_token(), static_cast<int>(code), message, options_.retry, now, &to);
+      if (!s.ok()) return ToGrpcStatus(s);
+      if (to == storage::JobState::kQueued) {
+        ServerMetrics::Global().CountRetry("failed_run");
+        storage::JobRecord record;
+        const bool known = store_->GetById(id, &record).ok();
+        rpc::Log(rpc::LogLevel::kWarn, "job_retry",
+                 {{"job", id},
+                  {"reason", "failed_run"},
+                  {"attempt", known ? std::to_string(record.failed_run_attempts) : "?"},
+                  {"backoff_s", known ? SecondsText(std::max<int64_t>(0, record.not_before_us - now)) : "?"},
+                  {"code", std::to_string(rpc_code)},
+                  {"error", message}});
+      } else if (to == storage::JobState::kDeadLetter) {
+        ServerMetrics::Global().CountDeadLetter();
+        rpc::Log(rpc::LogLevel::kError, "job_dead_letter",
+                 {{"job", id}, {"reason", "failed_run"}, {"code", std::to_string(rpc_code)}, {"error", message}});
+      } else {
+        rpc::Log(rpc::LogLevel::kWarn, "job_failed",
+                 {{"job", id}, {"code", std::to_string(rpc_code)}, {"error", message}, {"retry", "no: stop requested"}});
+      }
+    } else {
+      s = store_->Fail(id, req->lease_token(), static_cast<int>(code), message, now);
+      if (!s.ok()) return ToGrpcStatus(s);
+      rpc::Log(rpc::LogLevel::kWarn, "job_failed",
+               {{"job", id}, {"code", std::to_string(rpc_code)}, {"error", message}, {"retry", "no: permanent"}});
+    }
   }
-  if (!s.ok()) return ToGrpcStatus(s);
-  events_->Notify(req->job_id());
-  if (options_.on_job_finished) options_.on_job_finished(req->job_id());
+  ObserveFinished(id);
+  events_->Notify(id);
+  // A retried job is not finished; the hook looks the job up and ignores it.
+  if (options_.on_job_finished) options_.on_job_finished(id);
   return grpc::Status::OK;
+}
+
+void WorkerServiceImpl::ObserveFinished(const std::string& job_id) {
+  storage::JobRecord record;
+  if (store_->GetById(job_id, &record).ok()) ObserveJobEnd(record);
 }
 
 }  // namespace sorter::server

@@ -12,6 +12,11 @@
 //   5. store->Complete (fenced). If the lease was lost meanwhile, the file is removed.
 // Each attempt has its own file name, so a late worker of an old attempt can never
 // replace the file of the current one.
+//
+// FailJob decides between a retry and the end (docs/job-lifecycle.md, "Retry classes"):
+// a transient error (IsTransientJobError) goes back to the queue with backoff until
+// RetryPolicy::max_failed_run_attempts, then DEAD_LETTER; any other error ends the job
+// FAILED at once.
 #pragma once
 
 #include <chrono>
@@ -36,9 +41,24 @@ struct WorkerServiceOptions {
   // fail, acknowledged cancel), once the store committed it; sorterd passes
   // SweepJobs::OnJobFinished so that a sweep finishes with its last point. May be empty.
   std::function<void(const std::string& job_id)> on_job_finished;
+  // Whether a job has a checkpoint of an earlier attempt (CheckpointServiceImpl::Has):
+  // LeaseJobResponse.has_checkpoint. May be empty (never).
+  std::function<bool(const std::string& job_id)> has_checkpoint;
   // Worker tokens (server/tenant.h CheckWorker); must outlive the service. Null: auth off.
   const AuthConfig* auth = nullptr;
+  // Retries of failed runs (sorterd --max-failed-run-attempts, --retry-backoff-seconds, ...).
+  storage::RetryPolicy retry;
+  // Tenants' max_running_jobs, applied when leasing (server/job_quotas.h RunningJobLimits).
+  storage::LeaseLimits lease_limits;
 };
+
+// Whether a run that failed with this google.rpc code may succeed when run again:
+// UNAVAILABLE, INTERNAL, UNKNOWN (and a failure without a code, 0), ABORTED, DATA_LOSS and
+// RESOURCE_EXHAUSTED are conditions of the worker or its host (disk full, I/O errors, a
+// lost connection, a crash in the engine); INVALID_ARGUMENT, FAILED_PRECONDITION (the
+// engine's numerical trouble) and every other code come from the scenario itself and would
+// fail again identically.
+bool IsTransientJobError(int google_rpc_code);
 
 class WorkerServiceImpl final : public v1::WorkerService::Service {
  public:
@@ -60,6 +80,8 @@ class WorkerServiceImpl final : public v1::WorkerService::Service {
   grpc::Status ReceiveResult(grpc::ServerReader<v1::CompleteJobChunk>* reader, const v1::CompleteJobHeader& header,
                              int attempt);
   double LeaseSeconds() const;
+  // Metrics of a terminal transition this service just committed (not of a retry).
+  void ObserveFinished(const std::string& job_id);
 
   storage::JobStore* const store_;
   JobEvents* const events_;

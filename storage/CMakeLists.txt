@@ -23,3 +23,8 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/tools/field_import ${CMAKE_BINARY_DIR}/to
 # read in pages); written by the worker, paged by the server's ListActivations.
 add_library(sorter_nozzle_log_file STATIC nozzle_log_file.cc)
 target_link_libraries(sorter_nozzle_log_file PUBLIC sorter_storage sorter_proto PRIVATE hdf5::hdf5 Threads::Threads)
+
+# Checkpoints of running jobs (docs/checkpoints.md): opaque engine state in an HDF5 file,
+# written by write-then-rename; written by the server's CheckpointService, read by it too.
+add_library(sorter_checkpoint_file STATIC checkpoint_file.cc)
+target_link_libraries(sorter_checkpoint_file PUBLIC sorter_storage PRIVATE hdf5::hdf5 Threads::Threads)

@@ -5,15 +5,29 @@
 //    (the SQLite store commits with synchronous=FULL before returning).
 //  - Times are microseconds since the Unix epoch, passed in by the caller so that tests
 //    control the clock.
-//  - Tenancy: Get/List/RequestCancel take the caller's tenant; a job of another tenant is
-//    NotFound, never "permission denied".
-//  - Leases: LeaseNext hands the highest-priority, oldest QUEUED job to a worker, moves it
+//  - Tenancy: Get/List/RequestCancel/Retry/GetByRequestId take the caller's tenant; a job
+//    of another tenant is NotFound, never "permission denied".
+//  - Leases: LeaseNext hands the highest-priority, oldest QUEUED job whose not_before has
+//    passed to a worker, skipping tenants at their running limit (LeaseLimits), moves it
 //    to RUNNING, increments attempts and issues a fresh lease token (a fencing token).
-//    Heartbeat/Complete/Fail/AcknowledgeCancel must present that token; a stale token
-//    (the lease lapsed and the job was re-leased, or it finished) is FailedPrecondition and
-//    changes nothing, so a late worker can never overwrite state or results.
-//  - ExpireLeases returns RUNNING jobs whose lease lapsed to QUEUED, or to FAILED once
-//    attempts reached max_attempts.
+//    Heartbeat/Complete/Fail/FailTransient/AcknowledgeCancel must present that token; a
+//    stale token (the lease lapsed and the job was re-leased, or it finished) is
+//    FailedPrecondition and changes nothing, so a late worker can never overwrite state
+//    or results.
+//  - Retries (docs/job-lifecycle.md), counted apart, limits and backoff from RetryPolicy:
+//    ReclaimExpiredLeases counts a lapsed lease as a lost worker and returns the job to
+//    QUEUED with not_before = now + backoff, or to DEAD_LETTER once lost_worker_attempts
+//    reached the limit; FailTransient does the same with failed_run_attempts. Fail is a
+//    permanent failure: FAILED at once. Retry queues a FAILED/DEAD_LETTER job again with
+//    both counters reset (attempts keeps counting).
+//  - Stops: RequestCancel (a client) and StopOverdue (the wall-time limit) set
+//    cancel_requested on a RUNNING job; the worker's AcknowledgeCancel (or the lapse of
+//    its lease) ends it CANCELLED, or FAILED for a wall-time stop (stop_reason). After a
+//    wall-time stop, heartbeats no longer extend the lease.
+//  - Create is atomic with its checks: idempotency (request_id), then the result cache
+//    (use_cache: a SUCCEEDED job of the same tenant and result_hash makes the new job
+//    SUCCEEDED at once with the same result file), then the tenant's max_queued_jobs,
+//    then the insert, in one transaction, so concurrent creates never overshoot a quota.
 //  - Sweeps (DESIGN.md §2 item 5): CreateWithChildren inserts a parent job and one child
 //    per grid point in one transaction. A parent is never leased and holds no lease: it is
 //    QUEUED until its first child is leased, then RUNNING, and it reaches a terminal state
@@ -21,7 +35,8 @@
 //    children's results first; see server/sweep_jobs.h). A parent's progress is derived
 //    when it is read: finished children / all children. RequestCancel of a parent cancels
 //    its QUEUED children at once, asks its RUNNING children to stop, and marks the parent
-//    cancel_requested; the parent itself ends in FinishParent.
+//    cancel_requested; the parent itself ends in FinishParent. Children are served from
+//    the result cache one by one.
 #pragma once
 
 #include <cstdint>
@@ -43,9 +58,33 @@ enum class JobState : int {
   kSucceeded = 3,
   kFailed = 4,
   kCancelled = 5,
+  kDeadLetter = 6,  // terminal: the retries of one kind ran out (see RetryPolicy)
 };
 bool IsTerminal(JobState s);
-const char* JobStateName(JobState s);
+const char* JobStateName(JobState s);  // "QUEUED", ..., "DEAD_LETTER"
+
+// Why a RUNNING job with cancel_requested was asked to stop. Stored; never renumber.
+enum class StopReason : int {
+  kNone = 0,      // no stop requested, or a client's CancelJob: ends CANCELLED
+  kWallTime = 1,  // StopOverdue: ends FAILED (the API reports DEADLINE_EXCEEDED)
+};
+
+// Limits and backoff of retries, passed by the server (sorterd flags) to the calls that
+// retry, so a changed flag applies to every job at the next restart.
+struct RetryPolicy {
+  int max_lost_worker_attempts = 5;         // >= 1: leases that may lapse before DEAD_LETTER
+  int max_failed_run_attempts = 3;          // >= 1: transient failures before DEAD_LETTER
+  int64_t backoff_base_us = 10'000'000;     // >= 0: delay before the first retry
+  int64_t max_backoff_us = 600'000'000;     // >= 0: the delay doubles per retry up to this
+};
+// The delay before retry n (n >= 1 of one kind): base * 2^(n-1), at most max_backoff_us.
+int64_t RetryBackoffMicros(const RetryPolicy& policy, int n);
+
+// Running-job limits applied by LeaseNext: a tenant with this many RUNNING jobs (sweep
+// parents do not count) gets no further lease until one ends; its queued jobs wait.
+struct LeaseLimits {
+  std::map<std::string, int64_t> max_running_per_tenant;  // tenant -> limit (> 0); absent = none
+};
 
 struct JobProgress {
   double fraction = 0.0;       // 0..1 of the whole job
@@ -71,13 +110,19 @@ struct JobRecord {
   int64_t start_time_us = 0;   // first lease; 0 until then
   int64_t end_time_us = 0;     // terminal transition; 0 until then
   int64_t update_time_us = 0;
-  int attempts = 0;
-  int max_attempts = 3;
+  int attempts = 0;            // leases so far (every retry; Retry keeps it)
+  int lost_worker_attempts = 0;   // leases that lapsed (since creation or the last Retry)
+  int failed_run_attempts = 0;    // transient failures (since creation or the last Retry)
+  int64_t not_before_us = 0;   // a QUEUED retry is not leased before this; 0 = at once
+  int64_t attempt_start_us = 0;  // lease time of the current (or last) attempt
+  int64_t max_wall_us = 0;     // wall-time limit of an attempt; 0 = the server default
+  StopReason stop_reason = StopReason::kNone;
   std::string worker_id;       // holder of the current lease
   std::string lease_token;     // fencing token of the current lease
   int64_t lease_expire_us = 0;
   bool cancel_requested = false;
-  int error_code = 0;          // Status::Code of a FAILED job
+  int error_code = 0;          // Status::Code of a FAILED or DEAD_LETTER job (of a QUEUED
+                               // retry: of its last failed run; 0 = none)
   std::string error_message;
   std::string result_file;     // file name inside the results folder once SUCCEEDED
                                // (a sweep parent: also once FAILED or CANCELLED)
@@ -85,6 +130,10 @@ struct JobRecord {
   std::string parent_id;       // a child: its parent's id; otherwise empty
   int point_index = -1;        // a child: its index in the parent's grid; otherwise -1
   int child_count = 0;         // a parent: its number of children (> 0); otherwise 0
+  // Result cache: the hash of what determines the result (server/job_convert.h
+  // ResultCacheKey; empty = not cacheable), and for a cache hit the id of the job that ran.
+  std::string result_hash;
+  std::string cached_from;
 };
 
 struct NewJob {
@@ -94,7 +143,26 @@ struct NewJob {
   std::string label;
   int priority = 0;
   std::string spec;
-  int max_attempts = 3;
+  int64_t max_wall_us = 0;     // >= 0; 0 = the server default
+  std::string result_hash;     // empty: never served from nor serving the cache
+
+  // Options of the Create call, not stored. For CreateWithChildren the parent's apply
+  // (use_cache to each child, max_queued_jobs to all children together).
+  bool use_cache = false;      // a hit makes the job SUCCEEDED at once (see the contract)
+  // The tenant's quota: refuse with ResourceExhausted when its QUEUED jobs (sweep parents
+  // do not count) plus the jobs this call queues would exceed it. 0 = no limit.
+  int64_t max_queued_jobs = 0;
+};
+
+// A transition made by ReclaimExpiredLeases, for the server's notifications and metrics.
+struct JobTransition {
+  std::string id;
+  JobState state = JobState::kQueued;  // the state the job moved to
+  std::string kind;
+  std::string parent_id;
+  int64_t start_time_us = 0;           // first lease
+  int64_t end_time_us = 0;             // 0 unless terminal
+  int64_t not_before_us = 0;           // a retry: when it may be leased again
 };
 
 struct ListFilter {
@@ -117,9 +185,17 @@ class JobStore {
   virtual ~JobStore() = default;
 
   // Inserts a QUEUED job. If (tenant, request_id) already exists and request_id is not
-  // empty, returns the existing job with *created = false and changes nothing.
+  // empty, returns the existing job with *created = false and changes nothing. With
+  // job.use_cache, a SUCCEEDED job of the tenant with the same non-empty result_hash makes
+  // the new one SUCCEEDED at once (cached_from = the job that ran, same result_file);
+  // *created is true then too. Otherwise job.max_queued_jobs may refuse it
+  // (ResourceExhausted, "quota max_queued_jobs of tenant T: limit L, in use U, this job
+  // needs N more"); all of it in one transaction.
   virtual Status Create(const NewJob& job, int64_t now_us, JobRecord* out, bool* created) = 0;
   virtual Status Get(const std::string& tenant, const std::string& id, JobRecord* out) = 0;
+  // The tenant's job created with `request_id` (not empty); *found says whether there is one.
+  virtual Status GetByRequestId(const std::string& tenant, const std::string& request_id, JobRecord* out,
+                                bool* found) = 0;
   // For workers and the server's own bookkeeping: no tenant check.
   virtual Status GetById(const std::string& id, JobRecord* out) = 0;
   virtual Status List(const ListFilter& filter, ListPage* out) = 0;
@@ -127,22 +203,51 @@ class JobStore {
   // acknowledges); terminal jobs are returned unchanged.
   virtual Status RequestCancel(const std::string& tenant, const std::string& id, int64_t now_us,
                                JobRecord* out) = 0;
+  // FAILED or DEAD_LETTER -> QUEUED with lost_worker_attempts, failed_run_attempts,
+  // not_before, the error and any stop cleared (attempts kept). Other states:
+  // FailedPrecondition naming the state. A parent re-queues its FAILED and DEAD_LETTER
+  // children and goes back to QUEUED itself (when it has none, it is finishable at once:
+  // the caller aggregates it again); a child of an ended parent reopens it (not when the
+  // parent was cancelled: FailedPrecondition).
+  virtual Status Retry(const std::string& tenant, const std::string& id, int64_t now_us, JobRecord* out) = 0;
 
-  // *out is empty when no job is queued.
+  // *out is empty when no job is leasable (none queued, all waiting for their not_before,
+  // or all of tenants at their running limit).
   virtual Status LeaseNext(const std::string& worker_id, int64_t lease_duration_us, int64_t now_us,
-                           std::optional<JobRecord>* out) = 0;
-  // Extends the lease and records progress. *cancel_requested tells the worker to stop.
+                           std::optional<JobRecord>* out, const LeaseLimits& limits = LeaseLimits()) = 0;
+  // Extends the lease (not after a wall-time stop) and records progress.
+  // *cancel_requested tells the worker to stop.
   virtual Status Heartbeat(const std::string& id, const std::string& lease_token, int stage,
                            const JobProgress& progress, int64_t lease_duration_us, int64_t now_us,
                            bool* cancel_requested) = 0;
   virtual Status Complete(const std::string& id, const std::string& lease_token,
                           const std::string& result_file, int64_t now_us) = 0;
+  // A permanent failure: RUNNING -> FAILED with the error, never retried.
   virtual Status Fail(const std::string& id, const std::string& lease_token, int error_code,
                       const std::string& message, int64_t now_us) = 0;
-  // The worker stopped a job after cancel_requested: RUNNING -> CANCELLED.
+  // A transient failure: failed_run_attempts + 1, then RUNNING -> QUEUED with not_before =
+  // now + RetryBackoffMicros(policy, failed_run_attempts) and the error kept, or -> DEAD_LETTER
+  // once failed_run_attempts reached policy.max_failed_run_attempts (the message says so and
+  // keeps the error). A job asked to stop is not retried: FAILED with the error. *state (may
+  // be null): the state the job moved to.
+  virtual Status FailTransient(const std::string& id, const std::string& lease_token, int error_code,
+                               const std::string& message, const RetryPolicy& policy, int64_t now_us,
+                               JobState* state) = 0;
+  // The worker stopped a job after cancel_requested: RUNNING -> CANCELLED, or -> FAILED
+  // when the stop was for its wall-time limit (StopReason::kWallTime).
   virtual Status AcknowledgeCancel(const std::string& id, const std::string& lease_token,
                                    int64_t now_us) = 0;
-  virtual Status ExpireLeases(int64_t now_us, std::vector<std::string>* expired_ids) = 0;
+  // RUNNING jobs whose lease lapsed: cancel requested -> CANCELLED (a wall-time stop:
+  // FAILED); else a lost worker: lost_worker_attempts + 1 and QUEUED with backoff, or
+  // DEAD_LETTER at policy.max_lost_worker_attempts. One transition per job, oldest first.
+  virtual Status ReclaimExpiredLeases(const RetryPolicy& policy, int64_t now_us, std::vector<JobTransition>* out) = 0;
+  // ReclaimExpiredLeases with the default RetryPolicy, returning the ids only.
+  Status ExpireLeases(int64_t now_us, std::vector<std::string>* expired_ids);
+  // Asks every RUNNING job past its wall-time limit to stop: the limit is max_wall_us, or
+  // default_max_wall_us when that is 0 (0 too: no limit), counted from attempt_start_us.
+  // Sets cancel_requested with StopReason::kWallTime and records the error the job will end
+  // with (naming the limit). Jobs already asked to stop are left alone. *ids: those asked.
+  virtual Status StopOverdue(int64_t default_max_wall_us, int64_t now_us, std::vector<std::string>* ids) = 0;
 
   // --- sweeps ---------------------------------------------------------------------------
   // Inserts `parent` (QUEUED, child_count = children.size() >= 1) and its children

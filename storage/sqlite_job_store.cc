@@ -3,9 +3,11 @@
 // writers anyway, so a connection pool would buy nothing but lock contention.
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <limits>
 #include <mutex>
@@ -18,7 +20,8 @@
 namespace sorter::storage {
 
 bool IsTerminal(JobState s) {
-  return s == JobState::kSucceeded || s == JobState::kFailed || s == JobState::kCancelled;
+  return s == JobState::kSucceeded || s == JobState::kFailed || s == JobState::kCancelled ||
+         s == JobState::kDeadLetter;
 }
 
 const char* JobStateName(JobState s) {
@@ -28,20 +31,44 @@ const char* JobStateName(JobState s) {
     case JobState::kSucceeded: return "SUCCEEDED";
     case JobState::kFailed: return "FAILED";
     case JobState::kCancelled: return "CANCELLED";
+    case JobState::kDeadLetter: return "DEAD_LETTER";
   }
   return "UNKNOWN";
 }
 
+int64_t RetryBackoffMicros(const RetryPolicy& policy, int n) {
+  if (n < 1 || policy.backoff_base_us <= 0 || policy.max_backoff_us <= 0) return 0;
+  int64_t delay = policy.backoff_base_us;
+  for (int i = 1; i < n && delay < policy.max_backoff_us; ++i) {
+    delay = delay > std::numeric_limits<int64_t>::max() / 2 ? std::numeric_limits<int64_t>::max() : delay * 2;
+  }
+  return std::min(delay, policy.max_backoff_us);
+}
+
+Status JobStore::ExpireLeases(int64_t now_us, std::vector<std::string>* expired_ids) {
+  std::vector<JobTransition> transitions;
+  Status s = ReclaimExpiredLeases(RetryPolicy{}, now_us, &transitions);
+  if (expired_ids != nullptr) {
+    expired_ids->clear();
+    for (JobTransition& t : transitions) expired_ids->push_back(std::move(t.id));
+  }
+  return s;
+}
+
 namespace {
 
-// sorter.v1.JobStage value a freshly leased job reports until the worker's first heartbeat.
-constexpr int kStagePreparing = 2;
+// sorter.v1.JobStage values the store sets itself.
+constexpr int kStagePreparing = 2;  // a freshly leased job, until the worker's first heartbeat
 constexpr int kDefaultPageSize = 50;
 constexpr int kMaxPageSize = 1000;
+// The Status code recorded for a lost worker and for a wall-time stop (DEADLINE_EXCEEDED
+// has no Status code; grpc_status.h maps it to Unavailable, and the API reports a
+// wall-time failure as DEADLINE_EXCEEDED from stop_reason).
+constexpr int kLostCode = static_cast<int>(Status::Code::kUnavailable);
 
 // Append only. An applied migration is never edited: databases in the field already ran
 // it, and the version number is all that records what they ran.
-constexpr std::array<std::string_view, 2> kMigrations = {
+constexpr std::array<std::string_view, 3> kMigrations = {
     // 1: the jobs table.
     R"sql(
 CREATE TABLE jobs (
@@ -85,17 +112,93 @@ ALTER TABLE jobs ADD COLUMN point_index INTEGER NOT NULL DEFAULT -1;
 ALTER TABLE jobs ADD COLUMN child_count INTEGER NOT NULL DEFAULT 0 CHECK (child_count >= 0);
 CREATE INDEX jobs_parent ON jobs (parent_id, state);
 )sql",
+    // 3: the job lifecycle (docs/job-lifecycle.md): retries counted apart with backoff,
+    // the DEAD_LETTER state (6), wall-time limits, the result cache. SQLite cannot change
+    // the CHECK on `state` in place, so the table is rebuilt (SQLite's documented
+    // create-copy-drop-rename procedure, inside the migration's transaction; no view,
+    // trigger or foreign key refers to it). max_attempts goes: retry limits are the
+    // server's (RetryPolicy). Rows keep their seq, so page tokens stay valid; a live row's
+    // lapsed leases so far become its lost_worker_attempts, and a running row's attempt is
+    // taken to start at its last update (a wall-time limit never stops it early).
+    R"sql(
+CREATE TABLE jobs_v3 (
+  seq                  INTEGER PRIMARY KEY AUTOINCREMENT,
+  id                   TEXT    NOT NULL UNIQUE,
+  tenant               TEXT    NOT NULL CHECK (tenant <> ''),
+  request_id           TEXT    NOT NULL DEFAULT '',
+  kind                 TEXT    NOT NULL DEFAULT '',
+  label                TEXT    NOT NULL DEFAULT '',
+  priority             INTEGER NOT NULL DEFAULT 0,
+  spec                 BLOB    NOT NULL,
+  state                INTEGER NOT NULL CHECK (state BETWEEN 1 AND 6),
+  stage                INTEGER NOT NULL DEFAULT 0,
+  progress_fraction    REAL    NOT NULL DEFAULT 0,
+  progress_detail      TEXT    NOT NULL DEFAULT '',
+  progress_eta_seconds REAL    NOT NULL DEFAULT -1,
+  progress_step_index  INTEGER NOT NULL DEFAULT 0,
+  progress_step_count  INTEGER NOT NULL DEFAULT 0,
+  create_time_us       INTEGER NOT NULL,
+  start_time_us        INTEGER NOT NULL DEFAULT 0,
+  end_time_us          INTEGER NOT NULL DEFAULT 0,
+  update_time_us       INTEGER NOT NULL,
+  attempts             INTEGER NOT NULL DEFAULT 0,
+  worker_id            TEXT    NOT NULL DEFAULT '',
+  lease_token          TEXT    NOT NULL DEFAULT '',
+  lease_expire_us      INTEGER NOT NULL DEFAULT 0,
+  cancel_requested     INTEGER NOT NULL DEFAULT 0,
+  error_code           INTEGER NOT NULL DEFAULT 0,
+  error_message        TEXT    NOT NULL DEFAULT '',
+  result_file          TEXT    NOT NULL DEFAULT '',
+  parent_id            TEXT    NOT NULL DEFAULT '',
+  point_index          INTEGER NOT NULL DEFAULT -1,
+  child_count          INTEGER NOT NULL DEFAULT 0 CHECK (child_count >= 0),
+  lost_worker_attempts INTEGER NOT NULL DEFAULT 0 CHECK (lost_worker_attempts >= 0),
+  failed_run_attempts  INTEGER NOT NULL DEFAULT 0 CHECK (failed_run_attempts >= 0),
+  not_before_us        INTEGER NOT NULL DEFAULT 0,
+  attempt_start_us     INTEGER NOT NULL DEFAULT 0,
+  max_wall_us          INTEGER NOT NULL DEFAULT 0 CHECK (max_wall_us >= 0),
+  stop_reason          INTEGER NOT NULL DEFAULT 0,
+  result_hash          TEXT    NOT NULL DEFAULT '',
+  cached_from          TEXT    NOT NULL DEFAULT ''
+);
+INSERT INTO jobs_v3 (seq, id, tenant, request_id, kind, label, priority, spec, state, stage,
+  progress_fraction, progress_detail, progress_eta_seconds, progress_step_index, progress_step_count,
+  create_time_us, start_time_us, end_time_us, update_time_us, attempts, worker_id, lease_token,
+  lease_expire_us, cancel_requested, error_code, error_message, result_file, parent_id, point_index,
+  child_count, lost_worker_attempts, attempt_start_us)
+SELECT seq, id, tenant, request_id, kind, label, priority, spec, state, stage,
+  progress_fraction, progress_detail, progress_eta_seconds, progress_step_index, progress_step_count,
+  create_time_us, start_time_us, end_time_us, update_time_us, attempts, worker_id, lease_token,
+  lease_expire_us, cancel_requested, error_code, error_message, result_file, parent_id, point_index,
+  child_count,
+  CASE WHEN state = 1 THEN attempts WHEN state = 2 THEN MAX(attempts - 1, 0) ELSE 0 END,
+  CASE WHEN state = 2 THEN update_time_us ELSE 0 END
+FROM jobs ORDER BY seq;
+DROP TABLE jobs;
+ALTER TABLE jobs_v3 RENAME TO jobs;
+CREATE UNIQUE INDEX jobs_tenant_request ON jobs (tenant, request_id) WHERE request_id <> '';
+CREATE INDEX jobs_queue ON jobs (state, priority DESC, seq);
+CREATE INDEX jobs_tenant_seq ON jobs (tenant, seq);
+CREATE INDEX jobs_parent ON jobs (parent_id, state);
+CREATE INDEX jobs_tenant_state ON jobs (tenant, state);
+-- Only rows that can serve the cache: every create looks here, and the unfinished or failed
+-- jobs of a popular scenario must not be scanned each time.
+CREATE INDEX jobs_result_cache ON jobs (tenant, result_hash)
+  WHERE result_hash <> '' AND state = 3 AND child_count = 0 AND result_file <> '';
+)sql",
 };
 
 // Column order must match ReadRecord(). The last column is a parent's finished children,
 // counted at read time so that a parent's progress can never disagree with its children.
-#define JOB_COLUMNS                                                                     \
-  "id, seq, tenant, request_id, kind, label, priority, spec, state, stage, "            \
-  "progress_fraction, progress_detail, progress_eta_seconds, progress_step_index, "     \
-  "progress_step_count, create_time_us, start_time_us, end_time_us, update_time_us, "   \
-  "attempts, max_attempts, worker_id, lease_token, lease_expire_us, cancel_requested, " \
-  "error_code, error_message, result_file, parent_id, point_index, child_count, "       \
-  "CASE WHEN child_count > 0 THEN (SELECT COUNT(*) FROM jobs AS c "                     \
+#define JOB_COLUMNS                                                                       \
+  "id, seq, tenant, request_id, kind, label, priority, spec, state, stage, "              \
+  "progress_fraction, progress_detail, progress_eta_seconds, progress_step_index, "       \
+  "progress_step_count, create_time_us, start_time_us, end_time_us, update_time_us, "     \
+  "attempts, lost_worker_attempts, failed_run_attempts, not_before_us, attempt_start_us, " \
+  "max_wall_us, stop_reason, worker_id, lease_token, lease_expire_us, cancel_requested, "  \
+  "error_code, error_message, result_file, parent_id, point_index, child_count, "         \
+  "result_hash, cached_from, "                                                            \
+  "CASE WHEN child_count > 0 THEN (SELECT COUNT(*) FROM jobs AS c "                       \
   "WHERE c.parent_id = jobs.id AND c.state >= 3) ELSE 0 END"
 
 constexpr const char* kSelectById = "SELECT " JOB_COLUMNS " FROM jobs WHERE id = ?1";
@@ -112,57 +215,120 @@ constexpr const char* kSelectPage = "SELECT " JOB_COLUMNS
                                     " ORDER BY seq ASC LIMIT ?5";
 constexpr const char* kInsert =
     "INSERT INTO jobs (id, tenant, request_id, kind, label, priority, spec, state, "
-    "create_time_us, update_time_us, max_attempts, parent_id, point_index, child_count) "
-    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, 1, ?8, ?8, ?9, ?10, ?11, ?12)";
+    "create_time_us, update_time_us, parent_id, point_index, child_count, max_wall_us, result_hash) "
+    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, 1, ?8, ?8, ?9, ?10, ?11, ?12, ?13)";
+// Result cache. The newest SUCCEEDED job of the tenant with the hash (never a parent).
+constexpr const char* kSelectCacheSource =
+    "SELECT id, result_file, cached_from FROM jobs WHERE tenant = ?1 AND result_hash = ?2 "
+    "AND result_hash <> '' AND state = 3 AND child_count = 0 AND result_file <> '' "
+    "ORDER BY seq DESC LIMIT 1";
+// A hit is inserted like any job, then finished here in the same transaction.
+constexpr const char* kMarkCached =
+    "UPDATE jobs SET state = 3, stage = 5, progress_fraction = 1, result_file = ?2, cached_from = ?3, "
+    "end_time_us = ?4, update_time_us = ?4 WHERE id = ?1 AND state = 1";
+// Quotas: queued work of a tenant (parents are bookkeeping, not work).
+constexpr const char* kCountQueued =
+    "SELECT COUNT(*) FROM jobs WHERE tenant = ?1 AND state = 1 AND child_count = 0";
+constexpr const char* kCountRunningByTenant =
+    "SELECT tenant, COUNT(*) FROM jobs WHERE state = 2 AND child_count = 0 GROUP BY tenant";
 constexpr const char* kCancelQueued =
     "UPDATE jobs SET state = 5, cancel_requested = 1, end_time_us = ?2, update_time_us = ?2 "
     "WHERE id = ?1 AND state = 1";
 constexpr const char* kCancelRunning =
     "UPDATE jobs SET cancel_requested = 1, update_time_us = ?2 WHERE id = ?1 AND state = 2";
-// Parents are bookkeeping rows: workers run their children, never them.
+// Parents are bookkeeping rows: workers run their children, never them. A retry waits for
+// its not_before; ?2 is a JSON array of the tenants at their running limit.
 constexpr const char* kNextQueued =
-    "SELECT id, parent_id FROM jobs WHERE state = 1 AND child_count = 0 "
+    "SELECT id, parent_id FROM jobs WHERE state = 1 AND child_count = 0 AND not_before_us <= ?1 "
+    "AND tenant NOT IN (SELECT value FROM json_each(?2)) "
     "ORDER BY priority DESC, seq ASC LIMIT 1";
-// A new attempt starts from scratch, so the previous attempt's progress is dropped.
+// A new attempt starts from scratch, so the previous attempt's progress is dropped. The
+// error of the previous attempt stays (the last error of a job that fails again).
 constexpr const char* kLease =
     "UPDATE jobs SET state = 2, worker_id = ?2, lease_token = ?3, lease_expire_us = ?4, "
     "attempts = attempts + 1, start_time_us = CASE WHEN start_time_us = 0 THEN ?5 ELSE "
-    "start_time_us END, update_time_us = ?5, stage = ?6, error_code = 0, error_message = '', "
+    "start_time_us END, attempt_start_us = ?5, not_before_us = 0, update_time_us = ?5, stage = ?6, "
     "progress_fraction = 0, progress_detail = '', progress_eta_seconds = -1, "
     "progress_step_index = 0, progress_step_count = 0 "
     "WHERE id = ?1 AND state = 1";
+// After a wall-time stop the lease runs out instead of being extended: a worker that
+// keeps heartbeating but never stops still ends within one lease.
 constexpr const char* kHeartbeat =
     "UPDATE jobs SET stage = ?3, progress_fraction = ?4, progress_detail = ?5, "
     "progress_eta_seconds = ?6, progress_step_index = ?7, progress_step_count = ?8, "
-    "lease_expire_us = ?9, update_time_us = ?10 "
+    "lease_expire_us = CASE WHEN stop_reason = 1 THEN lease_expire_us ELSE ?9 END, update_time_us = ?10 "
     "WHERE id = ?1 AND lease_token = ?2 AND state = 2 "
     "RETURNING cancel_requested";
 // Terminal transitions drop the token (so it can never match again) but keep worker_id as
 // the record of who ran the last attempt.
 constexpr const char* kComplete =
     "UPDATE jobs SET state = 3, result_file = ?3, progress_fraction = 1, end_time_us = ?4, "
-    "update_time_us = ?4, lease_token = '', lease_expire_us = 0 "
-    "WHERE id = ?1 AND lease_token = ?2 AND state = 2";
+    "update_time_us = ?4, lease_token = '', lease_expire_us = 0, error_code = 0, error_message = '', "
+    "stop_reason = 0 WHERE id = ?1 AND lease_token = ?2 AND state = 2";
+// The worker's own error replaces a pending wall-time stop's.
 constexpr const char* kFail =
     "UPDATE jobs SET state = 4, error_code = ?3, error_message = ?4, end_time_us = ?5, "
-    "update_time_us = ?5, lease_token = '', lease_expire_us = 0 "
+    "update_time_us = ?5, lease_token = '', lease_expire_us = 0, stop_reason = 0 "
     "WHERE id = ?1 AND lease_token = ?2 AND state = 2";
+constexpr const char* kSelectLeaseHolder =
+    "SELECT failed_run_attempts, cancel_requested FROM jobs WHERE id = ?1 AND lease_token = ?2 AND state = 2";
+constexpr const char* kFailToQueued =
+    "UPDATE jobs SET state = 1, failed_run_attempts = ?2, error_code = ?3, error_message = ?4, "
+    "not_before_us = ?5, update_time_us = ?6, worker_id = '', lease_token = '', lease_expire_us = 0 "
+    "WHERE id = ?1 AND state = 2";
+constexpr const char* kFailToDeadLetter =
+    "UPDATE jobs SET state = 6, failed_run_attempts = ?2, error_code = ?3, error_message = ?4, "
+    "end_time_us = ?5, update_time_us = ?5, lease_token = '', lease_expire_us = 0 WHERE id = ?1 AND state = 2";
+// A wall-time stop ends FAILED with the error StopOverdue recorded; a client's cancel ends
+// CANCELLED.
 constexpr const char* kAckCancel =
-    "UPDATE jobs SET state = 5, end_time_us = ?3, update_time_us = ?3, lease_token = '', "
+    "UPDATE jobs SET state = CASE WHEN stop_reason = 1 THEN 4 ELSE 5 END, "
+    "error_code = CASE WHEN stop_reason = 1 THEN error_code ELSE 0 END, "
+    "error_message = CASE WHEN stop_reason = 1 THEN error_message ELSE '' END, "
+    "end_time_us = ?3, update_time_us = ?3, lease_token = '', "
     "lease_expire_us = 0 WHERE id = ?1 AND lease_token = ?2 AND state = 2";
 // A RUNNING parent holds no lease (lease_expire_us = 0): it must not look expired.
 constexpr const char* kSelectExpired =
-    "SELECT id, attempts, max_attempts, cancel_requested FROM jobs "
-    "WHERE state = 2 AND child_count = 0 AND lease_expire_us < ?1 ORDER BY seq ASC";
+    "SELECT id, lost_worker_attempts, cancel_requested, stop_reason, error_message, kind, parent_id, "
+    "start_time_us FROM jobs WHERE state = 2 AND child_count = 0 AND lease_expire_us < ?1 ORDER BY seq ASC";
 constexpr const char* kExpireToQueued =
-    "UPDATE jobs SET state = 1, worker_id = '', lease_token = '', lease_expire_us = 0, "
-    "update_time_us = ?2 WHERE id = ?1 AND state = 2";
-constexpr const char* kExpireToFailed =
-    "UPDATE jobs SET state = 4, error_code = ?3, error_message = ?4, end_time_us = ?2, "
-    "update_time_us = ?2, lease_token = '', lease_expire_us = 0 WHERE id = ?1 AND state = 2";
+    "UPDATE jobs SET state = 1, lost_worker_attempts = ?3, not_before_us = ?4, worker_id = '', "
+    "lease_token = '', lease_expire_us = 0, update_time_us = ?2 WHERE id = ?1 AND state = 2";
+constexpr const char* kExpireToDeadLetter =
+    "UPDATE jobs SET state = 6, lost_worker_attempts = ?3, error_code = ?4, error_message = ?5, "
+    "end_time_us = ?2, update_time_us = ?2, lease_token = '', lease_expire_us = 0 WHERE id = ?1 AND state = 2";
 constexpr const char* kExpireToCancelled =
-    "UPDATE jobs SET state = 5, end_time_us = ?2, update_time_us = ?2, lease_token = '', "
+    "UPDATE jobs SET state = CASE WHEN stop_reason = 1 THEN 4 ELSE 5 END, "
+    "error_code = CASE WHEN stop_reason = 1 THEN error_code ELSE 0 END, "
+    "error_message = CASE WHEN stop_reason = 1 THEN error_message ELSE '' END, "
+    "end_time_us = ?2, update_time_us = ?2, lease_token = '', "
     "lease_expire_us = 0 WHERE id = ?1 AND state = 2";
+// Wall-time limits: running jobs past max_wall_us (or the default ?2 when it is 0) since
+// their attempt started, not yet asked to stop.
+constexpr const char* kSelectOverdue =
+    "SELECT id, max_wall_us FROM jobs WHERE state = 2 AND child_count = 0 AND cancel_requested = 0 "
+    "AND (max_wall_us > 0 OR ?2 > 0) "
+    "AND attempt_start_us + (CASE WHEN max_wall_us > 0 THEN max_wall_us ELSE ?2 END) < ?1 ORDER BY seq ASC";
+constexpr const char* kStopOverdue =
+    "UPDATE jobs SET cancel_requested = 1, stop_reason = 1, error_code = ?2, error_message = ?3, "
+    "update_time_us = ?4 WHERE id = ?1 AND state = 2 AND cancel_requested = 0";
+// Retry: FAILED or DEAD_LETTER -> QUEUED with a clean slate but the attempts.
+constexpr const char* kRequeue =
+    "UPDATE jobs SET state = 1, lost_worker_attempts = 0, failed_run_attempts = 0, not_before_us = 0, "
+    "error_code = 0, error_message = '', cancel_requested = 0, stop_reason = 0, end_time_us = 0, "
+    "result_file = '', worker_id = '', lease_token = '', lease_expire_us = 0, progress_fraction = 0, "
+    "progress_detail = '', progress_eta_seconds = -1, progress_step_index = 0, progress_step_count = 0, "
+    "update_time_us = ?2 WHERE id = ?1 AND state IN (4, 6)";
+constexpr const char* kRequeueChildren =
+    "UPDATE jobs SET state = 1, lost_worker_attempts = 0, failed_run_attempts = 0, not_before_us = 0, "
+    "error_code = 0, error_message = '', cancel_requested = 0, stop_reason = 0, end_time_us = 0, "
+    "result_file = '', worker_id = '', lease_token = '', lease_expire_us = 0, progress_fraction = 0, "
+    "progress_detail = '', progress_eta_seconds = -1, progress_step_index = 0, progress_step_count = 0, "
+    "update_time_us = ?2 WHERE parent_id = ?1 AND state IN (4, 6)";
+// An ended parent back to live: QUEUED (its next child lease makes it RUNNING again).
+constexpr const char* kReopenParent =
+    "UPDATE jobs SET state = 1, error_code = 0, error_message = '', result_file = '', end_time_us = 0, "
+    "stage = 1, update_time_us = ?2 WHERE id = ?1 AND child_count > 0 AND state IN (3, 4, 6)";
 constexpr const char* kSelectState = "SELECT state FROM jobs WHERE id = ?1";
 constexpr const char* kCountByState = "SELECT state, COUNT(*) FROM jobs GROUP BY state";
 
@@ -188,6 +354,36 @@ constexpr const char* kFinishParent =
 constexpr const char* kSelectFinishableParents =
     "SELECT p.id FROM jobs AS p WHERE p.child_count > 0 AND p.state IN (1, 2) AND NOT EXISTS "
     "(SELECT 1 FROM jobs AS c WHERE c.parent_id = p.id AND c.state IN (1, 2)) ORDER BY p.seq ASC";
+
+// Seconds for messages: "90", "1.5", "0.25".
+std::string SecondsText(int64_t us) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", static_cast<double>(us) * 1e-6);
+  return buf;
+}
+
+// A JSON array of strings, for json_each() (tenant names are plain, but escape anyway).
+std::string JsonStringArray(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += ',';
+    out += '"';
+    for (const char c : items[i]) {
+      if (c == '"' || c == '\\') {
+        out += '\\';
+        out += c;
+      } else if (static_cast<unsigned char>(c) < 0x20) {
+        char esc[8];
+        std::snprintf(esc, sizeof esc, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+        out += esc;
+      } else {
+        out += c;
+      }
+    }
+    out += '"';
+  }
+  return out + "]";
+}
 
 Status SqliteError(sqlite3* db, int rc, std::string_view what) {
   std::string msg = "sqlite: ";
@@ -242,7 +438,12 @@ void ReadRecord(sqlite3_stmt* st, JobRecord* r) {
   r->end_time_us = sqlite3_column_int64(st, c++);
   r->update_time_us = sqlite3_column_int64(st, c++);
   r->attempts = sqlite3_column_int(st, c++);
-  r->max_attempts = sqlite3_column_int(st, c++);
+  r->lost_worker_attempts = sqlite3_column_int(st, c++);
+  r->failed_run_attempts = sqlite3_column_int(st, c++);
+  r->not_before_us = sqlite3_column_int64(st, c++);
+  r->attempt_start_us = sqlite3_column_int64(st, c++);
+  r->max_wall_us = sqlite3_column_int64(st, c++);
+  r->stop_reason = static_cast<StopReason>(sqlite3_column_int(st, c++));
   r->worker_id = ColumnText(st, c++);
   r->lease_token = ColumnText(st, c++);
   r->lease_expire_us = sqlite3_column_int64(st, c++);
@@ -253,6 +454,8 @@ void ReadRecord(sqlite3_stmt* st, JobRecord* r) {
   r->parent_id = ColumnText(st, c++);
   r->point_index = sqlite3_column_int(st, c++);
   r->child_count = sqlite3_column_int(st, c++);
+  r->result_hash = ColumnText(st, c++);
+  r->cached_from = ColumnText(st, c++);
   const int64_t children_done = sqlite3_column_int64(st, c++);
   if (r->child_count > 0) {
     // A parent reports no progress of its own (it never heartbeats): its progress is its
@@ -337,33 +540,39 @@ class SqliteJobStore final : public JobStore {
     return Migrate();
   }
 
+  // Group commit. Every acknowledged create must be on disk (synchronous=FULL: each COMMIT
+  // is an fdatasync of the WAL, ~0.5 ms here), and the store has one writer, so one
+  // transaction per create caps CreateJob at ~1/(SQL + fsync) whatever the number of
+  // clients (about 1,100/s measured, p99 45 ms with 16 clients). Instead, creates that
+  // arrive while a commit is in flight wait; the first of them to run next takes every
+  // waiting create into ONE transaction, each inside its own savepoint (a create refused
+  // by its quota or a bad row rolls back only itself), and one COMMIT answers them all.
+  // No caller is answered before the commit that covers its row, so durability is
+  // unchanged; idempotency, the cache and the quota are checked inside the transaction,
+  // in arrival order, so a batch behaves exactly like the same creates one after another.
   Status Create(const NewJob& job, int64_t now_us, JobRecord* out, bool* created) override {
     if (job.tenant.empty()) return Status::InvalidArgument("tenant is required");
-    if (job.max_attempts < 1) {
-      return Status::InvalidArgument("max_attempts must be >= 1, got " +
-                                     std::to_string(job.max_attempts));
-    }
-    std::lock_guard lock(mu_);
-    Txn txn(this);
-    if (Status s = txn.Begin(); !s.ok()) return s;
-    if (!job.request_id.empty()) {
-      bool found = false;
-      Status s = SelectOne(kSelectByRequest, {job.tenant, job.request_id}, out, &found);
-      if (!s.ok()) return s;
-      if (found) {
-        if (created != nullptr) *created = false;
-        return txn.Commit();
+    if (Status s = CheckNewJob(job, ""); !s.ok()) return s;
+    PendingCreate me{&job, now_us, out};
+    std::unique_lock lock(batch_mu_);
+    pending_creates_.push_back(&me);
+    while (!me.done) {
+      if (batch_running_) {
+        batch_cv_.wait(lock);
+        continue;
       }
+      batch_running_ = true;
+      std::vector<PendingCreate*> batch;
+      batch.swap(pending_creates_);
+      lock.unlock();
+      RunCreateBatch(batch);
+      lock.lock();
+      for (PendingCreate* p : batch) p->done = true;
+      batch_running_ = false;
+      batch_cv_.notify_all();
     }
-    std::string id;
-    if (Status s = Insert(job, now_us, /*parent_id=*/"", /*point_index=*/-1, /*child_count=*/0, &id); !s.ok()) {
-      return s;
-    }
-    bool found = false;
-    if (Status s = SelectOne(kSelectById, {id}, out, &found); !s.ok()) return s;
-    if (!found) return Status::Internal("inserted job " + id + " not found");
-    if (created != nullptr) *created = true;
-    return txn.Commit();
+    if (me.status.ok() && created != nullptr) *created = me.created;
+    return me.status;
   }
 
   Status CreateWithChildren(const NewJob& parent, const std::vector<NewJob>& children, int64_t now_us,
@@ -373,19 +582,14 @@ class SqliteJobStore final : public JobStore {
     if (children.size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
       return Status::InvalidArgument("too many children");
     }
-    if (parent.max_attempts < 1) {
-      return Status::InvalidArgument("max_attempts must be >= 1, got " + std::to_string(parent.max_attempts));
-    }
+    if (Status s = CheckNewJob(parent, ""); !s.ok()) return s;
     for (size_t i = 0; i < children.size(); ++i) {
-      if (!children[i].request_id.empty()) {
-        return Status::InvalidArgument("child " + std::to_string(i) + ": request_id must be empty");
-      }
+      const std::string what = "child " + std::to_string(i) + ": ";
+      if (!children[i].request_id.empty()) return Status::InvalidArgument(what + "request_id must be empty");
       if (!children[i].tenant.empty() && children[i].tenant != parent.tenant) {
-        return Status::InvalidArgument("child " + std::to_string(i) + ": tenant differs from the parent's");
+        return Status::InvalidArgument(what + "tenant differs from the parent's");
       }
-      if (children[i].max_attempts < 1) {
-        return Status::InvalidArgument("child " + std::to_string(i) + ": max_attempts must be >= 1");
-      }
+      if (Status s = CheckNewJob(children[i], what); !s.ok()) return s;
     }
     std::lock_guard lock(mu_);
     // Everything below is one transaction: a failure at any insert rolls back the parent
@@ -401,6 +605,18 @@ class SqliteJobStore final : public JobStore {
         return txn.Commit();
       }
     }
+    // Each point is looked up in the cache on its own: only the points that changed run.
+    std::vector<CacheSource> sources(children.size());
+    int64_t queued = 0;
+    for (size_t i = 0; i < children.size(); ++i) {
+      if (parent.use_cache) {
+        if (Status s = FindCacheSource(parent.tenant, children[i].result_hash, &sources[i]); !s.ok()) return s;
+      }
+      if (!sources[i].found) ++queued;
+    }
+    if (queued > 0) {
+      if (Status s = CheckQueuedQuota(parent.tenant, parent.max_queued_jobs, queued); !s.ok()) return s;
+    }
     std::string parent_id;
     if (Status s = Insert(parent, now_us, "", -1, static_cast<int>(children.size()), &parent_id); !s.ok()) {
       return s;
@@ -410,6 +626,9 @@ class SqliteJobStore final : public JobStore {
       child.tenant = parent.tenant;
       std::string child_id;
       if (Status s = Insert(child, now_us, parent_id, static_cast<int>(i), 0, &child_id); !s.ok()) return s;
+      if (sources[i].found) {
+        if (Status s = MarkCached(child_id, sources[i], now_us); !s.ok()) return s;
+      }
     }
     bool found = false;
     if (Status s = SelectOne(kSelectById, {parent_id}, out, &found); !s.ok()) return s;
@@ -417,6 +636,14 @@ class SqliteJobStore final : public JobStore {
     if (Status s = txn.Commit(); !s.ok()) return s;
     if (created != nullptr) *created = true;
     return Status::Ok();
+  }
+
+  Status GetByRequestId(const std::string& tenant, const std::string& request_id, JobRecord* out,
+                        bool* found) override {
+    *found = false;
+    if (request_id.empty()) return Status::InvalidArgument("request_id is required");
+    std::lock_guard lock(mu_);
+    return SelectOne(kSelectByRequest, {tenant, request_id}, out, found);
   }
 
   Status ListChildren(const std::string& parent_id, std::vector<JobRecord>* out) override {
@@ -547,8 +774,43 @@ class SqliteJobStore final : public JobStore {
     return txn.Commit();
   }
 
+  Status Retry(const std::string& tenant, const std::string& id, int64_t now_us, JobRecord* out) override {
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    bool found = false;
+    if (Status s = SelectOne(kSelectByTenantId, {id, tenant}, out, &found); !s.ok()) return s;
+    if (!found) return NotFound(id);
+    if (out->state != JobState::kFailed && out->state != JobState::kDeadLetter) {
+      return Status::FailedPrecondition(std::string("job ") + id + " is " + JobStateName(out->state) +
+                                        "; only FAILED and DEAD_LETTER jobs can be retried");
+    }
+    int changes = 0;
+    if (out->child_count > 0) {
+      // A sweep: its failed points run again; the parent is live again (and finishable at
+      // once when no point failed, e.g. its table could not be written).
+      if (Status s = Exec(kRequeueChildren, {Arg(id), Arg(now_us)}, &changes); !s.ok()) return s;
+      if (Status s = Exec(kReopenParent, {Arg(id), Arg(now_us)}, &changes); !s.ok()) return s;
+    } else {
+      if (!out->parent_id.empty()) {
+        JobRecord parent;
+        if (Status s = SelectOne(kSelectById, {out->parent_id}, &parent, &found); !s.ok()) return s;
+        if (found && IsTerminal(parent.state)) {
+          if (parent.state == JobState::kCancelled || parent.cancel_requested) {
+            return Status::FailedPrecondition("job " + id + " is a point of sweep " + parent.id +
+                                              ", which was cancelled; retry the sweep's points only while it is not");
+          }
+          if (Status s = Exec(kReopenParent, {Arg(parent.id), Arg(now_us)}, &changes); !s.ok()) return s;
+        }
+      }
+      if (Status s = Exec(kRequeue, {Arg(id), Arg(now_us)}, &changes); !s.ok()) return s;
+    }
+    if (Status s = SelectOne(kSelectById, {id}, out, &found); !s.ok()) return s;
+    return txn.Commit();
+  }
+
   Status LeaseNext(const std::string& worker_id, int64_t lease_duration_us, int64_t now_us,
-                   std::optional<JobRecord>* out) override {
+                   std::optional<JobRecord>* out, const LeaseLimits& limits) override {
     if (worker_id.empty()) return Status::InvalidArgument("worker_id is required");
     if (lease_duration_us <= 0) return Status::InvalidArgument("lease duration must be > 0");
     out->reset();
@@ -556,10 +818,30 @@ class SqliteJobStore final : public JobStore {
     Txn txn(this);
     if (Status s = txn.Begin(); !s.ok()) return s;
 
+    // Tenants at their running limit are skipped, so their queued jobs wait (counted in this
+    // transaction: two workers leasing at once cannot both take the last slot).
+    std::vector<std::string> blocked;
+    if (!limits.max_running_per_tenant.empty()) {
+      if (Status s = Prepare(kCountRunningByTenant); !s.ok()) return s;
+      Stmt st(Cached(kCountRunningByTenant));
+      int rc;
+      while ((rc = st.Step()) == SQLITE_ROW) {
+        const std::string tenant = ColumnText(st.get(), 0);
+        const auto it = limits.max_running_per_tenant.find(tenant);
+        if (it != limits.max_running_per_tenant.end() && it->second > 0 &&
+            sqlite3_column_int64(st.get(), 1) >= it->second) {
+          blocked.push_back(tenant);
+        }
+      }
+      if (rc != SQLITE_DONE) return Err(rc, "count running jobs");
+    }
+
     std::string id, parent_id;
     {
       if (Status s = Prepare(kNextQueued); !s.ok()) return s;
       Stmt st(Cached(kNextQueued));
+      st.Bind(1, now_us);
+      st.Bind(2, JsonStringArray(blocked));
       const int rc = st.Step();
       if (rc == SQLITE_DONE) return txn.Commit();
       if (rc != SQLITE_ROW) return Err(rc, "select next queued job");
@@ -638,6 +920,63 @@ class SqliteJobStore final : public JobStore {
         {Arg(id), Arg(lease_token), Arg(int64_t{error_code}), Arg(message), Arg(now_us)});
   }
 
+  Status FailTransient(const std::string& id, const std::string& lease_token, int error_code,
+                       const std::string& message, const RetryPolicy& policy, int64_t now_us,
+                       JobState* state) override {
+    if (lease_token.empty()) return Status::FailedPrecondition("lease on job " + id + " is not held (no token)");
+    if (policy.max_failed_run_attempts < 1) return Status::InvalidArgument("max_failed_run_attempts must be >= 1");
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    int failed_before = 0;
+    bool stop_requested = false;
+    {
+      if (Status s = Prepare(kSelectLeaseHolder); !s.ok()) return s;
+      Stmt st(Cached(kSelectLeaseHolder));
+      st.Bind(1, id);
+      st.Bind(2, lease_token);
+      const int rc = st.Step();
+      if (rc == SQLITE_DONE) return LeaseLost(id);
+      if (rc != SQLITE_ROW) return Err(rc, "select lease holder");
+      failed_before = sqlite3_column_int(st.get(), 0);
+      stop_requested = sqlite3_column_int(st.get(), 1) != 0;
+    }
+    int changes = 0;
+    JobState to;
+    const int n = failed_before + 1;
+    if (stop_requested) {
+      // Someone wants it stopped: running it again would defy them.
+      to = JobState::kFailed;
+      if (Status s = Exec(kFail, {Arg(id), Arg(lease_token), Arg(int64_t{error_code}), Arg(message), Arg(now_us)},
+                          &changes);
+          !s.ok()) {
+        return s;
+      }
+    } else if (n >= policy.max_failed_run_attempts) {
+      to = JobState::kDeadLetter;
+      const std::string why = "the run failed " + std::to_string(n) +
+                              " times with a transient error (max_failed_run_attempts = " +
+                              std::to_string(policy.max_failed_run_attempts) + "); last error: " + message;
+      if (Status s = Exec(kFailToDeadLetter, {Arg(id), Arg(int64_t{n}), Arg(int64_t{error_code}), Arg(why), Arg(now_us)},
+                          &changes);
+          !s.ok()) {
+        return s;
+      }
+    } else {
+      to = JobState::kQueued;
+      if (Status s = Exec(kFailToQueued,
+                          {Arg(id), Arg(int64_t{n}), Arg(int64_t{error_code}), Arg(message),
+                           Arg(now_us + RetryBackoffMicros(policy, n)), Arg(now_us)},
+                          &changes);
+          !s.ok()) {
+        return s;
+      }
+    }
+    if (Status s = txn.Commit(); !s.ok()) return s;
+    if (state != nullptr) *state = to;
+    return Status::Ok();
+  }
+
   Status AcknowledgeCancel(const std::string& id, const std::string& lease_token,
                            int64_t now_us) override {
     return FencedUpdate(kAckCancel, id, lease_token, {Arg(id), Arg(lease_token), Arg(now_us)});
@@ -655,14 +994,19 @@ class SqliteJobStore final : public JobStore {
     return rc == SQLITE_DONE ? Status::Ok() : Err(rc, "count jobs by state");
   }
 
-  Status ExpireLeases(int64_t now_us, std::vector<std::string>* expired_ids) override {
+  Status ReclaimExpiredLeases(const RetryPolicy& policy, int64_t now_us, std::vector<JobTransition>* out) override {
     struct Expired {
       std::string id;
-      int attempts;
-      int max_attempts;
+      int lost_before;
       bool cancel_requested;
+      StopReason stop_reason;
+      std::string last_error;
+      std::string kind;
+      std::string parent_id;
+      int64_t start_time_us;
     };
-    if (expired_ids != nullptr) expired_ids->clear();
+    if (out != nullptr) out->clear();
+    if (policy.max_lost_worker_attempts < 1) return Status::InvalidArgument("max_lost_worker_attempts must be >= 1");
     std::lock_guard lock(mu_);
     Txn txn(this);
     if (Status s = txn.Begin(); !s.ok()) return s;
@@ -673,31 +1017,81 @@ class SqliteJobStore final : public JobStore {
       st.Bind(1, now_us);
       int rc;
       while ((rc = st.Step()) == SQLITE_ROW) {
-        expired.push_back({ColumnText(st.get(), 0), sqlite3_column_int(st.get(), 1),
-                           sqlite3_column_int(st.get(), 2), sqlite3_column_int(st.get(), 3) != 0});
+        sqlite3_stmt* r = st.get();
+        expired.push_back({ColumnText(r, 0), sqlite3_column_int(r, 1), sqlite3_column_int(r, 2) != 0,
+                           static_cast<StopReason>(sqlite3_column_int(r, 3)), ColumnText(r, 4), ColumnText(r, 5),
+                           ColumnText(r, 6), sqlite3_column_int64(r, 7)});
       }
       if (rc != SQLITE_DONE) return Err(rc, "select expired leases");
     }
+    std::vector<JobTransition> transitions;
     for (const Expired& e : expired) {
       int changes = 0;
       Status s;
+      JobTransition& t = transitions.emplace_back();
+      t.id = e.id;
+      t.kind = e.kind;
+      t.parent_id = e.parent_id;
+      t.start_time_us = e.start_time_us;
+      const int n = e.lost_before + 1;
       if (e.cancel_requested) {
+        // Asked to stop and gone: the stop is done. A wall-time stop ends FAILED.
+        t.state = e.stop_reason == StopReason::kWallTime ? JobState::kFailed : JobState::kCancelled;
+        t.end_time_us = now_us;
         s = Exec(kExpireToCancelled, {Arg(e.id), Arg(now_us)}, &changes);
-      } else if (e.attempts >= e.max_attempts) {
-        s = Exec(
-            kExpireToFailed,
-            {Arg(e.id), Arg(now_us), Arg(int64_t{static_cast<int>(Status::Code::kUnavailable)}),
-             Arg("lease expired after " + std::to_string(e.attempts) + " attempts (worker lost)")},
-            &changes);
+      } else if (n >= policy.max_lost_worker_attempts) {
+        t.state = JobState::kDeadLetter;
+        t.end_time_us = now_us;
+        std::string why = "the worker was lost " + std::to_string(n) +
+                          " times (its lease expired; max_lost_worker_attempts = " +
+                          std::to_string(policy.max_lost_worker_attempts) + ")";
+        if (!e.last_error.empty()) why += "; last error: " + e.last_error;
+        s = Exec(kExpireToDeadLetter, {Arg(e.id), Arg(now_us), Arg(int64_t{n}), Arg(int64_t{kLostCode}), Arg(why)},
+                 &changes);
       } else {
-        s = Exec(kExpireToQueued, {Arg(e.id), Arg(now_us)}, &changes);
+        t.state = JobState::kQueued;
+        t.not_before_us = now_us + RetryBackoffMicros(policy, n);
+        s = Exec(kExpireToQueued, {Arg(e.id), Arg(now_us), Arg(int64_t{n}), Arg(t.not_before_us)}, &changes);
       }
       if (!s.ok()) return s;
     }
     if (Status s = txn.Commit(); !s.ok()) return s;
-    if (expired_ids != nullptr) {
-      for (Expired& e : expired) expired_ids->push_back(std::move(e.id));
+    if (out != nullptr) *out = std::move(transitions);
+    return Status::Ok();
+  }
+
+  Status StopOverdue(int64_t default_max_wall_us, int64_t now_us, std::vector<std::string>* ids) override {
+    if (ids != nullptr) ids->clear();
+    if (default_max_wall_us < 0) return Status::InvalidArgument("the default wall-time limit must be >= 0");
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return s;
+    std::vector<std::pair<std::string, int64_t>> overdue;  // id, its own limit (0 = default)
+    {
+      if (Status s = Prepare(kSelectOverdue); !s.ok()) return s;
+      Stmt st(Cached(kSelectOverdue));
+      st.Bind(1, now_us);
+      st.Bind(2, default_max_wall_us);
+      int rc;
+      while ((rc = st.Step()) == SQLITE_ROW) {
+        overdue.emplace_back(ColumnText(st.get(), 0), sqlite3_column_int64(st.get(), 1));
+      }
+      if (rc != SQLITE_DONE) return Err(rc, "select overdue jobs");
     }
+    std::vector<std::string> stopped;
+    for (const auto& [id, own] : overdue) {
+      const int64_t limit = own > 0 ? own : default_max_wall_us;
+      const std::string why = "the run exceeded its wall-time limit of " + SecondsText(limit) + " s (" +
+                              (own > 0 ? "spec.max_wall_seconds" : "sorterd --max-job-wall-seconds") +
+                              "); it was stopped and is not retried";
+      int changes = 0;
+      if (Status s = Exec(kStopOverdue, {Arg(id), Arg(int64_t{kLostCode}), Arg(why), Arg(now_us)}, &changes); !s.ok()) {
+        return s;
+      }
+      if (changes > 0) stopped.push_back(id);
+    }
+    if (Status s = txn.Commit(); !s.ok()) return s;
+    if (ids != nullptr) *ids = std::move(stopped);
     return Status::Ok();
   }
 
@@ -714,6 +1108,69 @@ class SqliteJobStore final : public JobStore {
 
   // BEGIN IMMEDIATE takes the write lock up front: a deferred transaction that reads and
   // then writes can fail with SQLITE_BUSY at the write, past the busy handler's help.
+  // One CreateJob waiting for its group commit (Create above).
+  struct PendingCreate {
+    const NewJob* job;
+    int64_t now_us;
+    JobRecord* out;
+    bool created = false;
+    Status status = Status::Ok();
+    bool done = false;
+  };
+
+  void RunCreateBatch(const std::vector<PendingCreate*>& batch) {
+    auto fail_all = [&](const Status& s) {
+      for (PendingCreate* p : batch) p->status = s;
+    };
+    std::lock_guard lock(mu_);
+    Txn txn(this);
+    if (Status s = txn.Begin(); !s.ok()) return fail_all(s);
+    int changes = 0;
+    for (PendingCreate* p : batch) {
+      if (Status s = Exec("SAVEPOINT create_job", {}, &changes); !s.ok()) return fail_all(s);
+      p->status = CreateInTransaction(*p->job, p->now_us, p->out, &p->created);
+      if (!p->status.ok()) {
+        if (Status s = Exec("ROLLBACK TO create_job", {}, &changes); !s.ok()) return fail_all(s);
+      }
+      if (Status s = Exec("RELEASE create_job", {}, &changes); !s.ok()) return fail_all(s);
+    }
+    if (Status s = txn.Commit(); !s.ok()) return fail_all(s);
+  }
+
+  // The body of one create, inside an open transaction.
+  Status CreateInTransaction(const NewJob& job, int64_t now_us, JobRecord* out, bool* created) {
+    *created = false;
+    // 1. Idempotency first: a repeated request is answered even when the tenant is now at
+    // its quota.
+    if (!job.request_id.empty()) {
+      bool found = false;
+      Status s = SelectOne(kSelectByRequest, {job.tenant, job.request_id}, out, &found);
+      if (!s.ok() || found) return s;
+    }
+    // 2. The result cache: a hit queues nothing, so no quota can refuse it.
+    CacheSource source;
+    if (job.use_cache) {
+      if (Status s = FindCacheSource(job.tenant, job.result_hash, &source); !s.ok()) return s;
+    }
+    // 3. The queued-jobs quota, counted in this transaction: no concurrent create can slip
+    // in between the count and the insert.
+    if (!source.found) {
+      if (Status s = CheckQueuedQuota(job.tenant, job.max_queued_jobs, 1); !s.ok()) return s;
+    }
+    std::string id;
+    if (Status s = Insert(job, now_us, /*parent_id=*/"", /*point_index=*/-1, /*child_count=*/0, &id); !s.ok()) {
+      return s;
+    }
+    if (source.found) {
+      if (Status s = MarkCached(id, source, now_us); !s.ok()) return s;
+    }
+    bool found = false;
+    if (Status s = SelectOne(kSelectById, {id}, out, &found); !s.ok()) return s;
+    if (!found) return Status::Internal("inserted job " + id + " not found");
+    *created = true;
+    return Status::Ok();
+  }
+
   class Txn {
    public:
     explicit Txn(SqliteJobStore* store) : store_(store) {}
@@ -743,6 +1200,66 @@ class SqliteJobStore final : public JobStore {
     bool open_ = false;
   };
 
+  // What the store itself requires of a new row (the server validates the API fields).
+  static Status CheckNewJob(const NewJob& job, const std::string& what) {
+    if (job.max_wall_us < 0) {
+      return Status::InvalidArgument(what + "max_wall_us must be >= 0, got " + std::to_string(job.max_wall_us));
+    }
+    if (job.max_queued_jobs < 0) return Status::InvalidArgument(what + "max_queued_jobs must be >= 0");
+    return Status::Ok();
+  }
+
+  struct CacheSource {
+    bool found = false;
+    std::string origin;       // the job that ran (a hit on a hit points at the first)
+    std::string result_file;
+  };
+
+  // The tenant's newest SUCCEEDED job with `hash`; runs inside the caller's transaction.
+  Status FindCacheSource(const std::string& tenant, const std::string& hash, CacheSource* out) {
+    *out = CacheSource{};
+    if (hash.empty()) return Status::Ok();
+    if (Status s = Prepare(kSelectCacheSource); !s.ok()) return s;
+    Stmt st(Cached(kSelectCacheSource));
+    st.Bind(1, tenant);
+    st.Bind(2, hash);
+    const int rc = st.Step();
+    if (rc == SQLITE_DONE) return Status::Ok();
+    if (rc != SQLITE_ROW) return Err(rc, "look up the result cache");
+    out->found = true;
+    const std::string id = ColumnText(st.get(), 0);
+    out->result_file = ColumnText(st.get(), 1);
+    const std::string from = ColumnText(st.get(), 2);
+    out->origin = from.empty() ? id : from;
+    return Status::Ok();
+  }
+
+  Status MarkCached(const std::string& id, const CacheSource& source, int64_t now_us) {
+    int changes = 0;
+    if (Status s = Exec(kMarkCached, {Arg(id), Arg(source.result_file), Arg(source.origin), Arg(now_us)}, &changes);
+        !s.ok()) {
+      return s;
+    }
+    return changes == 1 ? Status::Ok() : Status::Internal("job " + id + " could not be marked as a cache hit");
+  }
+
+  // ResourceExhausted when `adding` more queued jobs would take the tenant past `limit`
+  // (0 = none); runs inside the caller's transaction. The message is the one
+  // server/job_quotas.h gives for the other quotas.
+  Status CheckQueuedQuota(const std::string& tenant, int64_t limit, int64_t adding) {
+    if (limit <= 0) return Status::Ok();
+    if (Status s = Prepare(kCountQueued); !s.ok()) return s;
+    Stmt st(Cached(kCountQueued));
+    st.Bind(1, tenant);
+    const int rc = st.Step();
+    if (rc != SQLITE_ROW) return Err(rc, "count queued jobs");
+    const int64_t queued = sqlite3_column_int64(st.get(), 0);
+    if (queued + adding <= limit) return Status::Ok();
+    return Status::ResourceExhausted("quota max_queued_jobs of tenant " + tenant + ": limit " + std::to_string(limit) +
+                                     ", in use " + std::to_string(queued) + ", this job needs " +
+                                     std::to_string(adding) + " more");
+  }
+
   // Inserts one QUEUED row under a fresh id; runs inside the caller's transaction.
   Status Insert(const NewJob& job, int64_t now_us, const std::string& parent_id, int point_index, int child_count,
                 std::string* id_out) {
@@ -759,10 +1276,11 @@ class SqliteJobStore final : public JobStore {
       st.Bind(6, job.priority);
       st.BindBlob(7, job.spec);
       st.Bind(8, now_us);
-      st.Bind(9, job.max_attempts);
-      st.Bind(10, parent_id);
-      st.Bind(11, point_index);
-      st.Bind(12, child_count);
+      st.Bind(9, parent_id);
+      st.Bind(10, point_index);
+      st.Bind(11, child_count);
+      st.Bind(12, job.max_wall_us);
+      st.Bind(13, job.result_hash);
       const int rc = st.Step();
       if (rc == SQLITE_CONSTRAINT_UNIQUE && attempt < 3) continue;
       if (rc != SQLITE_DONE) return Err(rc, "insert job");
@@ -927,6 +1445,11 @@ class SqliteJobStore final : public JobStore {
   }
 
   std::mutex mu_;
+  // Group commit of creates (Create): guards the waiting list; never held with mu_ waited on.
+  std::mutex batch_mu_;
+  std::condition_variable batch_cv_;
+  std::vector<PendingCreate*> pending_creates_;
+  bool batch_running_ = false;
   std::string path_;
   sqlite3* db_ = nullptr;
   // Keyed by the address of the SQL constant; every SQL string used is a literal.

@@ -12,10 +12,25 @@
 
 namespace sorter::worker {
 
+// What a run says about checkpoints it resumed from (docs/checkpoints.md).
+struct RunReport {
+  bool resumed = false;             // continued from RunRequest::resume_state
+  double resumed_at = 0.0;          // s, the state's simulated time
+  long long resumed_step = 0;       // steps the state had completed
+  long long step_count = 0;         // steps of the whole run
+  std::string resume_refused;       // why the state was not used (the run started over); "" = it was, or none given
+};
+
 struct RunRequest {
   std::string job_id;          // written into the file; "offline" for sorter-sim
   std::string output_path;     // final HDF5 path (written via a .tmp and renamed)
   int threads = 0;             // used when the scenario leaves threads at 0; 0 = all cores
+  // A state from RunObserver::OnCheckpoint of an earlier attempt of the same scenario:
+  // the run continues from it (the sorting kind; other kinds start over). A state the
+  // engine refuses (damaged, another engine or scenario) is reported in report->resume_refused
+  // and the run starts from scratch. The run checkpoints whenever the observer asks.
+  std::string resume_state = {};
+  RunReport* report = nullptr;  // optional
 };
 
 // Engine errors become: invalid configuration -> InvalidArgument, numerical trouble ->

@@ -2,6 +2,7 @@
 // written in two steps so that the nozzle log never has to fit in one message: the tables
 // under "<output>.staged" (WriteRunResults), then the log appended to it in blocks, which
 // publishes the file under its final name (storage/nozzle_log_file.h, write order there).
+// It continues from RunRequest::resume_state when given (docs/checkpoints.md).
 #include <algorithm>
 #include <filesystem>
 #include <thread>
@@ -38,9 +39,38 @@ Status RunSortingJob(const v1::Scenario& scenario, const RunRequest& request, en
   // 0 = all cores; the engine wants a count, for the DEM and for the optimiser.
   if (config.threads <= 0) config.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   config.adjustment.threads = config.threads;
+  const int threads = config.threads;
 
   engine::sorting::SortingRunResult run;
-  if (Status s = ToStatus(engine::sorting::RunSorting(config, observer, &run)); !s.ok()) return s;
+  engine::EngineError e;
+  bool resumed = false;
+  if (!request.resume_state.empty()) {
+    // Checkpoints (docs/checkpoints.md): continue where the earlier attempt stopped, with
+    // the thread counts it ran with (bit-identity needs them; the effective scenario says so).
+    engine::sorting::SortingStateInfo info;
+    bool refused = true;
+    e = engine::sorting::InspectSortingState(request.resume_state, &info);
+    if (e.ok()) {
+      config.threads = info.threads;
+      config.adjustment.threads = info.adjustment_threads;
+      e = engine::sorting::ResumeSorting(config, request.resume_state, observer, &run, &refused);
+    }
+    if (refused) {
+      if (request.report != nullptr) request.report->resume_refused = e.message;
+      config.threads = threads;
+      config.adjustment.threads = threads;
+    } else {
+      resumed = true;
+      if (request.report != nullptr) {
+        request.report->resumed = true;
+        request.report->resumed_at = info.simulated_time;
+        request.report->resumed_step = info.step;
+        request.report->step_count = info.step_count;
+      }
+    }
+  }
+  if (!resumed) e = engine::sorting::RunSorting(config, observer, &run);
+  if (Status s = ToStatus(e); !s.ok()) return s;
 
   v1::Results out;
   *out.mutable_sorting() = ToSortingResult(run);

@@ -1,19 +1,28 @@
 #include "worker/worker_loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "engine/core/state_stream.h"
+#include "engine/core/version.h"
+#include "rpc/structured_log.h"
 #include "worker/job_runner.h"
 
 namespace sorter::worker {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using rpc::Log;
+using rpc::LogLevel;
+
+constexpr size_t kChunkBytes = size_t{1} << 20;  // 1 MiB per streamed message
 
 // google.rpc.Code of a Status, for JobError.code.
 int RpcCode(const Status& s) {
@@ -37,15 +46,153 @@ std::chrono::system_clock::time_point Deadline(double seconds) {
   return std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000));
 }
 
-// Collects the engine's progress for the heartbeat thread and carries its stop request back.
+std::string Number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Sends the checkpoints of one job from a thread of its own, so that the engine only
+// pays for taking the state. Holds at most one state: Busy() while one waits or is sent.
+class CheckpointUploader {
+ public:
+  CheckpointUploader(v1::CheckpointService::Stub* stub, std::string worker_id, std::string job_id, std::string token)
+      : stub_(stub), worker_id_(std::move(worker_id)), job_id_(std::move(job_id)), token_(std::move(token)) {
+    thread_ = std::thread([this] { Loop(); });
+  }
+  ~CheckpointUploader() { Stop(); }
+  CheckpointUploader(const CheckpointUploader&) = delete;
+  CheckpointUploader& operator=(const CheckpointUploader&) = delete;
+
+  bool Busy() {
+    std::lock_guard lock(mu_);
+    return pending_.has_value() || sending_;
+  }
+  void Offer(const std::string& state, double simulated_time) {
+    {
+      std::lock_guard lock(mu_);
+      if (stop_ || pending_.has_value() || sending_) return;
+      pending_ = state;
+      pending_time_ = simulated_time;
+    }
+    cv_.notify_all();
+  }
+  // Drops a state not yet sent and cancels one being sent: the run is over.
+  void Stop() {
+    {
+      std::lock_guard lock(mu_);
+      stop_ = true;
+      pending_.reset();
+      if (context_ != nullptr) context_->TryCancel();
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  int sent() {
+    std::lock_guard lock(mu_);
+    return sent_;
+  }
+
+ private:
+  void Loop() {
+    std::unique_lock lock(mu_);
+    while (true) {
+      cv_.wait(lock, [this] { return stop_ || pending_.has_value(); });
+      if (stop_) return;
+      std::string state = std::move(*pending_);
+      pending_.reset();
+      const double t = pending_time_;
+      sending_ = true;
+      grpc::ClientContext ctx;
+      ctx.set_deadline(Deadline(300));
+      context_ = &ctx;
+      lock.unlock();
+      const auto t0 = Clock::now();
+      const grpc::Status s = Upload(&ctx, state, t);
+      const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      lock.lock();
+      context_ = nullptr;
+      sending_ = false;
+      if (s.ok()) {
+        ++sent_;
+        Log(LogLevel::kInfo, "checkpoint_uploaded",
+            {{"job", job_id_},
+             {"simulated_time_s", Number(t)},
+             {"bytes", std::to_string(state.size())},
+             {"seconds", Number(seconds)}});
+      } else if (!stop_) {
+        // Not fatal: the run goes on, and a lost lease shows in the next heartbeat.
+        Log(LogLevel::kWarn, "checkpoint_upload_failed",
+            {{"job", job_id_},
+             {"simulated_time_s", Number(t)},
+             {"code", std::to_string(static_cast<int>(s.error_code()))},
+             {"error", s.error_message()}});
+      }
+    }
+  }
+
+  grpc::Status Upload(grpc::ClientContext* ctx, const std::string& state, double simulated_time) {
+    v1::UploadCheckpointResponse reply;
+    std::unique_ptr<grpc::ClientWriter<v1::CheckpointChunk>> writer(stub_->UploadCheckpoint(ctx, &reply));
+    v1::CheckpointChunk header;
+    v1::CheckpointHeader* h = header.mutable_header();
+    h->set_worker_id(worker_id_);
+    h->set_job_id(job_id_);
+    h->set_lease_token(token_);
+    h->set_size(state.size());
+    h->set_simulated_time(simulated_time);
+    h->set_engine_version(engine::kEngineVersion);
+    h->set_checksum(engine::StateChecksum(state));
+    h->set_state_format_version(static_cast<int>(engine::kStateFormatVersion));
+    bool ok = writer->Write(header);
+    for (size_t at = 0; ok && at < state.size(); at += kChunkBytes) {
+      v1::CheckpointChunk chunk;
+      chunk.set_data(state.data() + at, std::min(kChunkBytes, state.size() - at));
+      ok = writer->Write(chunk);
+    }
+    writer->WritesDone();
+    return writer->Finish();
+  }
+
+  v1::CheckpointService::Stub* const stub_;
+  const std::string worker_id_, job_id_, token_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::optional<std::string> pending_;  // guarded by mu_
+  double pending_time_ = 0.0;
+  bool sending_ = false;
+  bool stop_ = false;
+  int sent_ = 0;
+  grpc::ClientContext* context_ = nullptr;  // the upload in flight, for Stop
+  std::thread thread_;
+};
+
+// Collects the engine's progress for the heartbeat thread, carries its stop request back,
+// and decides when the engine hands out a checkpoint.
 class JobObserver : public engine::RunObserver {
  public:
-  explicit JobObserver(const std::atomic<bool>& process_stop) : process_stop_(process_stop) {}
+  JobObserver(const std::atomic<bool>& process_stop, double checkpoint_seconds, CheckpointUploader* uploader)
+      : process_stop_(process_stop),
+        uploader_(uploader),
+        interval_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(checkpoint_seconds))),
+        enabled_(checkpoint_seconds > 0.0 && uploader != nullptr),
+        next_checkpoint_(Clock::now() + interval_) {}
   void OnProgress(const engine::RunProgress& p) override {
     std::lock_guard<std::mutex> lock(mu_);
     latest_ = p;
   }
   bool ShouldStop() override { return stop_.load() || process_stop_.load(); }
+  // Polled by the engine after every step: cheap unless the interval has passed.
+  bool ShouldCheckpoint() override {
+    if (!enabled_ || ShouldStop()) return false;
+    const Clock::time_point now = Clock::now();
+    if (now < next_checkpoint_ || uploader_->Busy()) return false;
+    next_checkpoint_ = now + interval_;
+    return true;
+  }
+  void OnCheckpoint(const std::string& state, double simulated_time) override {
+    uploader_->Offer(state, simulated_time);
+  }
   engine::RunProgress Latest() {
     std::lock_guard<std::mutex> lock(mu_);
     return latest_;
@@ -54,6 +201,10 @@ class JobObserver : public engine::RunObserver {
 
  private:
   const std::atomic<bool>& process_stop_;
+  CheckpointUploader* const uploader_;
+  const Clock::duration interval_;
+  const bool enabled_;
+  Clock::time_point next_checkpoint_;
   std::atomic<bool> stop_{false};
   std::mutex mu_;
   engine::RunProgress latest_;
@@ -65,12 +216,15 @@ void FillProgress(const engine::RunProgress& p, v1::Progress* out) {
   out->set_step_index(p.step_index);
   out->set_step_count(p.step_count);
   out->set_eta_seconds(p.fraction > 0.0 ? p.elapsed_seconds * (1.0 - p.fraction) / p.fraction : -1.0);
+  out->set_sphere_steps_per_second(p.elapsed_seconds > 0.0 ? static_cast<double>(p.sphere_steps) / p.elapsed_seconds : 0.0);
 }
 
 }  // namespace
 
 WorkerLoop::WorkerLoop(std::shared_ptr<grpc::Channel> channel, WorkerOptions options)
-    : stub_(v1::WorkerService::NewStub(channel)), options_(std::move(options)) {}
+    : stub_(v1::WorkerService::NewStub(channel)),
+      checkpoints_(v1::CheckpointService::NewStub(channel)),
+      options_(std::move(options)) {}
 
 int WorkerLoop::Run() {
   int done = 0;
@@ -88,8 +242,8 @@ int WorkerLoop::Run() {
     const grpc::Status status = stub_->LeaseJob(&ctx, request, &response);
     if (!status.ok() || !response.leased()) {
       if (!status.ok() && status.error_code() != grpc::StatusCode::UNAVAILABLE) {
-        std::fprintf(stderr, "sorter-worker %s: LeaseJob: %s\n", options_.worker_id.c_str(),
-                     status.error_message().c_str());
+        Log(LogLevel::kWarn, "lease_failed",
+            {{"code", std::to_string(static_cast<int>(status.error_code()))}, {"error", status.error_message()}});
       }
       // Sleep in small slices so that Stop() is honoured promptly.
       const auto until = Clock::now() + std::chrono::milliseconds(static_cast<int64_t>(idle * 1000));
@@ -104,10 +258,73 @@ int WorkerLoop::Run() {
   return done;
 }
 
+bool WorkerLoop::DownloadCheckpoint(const v1::Job& job, const std::string& token, std::string* state) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(Deadline(300));
+  v1::DownloadCheckpointRequest req;
+  req.set_worker_id(options_.worker_id);
+  req.set_job_id(job.id());
+  req.set_lease_token(token);
+  std::unique_ptr<grpc::ClientReader<v1::CheckpointChunk>> reader(checkpoints_->DownloadCheckpoint(&ctx, req));
+  v1::CheckpointChunk chunk;
+  v1::CheckpointHeader header;
+  bool have_header = false;
+  std::string problem;
+  std::string bytes;
+  while (reader->Read(&chunk)) {
+    if (chunk.has_header()) {
+      if (have_header) problem = "a second header";
+      header = chunk.header();
+      have_header = true;
+      bytes.reserve(static_cast<size_t>(std::min<uint64_t>(header.size(), uint64_t{1} << 30)));
+      continue;
+    }
+    if (!have_header) problem = "data before the header";
+    if (problem.empty() && chunk.data().size() > header.size() - bytes.size()) problem = "more data than announced";
+    if (problem.empty()) bytes += chunk.data();
+  }
+  const grpc::Status s = reader->Finish();
+  if (!s.ok()) {
+    Log(s.error_code() == grpc::StatusCode::NOT_FOUND ? LogLevel::kInfo : LogLevel::kWarn, "checkpoint_unavailable",
+        {{"job", job.id()},
+         {"code", std::to_string(static_cast<int>(s.error_code()))},
+         {"error", s.error_message()},
+         {"action", "starting from scratch"}});
+    return false;
+  }
+  if (problem.empty() && (!have_header || bytes.size() != header.size())) problem = "incomplete";
+  if (problem.empty() && engine::StateChecksum(bytes) != header.checksum()) problem = "checksum mismatch";
+  if (problem.empty() && header.engine_version() != engine::kEngineVersion) {
+    // A state is bit-compatible only with the engine that wrote it.
+    problem = "written by engine " + header.engine_version() + ", this is " + engine::kEngineVersion;
+  }
+  if (!problem.empty()) {
+    Log(LogLevel::kWarn, "checkpoint_unusable",
+        {{"job", job.id()}, {"reason", problem}, {"action", "starting from scratch"}});
+    return false;
+  }
+  Log(LogLevel::kInfo, "checkpoint_downloaded",
+      {{"job", job.id()},
+       {"from_attempt", std::to_string(header.attempt())},
+       {"simulated_time_s", Number(header.simulated_time())},
+       {"bytes", std::to_string(bytes.size())}});
+  *state = std::move(bytes);
+  return true;
+}
+
 bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
   const v1::Job& job = lease.job();
   const std::string& token = lease.lease_token();
-  JobObserver observer(stop_);
+  Log(LogLevel::kInfo, "job_started",
+      {{"job", job.id()},
+       {"kind", job.run_kind()},
+       {"attempt", std::to_string(job.attempts())},
+       {"has_checkpoint", lease.has_checkpoint() ? "yes" : "no"}});
+  std::string resume_state;
+  if (lease.has_checkpoint()) DownloadCheckpoint(job, token, &resume_state);
+
+  CheckpointUploader uploader(checkpoints_.get(), options_.worker_id, job.id(), token);
+  JobObserver observer(stop_, options_.checkpoint_seconds, &uploader);
   std::atomic<bool> cancel_requested{false}, lease_lost{false}, finished{false};
   std::atomic<int> stage{v1::JOB_STAGE_SIMULATING};
   std::mutex wake_mu;
@@ -141,14 +358,32 @@ bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
 
   const std::string file = options_.scratch_dir + "/" + job.id() + "-a" + std::to_string(job.attempts()) + ".h5";
   RunRequest request{job.id(), file, options_.threads};
+  request.resume_state = std::move(resume_state);
+  RunReport report;
+  request.report = &report;
+  const auto t0 = Clock::now();
   v1::Results results;
   const Status run = RunScenario(job.spec().scenario(), request, observer, &results);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  uploader.Stop();
   stage.store(v1::JOB_STAGE_WRITING_RESULTS);
+  if (!report.resume_refused.empty()) {
+    Log(LogLevel::kWarn, "resume_refused",
+        {{"job", job.id()}, {"reason", report.resume_refused}, {"action", "ran from scratch"}});
+  }
+  Log(LogLevel::kInfo, "job_run_finished",
+      {{"job", job.id()},
+       {"status", run.ok() ? "ok" : run.ToString()},
+       {"wall_s", Number(wall)},
+       {"resumed", report.resumed ? "yes" : "no"},
+       {"resumed_at_s", Number(report.resumed_at)},
+       {"resumed_step", std::to_string(report.resumed_step)},
+       {"step_count", std::to_string(report.step_count)},
+       {"checkpoints_uploaded", std::to_string(uploader.sent())}});
 
   bool reported = false;
   if (lease_lost.load()) {
-    std::fprintf(stderr, "sorter-worker %s: lease of %s lost; result dropped\n", options_.worker_id.c_str(),
-                 job.id().c_str());
+    Log(LogLevel::kWarn, "lease_lost", {{"job", job.id()}, {"action", "result dropped"}});
   } else if (run.ok()) {
     grpc::ClientContext ctx;
     ctx.set_deadline(Deadline(600));
@@ -161,7 +396,7 @@ bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
     header.mutable_header()->set_file_size(std::filesystem::file_size(file));
     bool ok = writer->Write(header);
     std::ifstream in(file, std::ios::binary);
-    std::string buffer(1 << 20, '\0');
+    std::string buffer(kChunkBytes, '\0');
     while (ok && in) {
       in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
       const std::streamsize n = in.gcount();
@@ -173,12 +408,16 @@ bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
     writer->WritesDone();
     const grpc::Status s = writer->Finish();
     if (!s.ok()) {
-      std::fprintf(stderr, "sorter-worker %s: CompleteJob %s: %s\n", options_.worker_id.c_str(), job.id().c_str(),
-                   s.error_message().c_str());
+      Log(LogLevel::kWarn, "complete_failed",
+          {{"job", job.id()}, {"code", std::to_string(static_cast<int>(s.error_code()))}, {"error", s.error_message()}});
+    } else {
+      Log(LogLevel::kInfo, "job_completed", {{"job", job.id()}});
     }
     reported = s.ok();
   } else if (run.code() == Status::Code::kCancelled && !cancel_requested.load()) {
-    // Stopped by our own shutdown: say nothing; the lease lapses and the job is re-queued.
+    // Stopped by our own shutdown: say nothing; the lease lapses and the job is re-queued
+    // (and resumes from its last checkpoint).
+    Log(LogLevel::kInfo, "job_abandoned", {{"job", job.id()}, {"reason", "worker stopping"}});
   } else {
     v1::FailJobRequest fail;
     fail.set_worker_id(options_.worker_id);
@@ -190,7 +429,10 @@ bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
     v1::FailJobResponse reply;
     grpc::ClientContext ctx;
     ctx.set_deadline(Deadline(10));
-    reported = stub_->FailJob(&ctx, fail, &reply).ok();
+    const grpc::Status s = stub_->FailJob(&ctx, fail, &reply);
+    Log(fail.cancelled() ? LogLevel::kInfo : LogLevel::kWarn, fail.cancelled() ? "job_cancelled" : "job_failed",
+        {{"job", job.id()}, {"error", run.ToString()}, {"reported", s.ok() ? "yes" : s.error_message()}});
+    reported = s.ok();
   }
 
   finished.store(true);

@@ -7,6 +7,15 @@
 // the latest progress every `heartbeat_seconds` and turns "cancel requested" or "lease
 // lost" answers into a stop flag the engine polls, so a cancel takes effect within a
 // heartbeat plus one optimiser generation (well under a second).
+//
+// Checkpoints (docs/checkpoints.md): a lease with has_checkpoint first downloads the
+// job's checkpoint (CheckpointService) and the run resumes from it. While a run goes, the
+// engine is asked for its state every `checkpoint_seconds` of wall time; an uploader
+// thread per job sends it (CheckpointService.UploadCheckpoint, fenced by the lease token)
+// while the engine runs on. A state is taken only when the previous one has been sent, so
+// a slow link delays checkpoints rather than piling them up.
+//
+// Logs: structured lines (rpc/structured_log.h), one event each.
 #pragma once
 
 #include <grpcpp/grpcpp.h>
@@ -15,6 +24,7 @@
 #include <memory>
 #include <string>
 
+#include "sorter/v1/checkpoint_service.grpc.pb.h"
 #include "sorter/v1/worker_service.grpc.pb.h"
 
 namespace sorter::worker {
@@ -26,6 +36,7 @@ struct WorkerOptions {
   int max_jobs = 0;                 // stop after this many jobs; 0 = never
   double idle_poll_seconds = 0.2;   // wait between leases when the queue is empty (doubles to 2 s)
   double heartbeat_seconds = 0.25;
+  double checkpoint_seconds = 60;   // wall time between checkpoints of a run; 0 = none
 };
 
 class WorkerLoop {
@@ -38,8 +49,11 @@ class WorkerLoop {
 
  private:
   bool ProcessJob(const v1::LeaseJobResponse& lease);
+  // The job's checkpoint into *state, or false (logged) when there is none to use.
+  bool DownloadCheckpoint(const v1::Job& job, const std::string& token, std::string* state);
 
   std::unique_ptr<v1::WorkerService::Stub> stub_;
+  std::unique_ptr<v1::CheckpointService::Stub> checkpoints_;
   WorkerOptions options_;
   std::atomic<bool> stop_{false};
 };

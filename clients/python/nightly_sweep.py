@@ -4,6 +4,10 @@ for it, writes a dated report and compares it with the previous night's.
 
     nightly_sweep.py --server HOST:PORT [--scenario scenarios/seed_sweep_section6.json]
                      [--reports reports/nightly] [--threshold 0.05] [--date YYYY-MM-DD]
+                     [--token TOKEN] [--tls-ca CA.pem [--tls-server-name NAME]]
+
+--server, --token and --tls-ca default to $SORTER_SERVER, $SORTER_TOKEN and $SORTER_TLS_CA
+(as for sorterctl), which is how the Kubernetes CronJob passes them (docker/k8s/).
 
 writes REPORTS/DATE/ with sweep.csv (the sweep table), tnr_tpr.png (TNR and TPR with
 their Wilson 95 % intervals over belt velocity, one line per mass flow / valve mode /
@@ -103,8 +107,12 @@ def write_html(path, date, job, rows, previous, regressions, notes, threshold):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--server", default="127.0.0.1:50051")
+    p.add_argument("--server", default=os.environ.get("SORTER_SERVER") or "127.0.0.1:50051",
+                   help="HOST:PORT of sorterd (default $SORTER_SERVER, else 127.0.0.1:50051)")
     p.add_argument("--token", default=os.environ.get("SORTER_TOKEN"), help="bearer token (default $SORTER_TOKEN)")
+    p.add_argument("--tls-ca", default=os.environ.get("SORTER_TLS_CA") or None,
+                   help="PEM of the CA that signed the server certificate: connect with TLS (default $SORTER_TLS_CA)")
+    p.add_argument("--tls-server-name", default=None, help="name to check in the server certificate")
     p.add_argument("--scenario", default=os.path.join(REPO, "scenarios", "seed_sweep_section6.json"))
     p.add_argument("--reports", default=os.path.join(REPO, "reports", "nightly"))
     p.add_argument("--threshold", type=float, default=0.05, help="largest allowed fall of a rate (absolute)")
@@ -117,7 +125,8 @@ def main(argv=None):
         return 1
 
     try:
-        with SorterClient(args.server, token=args.token) as client:
+        with SorterClient(args.server, token=args.token or "", tls_ca=args.tls_ca or "",
+                          tls_server_name=args.tls_server_name) as client:
             job = client.submit(args.scenario, label=f"nightly {args.date}",
                                 request_id=args.request_id or f"nightly-{args.date}")
             print(f"sweep {job.id} submitted", file=sys.stderr)

@@ -79,6 +79,7 @@ int RunSubmit(Stub& stub, const GlobalOptions& global, const SubmitOptions& opti
   if (options.label) request.mutable_spec()->set_label(*options.label);
   // One id for all of gRPC's retries of this call: a repeated request returns the first job.
   request.set_request_id(options.request_id.empty() ? RandomRequestId() : options.request_id);
+  request.set_skip_cache(options.no_cache);
 
   grpc::ClientContext context;
   SetDeadline(context, global);
@@ -88,7 +89,11 @@ int RunSubmit(Stub& stub, const GlobalOptions& global, const SubmitOptions& opti
 
   const bool json = options.format == Format::kJson;
   std::ostream& human = json ? console.err : console.out;
-  human << "job " << job.id() << " queued\n" << std::flush;
+  if (!job.cached_from().empty()) {
+    human << "job " << job.id() << " served from the result cache (" << job.cached_from() << ")\n" << std::flush;
+  } else {
+    human << "job " << job.id() << " queued\n" << std::flush;
+  }
   if (!options.watch && !options.results) {
     if (json) console.out << ToJson(job);
     return exit_code::kOk;
@@ -179,6 +184,18 @@ int RunCancel(Stub& stub, const GlobalOptions& global, const std::string& id, co
   console.out << "job " << job.id() << " " << v1::JobState_Name(job.state());
   if (!IsTerminal(job.state()) && job.cancel_requested()) console.out << " (cancel requested)";
   console.out << '\n';
+  return exit_code::kOk;
+}
+
+int RunRetry(Stub& stub, const GlobalOptions& global, const std::string& id, const Console& console) {
+  grpc::ClientContext context;
+  SetDeadline(context, global);
+  v1::RetryJobRequest request;
+  request.set_id(id);
+  v1::Job job;
+  const grpc::Status status = stub.RetryJob(&context, request, &job);
+  if (!status.ok()) return ReportRpcError(console.err, "RetryJob", status);
+  console.out << "job " << job.id() << " " << v1::JobState_Name(job.state()) << '\n';
   return exit_code::kOk;
 }
 

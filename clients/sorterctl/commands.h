@@ -30,10 +30,12 @@ struct SubmitOptions {
   std::optional<std::string> label;    // overrides the file's
   bool watch = false;
   bool results = false;                // print the results once SUCCEEDED; implies watch
+  bool no_cache = false;               // run even if an identical job already succeeded
   Format format = Format::kTable;
 };
 
-// In table format prints "job <id> queued" (then the watch's final line and the result
+// In table format prints "job <id> queued" (or, for a result-cache hit, "job <id> served
+// from the result cache (jobs/<source>)"; then the watch's final line and the result
 // tables). A sweep's bar follows its points ("12/40 points done"); with --results its table
 // is printed also when some points failed or it was cancelled. In json format stdout holds a single JSON document (the results with --results,
 // else the last Job) and the human-readable lines go to stderr.
@@ -59,6 +61,9 @@ std::string BuildListFilter(std::string_view state, std::string_view kind);
 int RunList(Stub& stub, const GlobalOptions& global, const ListOptions& options, const Console& console);
 
 int RunCancel(Stub& stub, const GlobalOptions& global, const std::string& id, const Console& console);
+
+// RetryJob: queues a DEAD_LETTER or FAILED job again; prints "job <id> JOB_STATE_QUEUED".
+int RunRetry(Stub& stub, const GlobalOptions& global, const std::string& id, const Console& console);
 
 int RunResults(Stub& stub, const GlobalOptions& global, const std::string& id, Format format, const Console& console);
 

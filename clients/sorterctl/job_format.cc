@@ -33,7 +33,8 @@ std::string StripPrefix(const std::string& name, std::string_view prefix) {
 }  // namespace
 
 bool IsTerminal(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED || state == v1::JOB_STATE_CANCELLED;
+  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED || state == v1::JOB_STATE_CANCELLED ||
+         state == v1::JOB_STATE_DEAD_LETTER;
 }
 
 std::string ShortStateName(v1::JobState state) { return StripPrefix(v1::JobState_Name(state), "JOB_STATE_"); }
@@ -64,9 +65,11 @@ std::string FormatFinalLine(const v1::Job& job) {
   char duration[32];
   std::snprintf(duration, sizeof duration, "%.1f", JobDurationSeconds(job));
   std::string line = "job " + job.id() + " " + v1::JobState_Name(job.state()) + " in " + duration + " s";
-  if (job.state() == v1::JOB_STATE_FAILED && job.has_error()) {
+  if ((job.state() == v1::JOB_STATE_FAILED || job.state() == v1::JOB_STATE_DEAD_LETTER) && job.has_error()) {
     line += ": " + StatusCodeName(job.error().code()) + ": " + job.error().message();
   }
+  if (job.state() == v1::JOB_STATE_DEAD_LETTER) line += " (sorterctl retry " + job.id() + " queues it again)";
+  if (!job.cached_from().empty()) line += " (from the result cache: " + job.cached_from() + ")";
   return line;
 }
 
@@ -85,6 +88,12 @@ std::string FormatJobDetails(const v1::Job& job) {
       {"ended", FormatTimestamp(job.end_time())},
       {"attempts", std::to_string(job.attempts())},
   };
+  if (job.lost_worker_attempts() > 0 || job.failed_run_attempts() > 0) {
+    rows.emplace_back("retries", std::to_string(job.lost_worker_attempts()) + " lost worker, " +
+                                     std::to_string(job.failed_run_attempts()) + " failed run");
+  }
+  if (job.has_not_before()) rows.emplace_back("next try", FormatTimestamp(job.not_before()));
+  if (!job.cached_from().empty()) rows.emplace_back("cached from", job.cached_from());
   if (!job.parent().empty()) rows.emplace_back("sweep", job.parent() + ", point " + std::to_string(job.point_index()));
   if (!job.result_file().empty()) rows.emplace_back("result file", job.result_file());
   if (job.has_error()) rows.emplace_back("error", StatusCodeName(job.error().code()) + ": " + job.error().message());

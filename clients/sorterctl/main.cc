@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   submit_cmd->add_option("--label", submit.label, "Free-text label");
   submit_cmd->add_flag("--watch", submit.watch, "Follow the job until it ends");
   submit_cmd->add_flag("--results", submit.results, "Print the results when it succeeded (implies --watch)");
+  submit_cmd->add_flag("--no-cache", submit.no_cache,
+                       "Run the job even if an identical one (same scenario and engine version) already succeeded");
   submit_cmd->add_option("--format", format, "Output format")->check(table_json)->capture_default_str();
   submit_cmd->callback([&] {
     submit.format = cli::ParseFormat(format);
@@ -86,6 +88,11 @@ int main(int argc, char** argv) {
   CLI::App* cancel_cmd = app.add_subcommand("cancel", "Cancel a job");
   cancel_cmd->add_option("id", id, "Job id")->required();
   cancel_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunCancel(stub, global, id, console); }; });
+
+  CLI::App* retry_cmd =
+      app.add_subcommand("retry", "Queue a dead-lettered or failed job again (its retry counters start from zero)");
+  retry_cmd->add_option("id", id, "Job id")->required();
+  retry_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunRetry(stub, global, id, console); }; });
 
   CLI::App* results_cmd =
       app.add_subcommand("results", "Print the results of a succeeded job (of a sweep: once it ended)");

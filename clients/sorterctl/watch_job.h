@@ -16,7 +16,7 @@ struct WatchOutcome {
   v1::Job job;            // the last state received
 };
 
-// 0 SUCCEEDED, 1 FAILED, 3 CANCELLED (any other state: 1).
+// 0 SUCCEEDED, 1 FAILED or DEAD_LETTER, 3 CANCELLED (any other state: 1).
 int ExitCodeForJob(const v1::Job& job);
 
 // Reads the WatchJob stream to its end (no deadline), drawing the progress on console.err

@@ -22,21 +22,70 @@ function h(tag, attrs, ...children) {
 async function api(path) {
   const res = await fetch("/api/v1/" + path, { headers: authHeaders() });
   const body = await res.json();
+  if (res.status === 401) {
+    showTokenState();
+    const el = document.getElementById("token");
+    if (el) el.focus();
+    throw new Error(sessionStorage.getItem(TOKEN_KEY)
+      ? "the token was not accepted by this server; enter another one above"
+      : "this server needs a bearer token: enter your tenant's token above");
+  }
   if (!res.ok) throw new Error((body.error && body.error.message) || res.statusText);
   return body;
 }
 
-// A bearer token kept in the page's storage (?token=... once) is sent like gRPC's.
+// ---- bearer token ------------------------------------------------------------------------
+// The tenant's token is typed into the header's field (or given once as ?token=..., which
+// is then removed from the address bar and history) and kept in this tab's sessionStorage
+// only: it is gone when the tab closes, and other tabs and sites never see it. Every API
+// call sends it as "Authorization: Bearer <token>", which sorterd forwards to gRPC as the
+// same metadata sorterctl sends (server/http_api.h).
+const TOKEN_KEY = "sorter.token";
+
 function authHeaders() {
-  const fromUrl = new URLSearchParams(location.search).get("token");
-  if (fromUrl) sessionStorage.setItem("token", fromUrl);
-  const token = sessionStorage.getItem("token");
+  const token = sessionStorage.getItem(TOKEN_KEY);
   return token ? { Authorization: "Bearer " + token } : {};
+}
+
+function setToken(token) {
+  token = (token || "").trim();
+  if (token) sessionStorage.setItem(TOKEN_KEY, token); else sessionStorage.removeItem(TOKEN_KEY);
+  showTokenState();
+}
+
+function showTokenState() {
+  const state = document.getElementById("token-state");
+  if (state) state.textContent = sessionStorage.getItem(TOKEN_KEY) ? "token set" : "no token";
+}
+
+function setUpTokenForm() {
+  const params = new URLSearchParams(location.search);
+  if (params.has("token")) {
+    setToken(params.get("token"));
+    params.delete("token");
+    const q = params.toString();
+    history.replaceState(null, "", location.pathname + (q ? "?" + q : "") + location.hash);
+  }
+  const form = document.getElementById("auth");
+  if (!form) return;
+  form.addEventListener("submit", (e) => {
+    e.preventDefault();
+    const input = document.getElementById("token");
+    setToken(input.value);
+    input.value = "";
+    route();
+  });
+  document.getElementById("token-forget").addEventListener("click", () => { setToken(""); route(); });
+  showTokenState();
 }
 
 const num = (v) => (v === "NaN" || v === undefined || v === null ? NaN : Number(v));
 const pct = (v) => (Number.isFinite(v) ? (100 * v).toFixed(1) + " %" : "n/a");
 const short = (s) => s.replace(/^JOB_STATE_|^JOB_STAGE_/, "");
+// DEAD_LETTER (retries used up; `sorterctl retry ID` queues it again) has its own colour.
+const STATE_COLOURS = { DEAD_LETTER: "#6a1b9a" };
+const stateAttrs = (s, extra) => Object.assign({ class: "state state-" + short(s) },
+  STATE_COLOURS[short(s)] ? { style: "color:" + STATE_COLOURS[short(s)] } : {}, extra || {});
 const setStatus = (t) => { document.getElementById("status").textContent = t; };
 
 function figure(svg, caption) { return h("figure", {}, svg, h("figcaption", {}, caption)); }
@@ -55,14 +104,14 @@ async function showJobs(view, params) {
     return h("tr", { "data-job": j.id },
       h("td", {}, h("a", { href: "#/jobs/" + j.id }, j.id)),
       h("td", {}, j.runKind), h("td", {}, (j.spec && j.spec.label) || (j.spec && j.spec.scenario && j.spec.scenario.name) || ""),
-      h("td", { class: "state state-" + short(j.state) }, short(j.state)),
+      h("td", stateAttrs(j.state), short(j.state)),
       h("td", {}, short(j.stage)),
       h("td", {}, h("span", { class: "progress", title: pct(fraction) }, h("div", { style: `width:${100 * fraction}%` })),
         " " + (100 * fraction).toFixed(0) + " %"),
       h("td", {}, (j.progress && j.progress.detail) || (j.error && j.error.message) || ""),
       h("td", {}, j.createTime ? j.createTime.replace("T", " ").replace(/\..*Z$/, "Z") : ""));
   });
-  const select = h("select", { id: "filter" }, ["", "state=RUNNING", "state=QUEUED", "state=SUCCEEDED", "state=FAILED",
+  const select = h("select", { id: "filter" }, ["", "state=RUNNING", "state=QUEUED", "state=SUCCEEDED", "state=FAILED", "state=DEAD_LETTER",
     "kind=sorting", "kind=sweep", "kind=adjustment", "kind=transport"].map((f) => {
     const o = h("option", { value: f }, f || "all jobs");
     if (f === filter) o.selected = true;
@@ -87,7 +136,7 @@ async function showJobs(view, params) {
 async function showJob(view, id) {
   const job = await api("jobs/" + encodeURIComponent(id));
   const fraction = num(job.progress && job.progress.fraction) || 0;
-  const head = [h("h1", {}, `Job ${job.id} · ${job.runKind} · `, h("span", { class: "state state-" + short(job.state), id: "job-state" }, short(job.state))),
+  const head = [h("h1", {}, `Job ${job.id} · ${job.runKind} · `, h("span", stateAttrs(job.state, { id: "job-state" }), short(job.state))),
     h("div", {}, h("span", { class: "progress" }, h("div", { style: `width:${100 * fraction}%` })), ` ${(100 * fraction).toFixed(0)} % `,
       (job.progress && job.progress.detail) || "", job.error ? h("span", { class: "error" }, " " + job.error.message) : "")];
   if (job.state === "JOB_STATE_QUEUED" || job.state === "JOB_STATE_RUNNING") {
@@ -305,4 +354,5 @@ async function route() {
 }
 
 window.addEventListener("hashchange", route);
+setUpTokenForm();
 route();

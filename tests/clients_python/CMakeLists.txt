@@ -24,6 +24,9 @@ if(TARGET sorterd AND TARGET sorter_python_stubs)
     "SORTER_CLIENTS=${PROJECT_SOURCE_DIR}/clients/python")
   add_test(NAME python_sorter_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sorter_client_test.py)
   add_test(NAME python_nightly_regression COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/nightly_regression_test.py)
-  set_tests_properties(python_sorter_client python_nightly_regression PROPERTIES TIMEOUT 120
+  # Bearer tokens from the Python client (gRPC metadata, HTTP header, $SORTER_TOKEN) and
+  # the dashboard (headless Chromium when installed) against sorterd --auth-config.
+  add_test(NAME python_auth_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/auth_client_test.py)
+  set_tests_properties(python_sorter_client python_nightly_regression python_auth_client PROPERTIES TIMEOUT 120
     ENVIRONMENT "${_sorter_py_env}")
 endif()

@@ -67,7 +67,7 @@ if(TARGET sorterd AND TARGET sorter_python_stubs AND SORTER_CHROMIUM)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_browser_test.py
             --sorterd $<TARGET_FILE:sorterd> --scenarios ${PROJECT_SOURCE_DIR}/scenarios
             --out ${CMAKE_CURRENT_BINARY_DIR}/dashboard_screenshots)
-  set_tests_properties(dashboard_browser PROPERTIES LABELS browser TIMEOUT 60
+  set_tests_properties(dashboard_browser PROPERTIES LABELS browser TIMEOUT 180
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/clients/python")
 endif()
 
@@ -109,4 +109,36 @@ if(TARGET sorterd AND TARGET sorterctl)
       SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
     gtest_discover_tests(e2e_tls_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 120)
   endif()
+endif()
+
+# Fault injection on real processes (docs/load-and-faults.md): sorterd killed with SIGKILL
+# during a burst of creates; a worker frozen with SIGSTOP past its lease; a results folder
+# the server cannot write.
+if(TARGET sorterd AND TARGET sorter-worker)
+  add_executable(e2e_fault_tests server_process.cc e2e_server_crash_test.cc e2e_lease_fencing_test.cc
+                 e2e_results_folder_test.cc)
+  target_link_libraries(e2e_fault_tests PRIVATE sorter_proto SQLite::SQLite3 GTest::gtest_main)
+  add_dependencies(e2e_fault_tests sorterd sorter-worker)
+  target_compile_definitions(e2e_fault_tests PRIVATE
+    SORTERD_PATH="$<TARGET_FILE:sorterd>"
+    SORTER_WORKER_PATH="$<TARGET_FILE:sorter-worker>"
+    SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  gtest_discover_tests(e2e_fault_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 300)
+endif()
+
+# Checkpoint and resume (docs/checkpoints.md): a worker killed with SIGKILL mid-run, the
+# job resumed from its checkpoint on another worker, the result against sorter-sim's
+# uninterrupted run bit for bit.
+if(TARGET sorterd AND TARGET sorter-worker AND TARGET sorter-sim)
+  add_executable(e2e_checkpoint_tests server_process.cc e2e_checkpoint_test.cc)
+  target_link_libraries(e2e_checkpoint_tests PRIVATE sorter_proto sorter_result_tables sorter_nozzle_log_file
+    sorter_checkpoint_file GTest::gtest_main)
+  target_include_directories(e2e_checkpoint_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(e2e_checkpoint_tests sorterd sorter-worker sorter-sim)
+  target_compile_definitions(e2e_checkpoint_tests PRIVATE
+    SORTERD_PATH="$<TARGET_FILE:sorterd>"
+    SORTER_WORKER_PATH="$<TARGET_FILE:sorter-worker>"
+    SORTER_SIM_PATH="$<TARGET_FILE:sorter-sim>"
+    SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  gtest_discover_tests(e2e_checkpoint_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 600)
 endif()

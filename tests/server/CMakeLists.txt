@@ -13,7 +13,8 @@ add_executable(server_tests
   job_convert_test.cc
   job_events_test.cc
   sorter_service_test.cc
-  worker_service_test.cc)
+  worker_service_test.cc
+  job_lifecycle_test.cc)
 target_link_libraries(server_tests PRIVATE sorter_server_lib server_test_proto GTest::gtest_main Threads::Threads)
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 30)
 # The example scenarios in scenarios/ are validated as part of the tests.
@@ -53,7 +54,7 @@ gtest_discover_tests(list_activations_tests DISCOVERY_TIMEOUT 30)
 
 # The HTTP/JSON API and dashboard listener (server/http_*.h): the API on the real service,
 # the listener over a real socket.
-add_executable(http_api_tests http_status_test.cc http_api_test.cc http_server_test.cc)
+add_executable(http_api_tests http_status_test.cc http_api_test.cc http_server_test.cc http_metrics_test.cc)
 target_link_libraries(http_api_tests PRIVATE sorter_server_lib sorter_http_lib GTest::gtest_main Threads::Threads)
 gtest_discover_tests(http_api_tests DISCOVERY_TIMEOUT 30)
 

@@ -115,9 +115,9 @@ TEST(JobQuotas, MeasuresTheExampleScenarios) {
 TEST(JobQuotas, NoQuotasNeedNoStore) {
   Tenant tenant;
   tenant.name = "local";
-  EXPECT_TRUE(CheckQuotas(nullptr, tenant, LoadScenario("small_sweep.json")).ok());
+  EXPECT_TRUE(CheckQuotas(tenant, LoadScenario("small_sweep.json")).ok());
   tenant.quotas.set_max_sweep_points(1);
-  const grpc::Status s = CheckQuotas(nullptr, tenant, LoadScenario("small_sweep.json"));
+  const grpc::Status s = CheckQuotas(tenant, LoadScenario("small_sweep.json"));
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_NE(s.error_message().find("quota max_sweep_points of tenant local: limit 1, this sweep has"),
             std::string::npos)

@@ -77,6 +77,49 @@ TEST(JobConvert, FailedJobCarriesGoogleRpcCode) {
   EXPECT_TRUE(job.has_end_time());
 }
 
+TEST(JobConvert, LifecycleFields) {
+  storage::JobRecord r = MakeRecord();
+  v1::Job job;
+  // A queued retry: its counters, when it may run, and the error of its last run.
+  r.attempts = 2;
+  r.lost_worker_attempts = 1;
+  r.failed_run_attempts = 1;
+  r.not_before_us = r.update_time_us + 5'000'000;
+  r.error_code = static_cast<int>(Status::Code::kIoError);
+  r.error_message = "disk full";
+  ASSERT_OK(ToApiJob(r, &job));
+  EXPECT_EQ(job.lost_worker_attempts(), 1);
+  EXPECT_EQ(job.failed_run_attempts(), 1);
+  EXPECT_EQ(TimeUtil::TimestampToMicroseconds(job.not_before()), r.not_before_us);
+  EXPECT_EQ(job.error().code(), 14);  // IoError is UNAVAILABLE
+  EXPECT_EQ(job.error().message(), "disk full");
+  // Running: no not_before, no error of the last run.
+  r.state = storage::JobState::kRunning;
+  ASSERT_OK(ToApiJob(r, &job));
+  EXPECT_FALSE(job.has_not_before());
+  EXPECT_FALSE(job.has_error());
+  // Dead letter: terminal, with its error.
+  r.state = storage::JobState::kDeadLetter;
+  r.error_message = "the run failed 3 times with a transient error";
+  ASSERT_OK(ToApiJob(r, &job));
+  EXPECT_EQ(job.state(), v1::JOB_STATE_DEAD_LETTER);
+  EXPECT_EQ(job.stage(), v1::JOB_STAGE_DONE);
+  EXPECT_EQ(job.error().message(), r.error_message);
+  // A wall-time stop reads DEADLINE_EXCEEDED, whatever Status code the store kept.
+  r.state = storage::JobState::kFailed;
+  r.stop_reason = storage::StopReason::kWallTime;
+  r.error_code = static_cast<int>(Status::Code::kUnavailable);
+  ASSERT_OK(ToApiJob(r, &job));
+  EXPECT_EQ(job.error().code(), 4);
+  // A cache hit names its source as a resource.
+  r = MakeRecord();
+  r.state = storage::JobState::kSucceeded;
+  r.cached_from = "jfedcba9876543210";
+  ASSERT_OK(ToApiJob(r, &job));
+  EXPECT_EQ(job.cached_from(), "jobs/jfedcba9876543210");
+  EXPECT_FALSE(job.has_error());
+}
+
 TEST(JobConvert, CorruptSpecIsCorruption) {
   storage::JobRecord r = MakeRecord();
   r.spec = "\xff\xff\xff";
@@ -138,6 +181,8 @@ TEST(JobFilterParse, Accepted) {
   EXPECT_EQ(f.kind, "adjustment");
   ASSERT_OK(ParseJobFilter("kind=adjustment and state=JOB_STATE_FAILED", &f));
   EXPECT_EQ(f.state, storage::JobState::kFailed);
+  ASSERT_OK(ParseJobFilter("state=dead_letter", &f));
+  EXPECT_EQ(f.state, storage::JobState::kDeadLetter);
 }
 
 TEST(JobFilterParse, RefusedWithGrammar) {

@@ -195,7 +195,10 @@ TEST_F(ListActivations, RequestErrorsHaveTheDocumentedCodes) {
 
 TEST_F(ListActivations, OnlySucceededSortingJobsHaveALog) {
   v1::ListActivationsResponse page;
-  const v1::Job queued = server_.Create(SortingSpec());
+  // Another scenario than the fixture's succeeded job, or it would come from the result cache.
+  v1::JobSpec other_spec = SortingSpec();
+  other_spec.mutable_scenario()->set_name("another sorting run");
+  const v1::Job queued = server_.Create(other_spec);
   const grpc::Status s = List(server_, queued.id(), 10, "", std::nullopt, &page);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
   EXPECT_NE(s.error_message().find("is JOB_STATE_QUEUED"), std::string::npos) << s.error_message();

@@ -137,6 +137,24 @@ TEST(SweepAggregation, SucceedsOnlyWhenEveryChildHasAResult) {
             "readable sorting result: the result holds no sorting tables");
 }
 
+TEST(SweepAggregation, ADeadLetteredPointCountsAsFailed) {
+  std::vector<SweepChildResult> children;
+  children.push_back(Child(0, JobState::kSucceeded));
+  children.back().result = Result(0.9, 0.8, 3);
+  children.push_back(Child(1, JobState::kDeadLetter));
+  children.back().record.error_code = static_cast<int>(Status::Code::kIoError);
+  children.back().record.error_message =
+      "the run failed 3 times with a transient error (max_failed_run_attempts = 3); last error: disk full";
+  const SweepAggregate a = AggregateSweep(Points(2), children, false);
+  EXPECT_EQ(a.state, JobState::kFailed);
+  EXPECT_EQ(a.error_code, static_cast<int>(Status::Code::kIoError));
+  EXPECT_EQ(a.message,
+            "1 of 2 points did not succeed (1 failed); first: point 1 (jobs/jc1) is dead-lettered: the run failed 3 "
+            "times with a transient error (max_failed_run_attempts = 3); last error: disk full");
+  EXPECT_EQ(a.table.rows(1).state(), "DEAD_LETTER");
+  EXPECT_TRUE(std::isnan(a.table.rows(1).tnr()));
+}
+
 TEST(SweepAggregation, ACancelledSweepIsCancelledWithItsTable) {
   std::vector<SweepChildResult> children;
   children.push_back(Child(0, JobState::kSucceeded));

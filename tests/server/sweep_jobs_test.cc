@@ -523,6 +523,7 @@ TEST(SweepJobs, AnExpiredLastChildFinishesTheSweep) {
   test::TestServerOptions options;
   options.lease = std::chrono::milliseconds(200);
   options.run_reaper = true;
+  options.retry.max_lost_worker_attempts = 3;
   TestServer server(options);
   v1::JobSpec spec = SmallSweep();
   spec.mutable_scenario()->mutable_sweep()->clear_valve_modes();  // 2 points
@@ -540,6 +541,128 @@ TEST(SweepJobs, AnExpiredLastChildFinishesTheSweep) {
   }
   EXPECT_EQ(p.state(), v1::JOB_STATE_FAILED);
   EXPECT_NE(p.error().message().find("lease expired"), std::string::npos) << p.error().message();
+  EXPECT_NE(p.error().message().find("is dead-lettered"), std::string::npos) << p.error().message();
+}
+
+// ---- the job lifecycle (docs/job-lifecycle.md) ---------------------------------------------
+
+grpc::Status CreateWith(TestServer& server, const v1::JobSpec& spec, bool skip_cache, v1::Job* job) {
+  grpc::ClientContext ctx;
+  v1::CreateJobRequest req;
+  *req.mutable_spec() = spec;
+  req.set_skip_cache(skip_cache);
+  return server.sorter().CreateJob(&ctx, req, job);
+}
+
+TEST(SweepJobsCache, ARepeatedSweepRunsOnlyThePointsThatChanged) {
+  TestServer server;
+  const v1::Job first = server.Create(SmallSweep());
+  for (int i = 0; i < 4; ++i) ASSERT_GRPC_OK(Complete(server, LeaseOne(server), SortingResults(0.9, 0.1 * i)));
+  ASSERT_EQ(GetJob(server, first.id()).state(), v1::JOB_STATE_SUCCEEDED);
+  const std::vector<v1::Job> ran = AllChildren(server, first.id());
+
+  // The same grid again (tomorrow's nightly run): every point is served, the sweep is done
+  // at once, with a table of its own.
+  v1::JobSpec same = SmallSweep();
+  same.set_label("nightly, day 2");
+  v1::Job again;
+  ASSERT_GRPC_OK(CreateWith(server, same, false, &again));
+  EXPECT_EQ(again.state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(again.progress().detail(), "4/4 points done");
+  const std::vector<v1::Job> served = AllChildren(server, again.id());
+  ASSERT_EQ(served.size(), 4u);
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(served[i].state(), v1::JOB_STATE_SUCCEEDED);
+    EXPECT_EQ(served[i].cached_from(), ran[i].name()) << "point by point";
+    EXPECT_EQ(served[i].result_file(), ran[i].result_file());
+  }
+  v1::Results table;
+  ASSERT_GRPC_OK(Results(server, again.id(), &table));
+  ASSERT_EQ(table.sweep().rows_size(), 4);
+  EXPECT_EQ(table.job(), again.name());
+  EXPECT_DOUBLE_EQ(table.sweep().rows(3).tpr(), 0.3) << "the served point's numbers";
+  EXPECT_EQ(table.sweep().rows(3).child_job(), served[3].name());
+
+  // One velocity changed: only its two points run.
+  v1::JobSpec changed = SmallSweep();
+  changed.mutable_scenario()->mutable_sweep()->set_belt_velocities(1, 1.7);
+  v1::Job partly;
+  ASSERT_GRPC_OK(CreateWith(server, changed, false, &partly));
+  EXPECT_EQ(partly.state(), v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(partly.progress().detail(), "2/4 points done");
+  std::vector<int> leased;
+  for (int k = 0; k < 2; ++k) {
+    const Leased l = LeaseOne(server);
+    leased.push_back(l.point_index);
+    ASSERT_GRPC_OK(Complete(server, l, SortingResults(0.8, 0.7)));
+  }
+  EXPECT_EQ(leased, (std::vector<int>{2, 3}));
+  EXPECT_EQ(GetJob(server, partly.id()).state(), v1::JOB_STATE_SUCCEEDED);
+
+  // skip_cache runs every point.
+  v1::Job fresh;
+  ASSERT_GRPC_OK(CreateWith(server, SmallSweep(), true, &fresh));
+  EXPECT_EQ(fresh.progress().detail(), "0/4 points done");
+}
+
+TEST(SweepJobsLifecycle, TheSweepsWallTimeLimitIsEachPointsLimit) {
+  TestServer server;
+  v1::JobSpec spec = SmallSweep();
+  spec.set_max_wall_seconds(90);
+  const v1::Job parent = server.Create(spec);
+  for (const v1::Job& c : AllChildren(server, parent.id())) {
+    EXPECT_EQ(c.spec().max_wall_seconds(), 90);
+    storage::JobRecord record;
+    ASSERT_OK(server.store()->GetById(c.id(), &record));
+    EXPECT_EQ(record.max_wall_us, 90'000'000);
+  }
+}
+
+TEST(SweepJobsLifecycle, ADeadLetteredPointFailsTheSweepAndRetryJobRunsItAgain) {
+  test::TestServerOptions options;
+  options.retry.max_failed_run_attempts = 1;
+  TestServer server(options);
+  v1::JobSpec spec = SmallSweep();
+  spec.mutable_scenario()->mutable_sweep()->clear_valve_modes();  // 2 points
+  const v1::Job parent = server.Create(spec);
+  ASSERT_GRPC_OK(Complete(server, LeaseOne(server), SortingResults(0.9, 0.9)));
+  const Leased flaky = LeaseOne(server);
+  {
+    grpc::ClientContext ctx;
+    v1::FailJobRequest req;
+    req.set_worker_id("w1");
+    req.set_job_id(flaky.id);
+    req.set_lease_token(flaky.token);
+    req.mutable_error()->set_code(14);  // UNAVAILABLE: transient, but no retries are left
+    req.mutable_error()->set_message("scratch disk gone");
+    v1::FailJobResponse resp;
+    ASSERT_GRPC_OK(server.worker().FailJob(&ctx, req, &resp));
+  }
+  EXPECT_EQ(GetJob(server, flaky.id).state(), v1::JOB_STATE_DEAD_LETTER);
+  const v1::Job failed = GetJob(server, parent.id());
+  EXPECT_EQ(failed.state(), v1::JOB_STATE_FAILED) << "a dead-lettered point counts as failed";
+  EXPECT_NE(failed.error().message().find("is dead-lettered"), std::string::npos) << failed.error().message();
+  v1::Results table;
+  ASSERT_GRPC_OK(Results(server, parent.id(), &table));
+  EXPECT_EQ(table.sweep().rows(1).state(), "DEAD_LETTER");
+
+  // RetryJob of the sweep runs its failed point again and aggregates once more.
+  grpc::ClientContext ctx;
+  v1::RetryJobRequest req;
+  req.set_id(parent.id());
+  v1::Job retried;
+  ASSERT_GRPC_OK(server.sorter().RetryJob(&ctx, req, &retried));
+  EXPECT_EQ(retried.state(), v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(retried.progress().detail(), "1/2 points done");
+  EXPECT_EQ(Results(server, parent.id(), &table).error_code(), grpc::StatusCode::FAILED_PRECONDITION)
+      << "a live sweep has no table";
+  const Leased again = LeaseOne(server);
+  EXPECT_EQ(again.id, flaky.id);
+  ASSERT_GRPC_OK(Complete(server, again, SortingResults(0.5, 0.5)));
+  EXPECT_EQ(GetJob(server, parent.id()).state(), v1::JOB_STATE_SUCCEEDED);
+  ASSERT_GRPC_OK(Results(server, parent.id(), &table));
+  EXPECT_EQ(table.sweep().rows(1).state(), "SUCCEEDED");
+  EXPECT_DOUBLE_EQ(table.sweep().rows(1).tnr(), 0.5);
 }
 
 // ---- restart -----------------------------------------------------------------------------

@@ -62,11 +62,25 @@ inline v1::JobSpec MinimalSpec() {
   return spec;
 }
 
+// A retry policy without backoff, so that tests that are not about backoff can lease a
+// re-queued job at once.
+inline storage::RetryPolicy NoBackoff() {
+  storage::RetryPolicy p;
+  p.backoff_base_us = 0;
+  p.max_backoff_us = 0;
+  return p;
+}
+
 struct TestServerOptions {
   std::chrono::milliseconds lease = std::chrono::seconds(10);
   bool run_reaper = false;
+  std::chrono::milliseconds reaper_period = std::chrono::milliseconds(100);
   std::chrono::milliseconds watch_poll = std::chrono::seconds(1);
   int max_sweep_points = kDefaultMaxSweepPoints;
+  storage::RetryPolicy retry = NoBackoff();   // sorterd: --max-*-attempts, --retry-backoff-seconds
+  int64_t default_max_wall_us = 0;            // sorterd --max-job-wall-seconds
+  const AuthConfig* auth = nullptr;           // tenants; null = auth off (tenant "local")
+  storage::LeaseLimits lease_limits;          // tenants' max_running_jobs
 };
 
 class TestServer {
@@ -89,11 +103,15 @@ class TestServer {
     sorter_options.engine_version = "0.1.0";
     sorter_options.watch_poll = options.watch_poll;
     sorter_options.sweeps = sweeps_.get();
+    sorter_options.auth = options.auth;
     sorter_service_ = std::make_unique<SorterServiceImpl>(store_.get(), &events_, sorter_options);
     WorkerServiceOptions worker_options;
     worker_options.results_dir = results_dir_;
     worker_options.lease = options.lease;
     worker_options.on_job_finished = on_job_finished;
+    worker_options.auth = options.auth;
+    worker_options.retry = options.retry;
+    worker_options.lease_limits = options.lease_limits;
     worker_service_ = std::make_unique<WorkerServiceImpl>(store_.get(), &events_, worker_options);
 
     InitGrpcServerPlugins();
@@ -108,10 +126,14 @@ class TestServer {
       return;
     }
     SetServing(server_.get(), true);
-    if (options.run_reaper) {
-      reaper_ = std::make_unique<LeaseReaper>(store_.get(), &events_, std::chrono::milliseconds(100), on_job_finished);
-      reaper_->Start();
-    }
+    LeaseReaperOptions reaper_options;
+    reaper_options.period = options.reaper_period;
+    reaper_options.retry = options.retry;
+    reaper_options.default_max_wall_us = options.default_max_wall_us;
+    reaper_options.on_job_finished = on_job_finished;
+    // Built either way, so that tests can run single passes (reaper().RunOnce()).
+    reaper_ = std::make_unique<LeaseReaper>(store_.get(), &events_, reaper_options);
+    if (options.run_reaper) reaper_->Start();
     channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(port_), grpc::InsecureChannelCredentials());
     sorter_ = v1::SorterService::NewStub(channel_);
     worker_ = v1::WorkerService::NewStub(channel_);
@@ -127,6 +149,7 @@ class TestServer {
   std::shared_ptr<grpc::Channel> channel() { return channel_; }
   storage::JobStore* store() { return store_.get(); }
   SweepJobs& sweeps() { return *sweeps_; }
+  LeaseReaper& reaper() { return *reaper_; }
   const std::string& results_dir() const { return results_dir_; }
   const TempDir& dir() const { return dir_; }
 

@@ -31,3 +31,15 @@ gtest_discover_tests(sorting_storage_tests DISCOVERY_TIMEOUT 30)
 add_executable(sweep_storage_tests sweep_job_store_test.cc)
 target_link_libraries(sweep_storage_tests PRIVATE sorter_storage GTest::gtest_main Threads::Threads)
 gtest_discover_tests(sweep_storage_tests DISCOVERY_TIMEOUT 30)
+
+# The job lifecycle in the store (docs/job-lifecycle.md): retries counted apart with
+# backoff, dead letter, Retry, wall-time stops, the result cache, queued and running quotas
+# under concurrency, and the migration of a version-2 file.
+add_executable(job_lifecycle_store_tests job_lifecycle_store_test.cc group_commit_test.cc)
+target_link_libraries(job_lifecycle_store_tests PRIVATE sorter_storage GTest::gtest_main Threads::Threads)
+gtest_discover_tests(job_lifecycle_store_tests DISCOVERY_TIMEOUT 30)
+
+# Checkpoint files (storage/checkpoint_file.h): round trip, layout, replacement, damage.
+add_executable(checkpoint_file_tests checkpoint_file_test.cc)
+target_link_libraries(checkpoint_file_tests PRIVATE sorter_checkpoint_file hdf5::hdf5 GTest::gtest_main Threads::Threads)
+gtest_discover_tests(checkpoint_file_tests DISCOVERY_TIMEOUT 30)

@@ -70,7 +70,12 @@ void ExpectSameRecord(const JobRecord& a, const JobRecord& b) {
   EXPECT_EQ(a.end_time_us, b.end_time_us);
   EXPECT_EQ(a.update_time_us, b.update_time_us);
   EXPECT_EQ(a.attempts, b.attempts);
-  EXPECT_EQ(a.max_attempts, b.max_attempts);
+  EXPECT_EQ(a.lost_worker_attempts, b.lost_worker_attempts);
+  EXPECT_EQ(a.failed_run_attempts, b.failed_run_attempts);
+  EXPECT_EQ(a.not_before_us, b.not_before_us);
+  EXPECT_EQ(a.attempt_start_us, b.attempt_start_us);
+  EXPECT_EQ(a.max_wall_us, b.max_wall_us);
+  EXPECT_EQ(a.stop_reason, b.stop_reason);
   EXPECT_EQ(a.worker_id, b.worker_id);
   EXPECT_EQ(a.lease_token, b.lease_token);
   EXPECT_EQ(a.lease_expire_us, b.lease_expire_us);
@@ -78,6 +83,8 @@ void ExpectSameRecord(const JobRecord& a, const JobRecord& b) {
   EXPECT_EQ(a.error_code, b.error_code);
   EXPECT_EQ(a.error_message, b.error_message);
   EXPECT_EQ(a.result_file, b.result_file);
+  EXPECT_EQ(a.result_hash, b.result_hash);
+  EXPECT_EQ(a.cached_from, b.cached_from);
 }
 
 class JobStoreTest : public ::testing::Test {
@@ -136,7 +143,9 @@ TEST_F(JobStoreTest, CreateThenGetReturnsAllFields) {
   EXPECT_EQ(created.update_time_us, kT0);
   EXPECT_EQ(created.start_time_us, 0);
   EXPECT_EQ(created.attempts, 0);
-  EXPECT_EQ(created.max_attempts, 3);
+  EXPECT_EQ(created.lost_worker_attempts, 0);
+  EXPECT_EQ(created.failed_run_attempts, 0);
+  EXPECT_EQ(created.not_before_us, 0);
   EXPECT_TRUE(created.lease_token.empty());
 
   JobRecord got;
@@ -167,7 +176,7 @@ TEST_F(JobStoreTest, CreateValidatesInput) {
   bool created = true;
   EXPECT_EQ(store_->Create(MakeJob(""), kT0, &r, &created).code(), Status::Code::kInvalidArgument);
   NewJob j = MakeJob("acme");
-  j.max_attempts = 0;
+  j.max_wall_us = -1;
   EXPECT_EQ(store_->Create(j, kT0, &r, &created).code(), Status::Code::kInvalidArgument);
 }
 
@@ -372,8 +381,11 @@ TEST_F(JobStoreTest, StaleLeaseIsFencedOff) {
   EXPECT_TRUE(requeued.lease_token.empty());
   EXPECT_EQ(requeued.lease_expire_us, 0);
   EXPECT_EQ(requeued.attempts, 1);
+  EXPECT_EQ(requeued.lost_worker_attempts, 1);
+  // The default policy waits before the retry (job_lifecycle_store_test.cc has the rules).
+  EXPECT_EQ(requeued.not_before_us, first.lease_expire_us + 1 + RetryBackoffMicros(RetryPolicy{}, 1));
 
-  const int64_t t2 = first.lease_expire_us + 2;
+  const int64_t t2 = requeued.not_before_us;
   const JobRecord second = MustLease("w2", t2);
   ASSERT_EQ(second.id, job.id);
   EXPECT_NE(second.lease_token, first.lease_token);
@@ -483,35 +495,49 @@ TEST_F(JobStoreTest, CancelRunningJobGoesThroughTheWorker) {
   ExpectSameRecord(again, done);
 }
 
-TEST_F(JobStoreTest, ExpiredLeaseFailsAfterMaxAttempts) {
-  NewJob j = MakeJob("acme", "r");
-  j.max_attempts = 2;
-  const JobRecord job = MustCreate(j);
+TEST_F(JobStoreTest, ExpiredLeaseIsDeadLetteredAfterMaxLostWorkerAttempts) {
+  const JobRecord job = MustCreate(MakeJob("acme", "r"));
+  RetryPolicy policy;
+  policy.max_lost_worker_attempts = 2;
+  policy.backoff_base_us = 0;
   int64_t now = kT0;
-  std::vector<std::string> expired;
+  std::vector<JobTransition> expired;
 
   const JobRecord l1 = MustLease("w1", now);
-  ASSERT_OK(store_->ExpireLeases(l1.lease_expire_us, &expired));  // not yet: strictly after
+  ASSERT_OK(store_->ReclaimExpiredLeases(policy, l1.lease_expire_us, &expired));  // not yet: strictly after
   EXPECT_TRUE(expired.empty());
   now = l1.lease_expire_us + 1;
-  ASSERT_OK(store_->ExpireLeases(now, &expired));
-  EXPECT_EQ(expired, std::vector<std::string>{job.id});
+  ASSERT_OK(store_->ReclaimExpiredLeases(policy, now, &expired));
+  ASSERT_EQ(expired.size(), 1u);
+  EXPECT_EQ(expired[0].id, job.id);
+  EXPECT_EQ(expired[0].state, JobState::kQueued);
   EXPECT_EQ(MustGet(job.id).state, JobState::kQueued);
+  EXPECT_EQ(MustGet(job.id).lost_worker_attempts, 1);
 
   const JobRecord l2 = MustLease("w2", now);
   EXPECT_EQ(l2.attempts, 2);
   now = l2.lease_expire_us + 1;
-  ASSERT_OK(store_->ExpireLeases(now, &expired));
-  EXPECT_EQ(expired, std::vector<std::string>{job.id});
+  ASSERT_OK(store_->ReclaimExpiredLeases(policy, now, &expired));
+  ASSERT_EQ(expired.size(), 1u);
+  EXPECT_EQ(expired[0].state, JobState::kDeadLetter);
+  EXPECT_EQ(expired[0].kind, "adjustment");
+  EXPECT_EQ(expired[0].start_time_us, kT0);
+  EXPECT_EQ(expired[0].end_time_us, now);
   const JobRecord r = MustGet(job.id);
-  EXPECT_EQ(r.state, JobState::kFailed);
+  EXPECT_EQ(r.state, JobState::kDeadLetter);
+  EXPECT_TRUE(IsTerminal(r.state));
+  EXPECT_EQ(r.lost_worker_attempts, 2);
+  EXPECT_EQ(r.failed_run_attempts, 0);
   EXPECT_EQ(r.error_code, static_cast<int>(Status::Code::kUnavailable));
-  EXPECT_EQ(r.error_message, "lease expired after 2 attempts (worker lost)");
+  EXPECT_EQ(r.error_message, "the worker was lost 2 times (its lease expired; max_lost_worker_attempts = 2)");
   EXPECT_EQ(r.end_time_us, now);
   EXPECT_TRUE(r.lease_token.empty());
 
-  ASSERT_OK(store_->ExpireLeases(now + kLease * 10, &expired));
+  ASSERT_OK(store_->ReclaimExpiredLeases(policy, now + kLease * 10, &expired));
   EXPECT_TRUE(expired.empty());
+  std::optional<JobRecord> none;
+  ASSERT_OK(store_->LeaseNext("w3", kLease, now + kLease * 10, &none));
+  EXPECT_FALSE(none.has_value()) << "a dead letter is terminal";
 }
 
 TEST_F(JobStoreTest, ExpiredLeaseOfCancelRequestedJobCancels) {
@@ -581,8 +607,8 @@ TEST_F(JobStoreTest, ReopenDoesNotRerunMigrations) {
   int count = 0, version = 0;
   std::string journal;
   ReadMigrations(db_path(), &count, &version, &journal);
-  EXPECT_EQ(count, 2);  // 1: jobs, 2: sweeps
-  EXPECT_EQ(version, 2);
+  EXPECT_EQ(count, 3);  // 1: jobs, 2: sweeps, 3: the job lifecycle
+  EXPECT_EQ(version, 3);
   EXPECT_EQ(journal, "wal");
 }
 

@@ -1,8 +1,16 @@
 """SorterClient: submit, get, watch, wait, results and the paged nozzle log.
 
 Errors are grpc.RpcError as the server sends them (INVALID_ARGUMENT names the field,
-NOT_FOUND also for another tenant's job). A bearer token, when given, goes with every
-call as `authorization` metadata, as the server's HTTP API forwards it too.
+NOT_FOUND also for another tenant's job, UNAUTHENTICATED without a valid token). A bearer
+token, when given, goes with every call as the metadata "authorization: Bearer <token>",
+the header the server's HTTP API forwards too (sorter_client.http for that API).
+
+Like sorterctl, the client reads its defaults from the environment:
+    SORTER_SERVER   host:port of sorterd          (default 127.0.0.1:50051)
+    SORTER_TOKEN    the tenant's bearer token      (default: none)
+    SORTER_TLS_CA   PEM of the CA of the server certificate: connect with TLS
+An argument given to SorterClient wins over the environment; token="" sends no token even
+when SORTER_TOKEN is set.
 """
 import json
 import os
@@ -12,7 +20,8 @@ from google.protobuf import json_format
 
 from sorter.v1 import job_pb2, scenario_pb2, sorter_service_pb2, sorter_service_pb2_grpc
 
-_TERMINAL = {job_pb2.JOB_STATE_SUCCEEDED, job_pb2.JOB_STATE_FAILED, job_pb2.JOB_STATE_CANCELLED}
+_TERMINAL = {job_pb2.JOB_STATE_SUCCEEDED, job_pb2.JOB_STATE_FAILED, job_pb2.JOB_STATE_CANCELLED,
+             job_pb2.JOB_STATE_DEAD_LETTER}
 # Results of long runs hold a row per particle: well above gRPC's 4 MB default.
 _MAX_MESSAGE_BYTES = 256 << 20
 
@@ -44,14 +53,57 @@ def load_scenario(scenario):
     return json_format.Parse(text, scenario_pb2.Scenario())
 
 
+def resolve_token(token=None):
+    """The bearer token to send: `token` when given (None reads $SORTER_TOKEN; "" is none)."""
+    if token is None:
+        token = os.environ.get("SORTER_TOKEN", "")
+    token = token.strip()
+    if any(c in token for c in "\r\n"):
+        raise ValueError("the bearer token must be one line")
+    return token
+
+
+def auth_metadata(token=None):
+    """gRPC metadata carrying the bearer token (empty without a token)."""
+    token = resolve_token(token)
+    return (("authorization", f"Bearer {token}"),) if token else ()
+
+
+def _read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
 class SorterClient:
-    def __init__(self, target="127.0.0.1:50051", token=None, timeout=30.0, channel=None):
-        """target: host:port of sorterd; token: a bearer token or None; timeout: seconds
-        per unary call (watch has its own)."""
-        self._channel = channel or grpc.insecure_channel(
-            target, options=[("grpc.max_receive_message_length", _MAX_MESSAGE_BYTES)])
+    def __init__(self, target=None, token=None, timeout=30.0, channel=None, tls=None, tls_ca=None,
+                 tls_cert=None, tls_key=None, tls_server_name=None):
+        """target: host:port of sorterd (None: $SORTER_SERVER, else 127.0.0.1:50051);
+        token: a bearer token (None: $SORTER_TOKEN; "": none); timeout: seconds per unary
+        call (watch has its own). TLS: tls=True checks the server against the system's
+        CAs, tls_ca a PEM file of its CA (None: $SORTER_TLS_CA; implies TLS); tls_cert and
+        tls_key a client certificate for a server with --tls-client-ca; tls_server_name the
+        name to check in the server certificate (default: the target's host)."""
+        target = target or os.environ.get("SORTER_SERVER") or "127.0.0.1:50051"
+        if tls_ca is None:
+            tls_ca = os.environ.get("SORTER_TLS_CA") or None
+        options = [("grpc.max_receive_message_length", _MAX_MESSAGE_BYTES)]
+        if channel is None:
+            if tls or tls_ca or tls_cert:
+                if bool(tls_cert) != bool(tls_key):
+                    raise ValueError("tls_cert and tls_key go together")
+                credentials = grpc.ssl_channel_credentials(
+                    root_certificates=_read(tls_ca) if tls_ca else None,
+                    private_key=_read(tls_key) if tls_key else None,
+                    certificate_chain=_read(tls_cert) if tls_cert else None)
+                if tls_server_name:
+                    options.append(("grpc.ssl_target_name_override", tls_server_name))
+                channel = grpc.secure_channel(target, credentials, options=options)
+            else:
+                channel = grpc.insecure_channel(target, options=options)
+        self.target = target
+        self._channel = channel
         self._stub = sorter_service_pb2_grpc.SorterServiceStub(self._channel)
-        self._metadata = (("authorization", f"Bearer {token}"),) if token else ()
+        self._metadata = auth_metadata(token)
         self._timeout = timeout
 
     def close(self):

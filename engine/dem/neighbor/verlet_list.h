@@ -62,6 +62,10 @@ class VerletList {
   // Row starts, one per sphere plus one: the pairs of sphere i are [offsets[i], offsets[i+1]).
   const std::vector<uint32_t>& offsets() const { return offsets_; }
   long long rebuilds() const { return rebuilds_; }
+  // For checkpoints (DemWorld::SaveState): a valid list is rebuilt exactly by Update from
+  // the centres it was built from.
+  bool valid() const { return valid_; }
+  const std::vector<Eigen::Vector3d>& reference() const { return reference_; }
   double skin() const { return config_.skin; }
 
  private:

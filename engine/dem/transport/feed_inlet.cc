@@ -92,4 +92,44 @@ void FeedInlet::Emit(const DemState& state, std::vector<NewClump>* out) {
   }
 }
 
+void FeedInlet::SaveState(StateWriter* w) const {
+  w->Section("feed_inlet");
+  w->Size(config_.components.size());
+  w->Rng(rng_);
+  w->PodVector(component_mass_);
+  w->Pod<int32_t>(next_component_);
+  w->Pod<int32_t>(next_shape_);
+  w->Pod(fed_mass_);
+  w->Pod<int64_t>(inserted_);
+  w->Pod<int64_t>(deferred_);
+}
+
+EngineError FeedInlet::LoadState(StateReader* r) {
+  size_t components = 0;
+  std::mt19937_64 rng;
+  std::vector<double> component_mass;
+  int32_t next_component = 0, next_shape = 0;
+  double fed_mass = 0.0;
+  int64_t inserted = 0, deferred = 0;
+  if (!r->Section("feed_inlet") || !r->Size(&components) || !r->Rng(&rng) || !r->PodVector(&component_mass) ||
+      !r->Pod(&next_component) || !r->Pod(&next_shape) || !r->Pod(&fed_mass) || !r->Pod(&inserted) ||
+      !r->Pod(&deferred)) {
+    return r->error();
+  }
+  if (components != config_.components.size() || component_mass.size() != components || next_component < 0 ||
+      next_component >= static_cast<int32_t>(components) || next_shape < 0 ||
+      next_shape >= static_cast<int32_t>(model_.config().shapes.size())) {
+    r->Fail("the feed inlet state belongs to another feed");
+    return r->error();
+  }
+  rng_ = rng;
+  component_mass_ = std::move(component_mass);
+  next_component_ = next_component;
+  next_shape_ = next_shape;
+  fed_mass_ = fed_mass;
+  inserted_ = inserted;
+  deferred_ = deferred;
+  return EngineError::Ok();
+}
+
 }  // namespace sorter::engine::dem

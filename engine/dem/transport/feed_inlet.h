@@ -17,6 +17,7 @@
 #include <random>
 #include <vector>
 
+#include "engine/core/state_stream.h"
 #include "engine/dem/world/dem_world.h"
 #include "engine/geometry/aabb.h"
 
@@ -45,6 +46,11 @@ class FeedInlet : public ClumpSource {
   long long deferred() const { return deferred_; }
   double fed_mass() const { return fed_mass_; }
   const std::vector<double>& fed_mass_by_component() const { return component_mass_; }
+
+  // Checkpoints (docs/checkpoints.md): the generator, what was fed and the next pick.
+  // LoadState into an inlet built from the same model and config continues identically.
+  void SaveState(StateWriter* out) const;
+  EngineError LoadState(StateReader* in);
 
  private:
   void ChooseNext();

@@ -142,6 +142,7 @@ class PointRun {
 
   // progress(fraction of this point) is called now and then.
   EngineError Run(RunObserver& observer, const std::function<void(double)>& progress, TransportStudyResult* out);
+  long long sphere_steps() const { return world_.profile().sphere_steps; }  // of this point so far
 
  private:
   void Sample(TransportStudyResult* out);
@@ -350,6 +351,8 @@ EngineError RunTransportStudy(const TransportStudyConfig& config, RunObserver& o
         p.step_index = static_cast<long long>(index);
         p.step_count = static_cast<long long>(points);
         p.elapsed_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        p.sphere_steps = run.sphere_steps();
+        for (const auto& done : result.points) p.sphere_steps += done.sphere_steps;
         observer.OnProgress(p);
       };
       if (EngineError e = run.Run(observer, progress, &result); !e.ok()) return e;

@@ -99,6 +99,27 @@ DemWorld::DemWorld(const DemModel& model, int threads)
     shape_mass_.push_back(shapes[a].mass);
     shape_inertia_.push_back(model.SmallestMoment(static_cast<int>(a)));
   }
+  all_point_ = !shapes.empty() && std::all_of(point_sphere_.begin(), point_sphere_.end(), [](uint8_t p) { return p != 0; });
+  for (const geometry::Plate& plate : model.config().walls.plates) {
+    const int id = plate.properties.id.value;
+    plate_view_.push_back({plate.centre, plate.Normal(), plate.u_axis, plate.v_axis, plate.properties.surface_velocity,
+                           plate.half_u, plate.half_v, plate.sides == geometry::PlateSides::kOneSided,
+                           static_cast<uint32_t>(id & 0x3ff) << 20});  // WallFeature(id, -1)
+  }
+  for (size_t a = 0; a < shapes.size(); ++a) {
+    for (const geometry::Plate& plate : model.config().walls.plates) {
+      // A wall has infinite mass: m* = the sphere's (SphereWallGeometry).
+      const PairConstants& pc =
+          pair_constants_[static_cast<size_t>(shapes[a].material) * m + model.WallMaterial(plate.properties.id.value)];
+      PairKernel k = MakePairKernel(shapes[a].mass, 1.0, pc);
+      k.m_eff = shapes[a].mass;
+      k.k_n = k.m_eff * pc.k_n_per_mass;
+      k.gamma_n = k.m_eff * pc.gamma_n_per_mass;
+      k.k_t = k.k_n * pc.k_t_ratio;
+      k.gamma_t = pc.damping_ratio > 0.0 ? pc.damping_ratio * 2.0 * std::sqrt(k.m_eff * k.k_t) : 0.0;
+      plate_kernel_.push_back(k);
+    }
+  }
   if (shapes.size() <= 256) {
     shape_kernel_.resize(shapes.size() * shapes.size());
     for (size_t a = 0; a < shapes.size(); ++a) {
@@ -406,7 +427,71 @@ EngineError DemWorld::GuardStage() {
   return EngineError::Ok();
 }
 
-void DemWorld::IntegrateFirstHalf() { Integrate(/*drift=*/true); }
+void DemWorld::IntegrateFirstHalf() {
+  if (all_point_) {
+    IntegratePoints(/*drift=*/true);
+  } else {
+    Integrate(/*drift=*/true);
+  }
+}
+
+void DemWorld::IntegratePoints(bool drift) {
+  const double dt = model_.config().time_step;
+  const long long n = static_cast<long long>(state_.size());
+  const geometry::Aabb& domain = model_.config().domain;
+  const bool bounded = !domain.empty();
+  // Point spheres: sphere c is clump c (all_point_), so the contact view is written here,
+  // in the pass that moves the clumps, and the neighbour stage has nothing left to copy.
+  if (drift) {
+    sphere_hot_.resize(n);
+    sphere_kin_.resize(n);
+  }
+  const bool check_moved = drift && neighbours_.CanCheck(static_cast<size_t>(n));
+  bool moved = drift && !check_moved;
+  long long first_bad = n;
+  bool outside = false;
+  Eigen::Vector3d* position = state_.position.data();
+  Eigen::Vector3d* velocity = state_.velocity.data();
+  Eigen::Vector3d* rate = state_.body_rate.data();
+  const Eigen::Vector3d* force = state_.force.data();
+  const Eigen::Vector3d* torque = state_.torque.data();
+  const int* shape = state_.shape.data();
+  SphereHot* hot = sphere_hot_.data();
+  SphereKin* kin = sphere_kin_.data();
+  const double* radius = sphere_radius_.data();
+#pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1) reduction(min : first_bad) \
+    reduction(|| : outside) reduction(|| : moved)
+  for (long long c = 0; c < n; ++c) {
+    const int sh = shape[c];
+    // The expressions of Integrate's point-sphere branch (the same bits).
+    velocity[c] += shape_kick_v_[sh] * force[c];
+    rate[c] += shape_kick_w_[sh] * torque[c];
+    if (drift) {
+      position[c] += dt * velocity[c];
+      const Eigen::Vector3d x = position[c];
+      if (check_moved && !moved) moved = neighbours_.MovedTooFar(static_cast<size_t>(c), x);
+      hot[c].centre = x;
+      hot[c].radius = radius[c];
+      SphereKin& k = kin[c];
+      k.velocity = velocity[c];
+      k.omega = rate[c];
+      k.com = x;
+      k.owner = static_cast<uint32_t>(c);
+      k.shape = static_cast<uint32_t>(sh);
+    } else {
+      const int r = CheckPoint(static_cast<size_t>(c), bounded);
+      if (r == 1) first_bad = std::min(first_bad, c);
+      if (r == 2) outside = true;
+    }
+  }
+  if (drift) {
+    centres_valid_ = false;
+    point_moved_ = moved;
+  } else {
+    first_bad_ = first_bad;
+    outside_ = outside;
+  }
+}
 
 void DemWorld::Integrate(bool drift) {
   const double dt = model_.config().time_step;
@@ -469,12 +554,56 @@ void DemWorld::Integrate(bool drift) {
 }
 
 void DemWorld::NeighbourStage() {
+  if (all_point_) {
+    // The contact view and the displacement check came with the first half kick; the
+    // centres array the list builds from is needed only for a rebuild.
+    const bool moved = point_moved_ || !neighbours_.CanCheck(sphere_owner_.size());
+    if (moved) UpdateSpheres(/*sides=*/false);
+    const bool rebuilt = neighbours_.Update(sphere_centre_, sphere_radius_, sphere_owner_, moved);
+    if (rebuilt) TransferPairHistory();
+    if (rebuilt || plate_near_.size() != sphere_radius_.size()) UpdatePlateNear();
+    if (!partition_valid_) PartitionSpheres();
+    return;
+  }
   const bool moved = UpdateSpheres(/*sides=*/true);
-  if (neighbours_.Update(sphere_centre_, sphere_radius_, sphere_owner_, moved)) TransferPairHistory();
+  const bool rebuilt = neighbours_.Update(sphere_centre_, sphere_radius_, sphere_owner_, moved);
+  if (rebuilt) TransferPairHistory();
+  if (rebuilt || plate_near_.size() != sphere_radius_.size()) UpdatePlateNear();
   if (!partition_valid_) PartitionSpheres();
 }
 
-void DemWorld::IntegrateSecondHalf() { Integrate(/*drift=*/false); }
+void DemWorld::UpdatePlateNear() {
+  const std::vector<Eigen::Vector3d>& reference = neighbours_.reference();  // the centres at the build
+  const size_t n = sphere_radius_.size();
+  plate_near_.assign(n, 0);
+  if (plate_view_.empty()) return;
+  if (plate_view_.size() > 32 || reference.size() != n) {
+    plate_near_.assign(n, ~0u);
+    return;
+  }
+  // Until the next build no centre moves more than skin / 2 from its reference: a plane
+  // farther than r + skin (a margin of skin / 2 over the bound) cannot be touched.
+  const double margin = neighbours_.skin();
+  const long long count = static_cast<long long>(n);
+#pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1)
+  for (long long s = 0; s < count; ++s) {
+    uint32_t mask = 0;
+    for (size_t w = 0; w < plate_view_.size(); ++w) {
+      const PlateView& pv = plate_view_[w];
+      if (std::abs((reference[s] - pv.centre).dot(pv.normal)) < sphere_radius_[s] + margin) mask |= 1u << w;
+    }
+    plate_near_[s] = mask;
+  }
+}
+
+void DemWorld::IntegrateSecondHalf() {
+  if (all_point_) {
+    // Done by the contact stage, clump by clump once its force is complete (KickPoint):
+    // the forces are still in cache and a parallel region less per step.
+  } else {
+    Integrate(/*drift=*/false);
+  }
+}
 
 EngineError DemWorld::RemoveStage() {
   const geometry::Aabb& domain = model_.config().domain;

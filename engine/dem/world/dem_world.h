@@ -42,6 +42,17 @@
 // Each stage is one function, timed into StepProfile. Contact forces see the half-step
 // velocities, as in LAMMPS's velocity Verlet.
 //
+// Point-sphere path (docs/dem-performance.md). When every shape of the model is one sphere
+// at its centre of mass with isotropic inertia (all_point_), sphere k is clump k and the
+// step takes lean versions of the same stages: the first half kick also writes the contact
+// view (sphere_hot_, sphere_kin_) and does the Verlet displacement check (no separate pass
+// in kNeighbours); the sphere-sphere kernel (PointRow; with one shape and no rolling,
+// PointBatch: the touching pairs four at a time in vector lanes) uses levers along the
+// normal; plates are tested only for the spheres that were within reach of them when the
+// list was built (plate_near_), and a contact inside a plate takes the fused law
+// (FusedPlateContact). Same model, other operations: the last bits differ from the general
+// path (tests/engine/dem/world/dem_point_path_test.cc checks the two agree).
+//
 // Contact history (the tangential spring, the rolling spring) belongs to a contact, named
 // by the stable keys of its two spheres (clump id << 5 | sphere) or of the sphere and the
 // wall feature, so removing clumps does not shift it onto other contacts. It is stored in
@@ -63,6 +74,7 @@
 #include <limits>
 #include <vector>
 
+#include "engine/core/state_stream.h"
 #include "engine/dem/neighbor/verlet_list.h"
 #include "engine/dem/world/dem_model.h"
 #include "engine/geometry/sphere_wall_contact.h"
@@ -175,7 +187,7 @@ class DemWorld {
   // count depends only on the (deterministic) state, so a run stays bit-identical for the
   // same configured thread count; scenes below 2 kSpheresPerThread spheres are
   // bit-identical to one thread, whatever is configured.
-  static constexpr size_t kSpheresPerThread = 4000;
+  static constexpr size_t kSpheresPerThread = 2000;
   void SetThreads(int threads);
   int threads() const { return threads_; }
 
@@ -186,6 +198,13 @@ class DemWorld {
   double PotentialEnergy() const;   // gravity, relative to the origin
   // Contacts (sphere-sphere and sphere-wall) that carried a force in the last step.
   size_t contact_count() const { return contact_count_; }
+
+  // Checkpoints (dem_world_state.cc, docs/checkpoints.md): everything the next steps read,
+  // between steps. LoadState into a world built from the same model and thread count, with
+  // the same sources and forcings registered, continues bit-identically; InvalidConfig
+  // "state: ..." when the bytes do not fit this model. Wall-clock timings are not saved.
+  void SaveState(StateWriter* out) const;
+  EngineError LoadState(StateReader* in);
 
  private:
   // Constants of one material pair for the fused sphere-sphere kernel.
@@ -251,6 +270,33 @@ class DemWorld {
                     Eigen::Vector3d* torque, ThreadScratch* scratch) const;
   // Sphere-sphere contacts of row a of the Verlet list with the fused kernel.
   void FusedRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torque, size_t* contacts);
+  // The same for a world of point spheres only (all_point_): sphere index = clump index,
+  // levers along the normal. kOneShape: one shape pair kernel for the whole list.
+  template <bool kOneShape>
+  void PointRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torque, size_t* contacts);
+  template <bool kOneShape>
+  void PointRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque, ThreadScratch* scratch);
+  // One shape, no rolling: the touching pairs in batches of four (vector lanes).
+  void PointRangeBatched(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
+                         ThreadScratch* scratch);
+  struct alignas(32) PairBatch {
+    double dx[4], dy[4], dz[4], ri[4], rj[4];  // centre i - centre j, radii
+    uint32_t i[4], j[4], k[4];                 // spheres, pair slot
+  };
+  void PointBatch(PairBatch* batch, int count, Eigen::Vector3d* force, Eigen::Vector3d* torque, size_t* contacts);
+  // The first half kick of a point-sphere world (drift): also drifts, writes the contact
+  // view (sphere_hot_, sphere_kin_) and does the Verlet displacement check in the same
+  // pass. (drift = false: the second half kick alone; the step does it in the contact
+  // stage instead, KickPoint.)
+  void IntegratePoints(bool drift);
+  // The second half kick of point clump c, then the remove stage's checks of the state it
+  // leaves: 0 fine, 1 non-finite, 2 outside the domain (bounded: the domain is not empty).
+  int KickPoint(size_t c, bool bounded);
+  int CheckPoint(size_t c, bool bounded) const;
+  // A plate contact of point sphere s whose centre projects inside the plate, with the
+  // fused law (the same model as ComputeSphereWall). False: take the general path.
+  bool FusedPlateContact(size_t s, size_t w, const WallHistory* mine, const WallHistory* mine_end,
+                         Eigen::Vector3d* force, Eigen::Vector3d* torque, ThreadScratch* scratch) const;
 
   const DemModel& model_;
   DemState state_;
@@ -266,6 +312,10 @@ class DemWorld {
   // By shape: one sphere at the centre of mass with isotropic inertia. Its clumps keep the
   // identity orientation, so body_rate is also the world rate, and skip all rotation work.
   std::vector<uint8_t> point_sphere_;
+  // Every shape is a point sphere: sphere k is clump k, and the step takes the point path
+  // (IntegratePoints, PointRow). point_moved_: the first half kick's displacement check.
+  bool all_point_ = false;
+  bool point_moved_ = true;
 
   // Spheres. Layout (owner, key, radius, ...) changes only with the set of clumps; the
   // centres and sides are refreshed every step.
@@ -300,6 +350,22 @@ class DemWorld {
   long long first_bad_ = 1LL << 62;
   bool outside_ = false;
   std::vector<Eigen::Vector3d> plate_normal_;  // by plate, from the model
+  // By plate, what the contact stage reads of it (a compact copy of the Plate), and by
+  // shape x plate the fused kernel's constants of the sphere-plate pair (m* = the mass).
+  struct PlateView {
+    Eigen::Vector3d centre, normal, u, v, surface_velocity;
+    double half_u, half_v;
+    bool one_sided;
+    uint32_t feature;
+  };
+  std::vector<PlateView> plate_view_;
+  std::vector<PairKernel> plate_kernel_;
+  // By sphere, the plates (bit w: plate w) it may touch before the Verlet list is rebuilt:
+  // at the build its centre was within r + skin of the plate's plane, and until the next
+  // build it moves less than skin / 2. Derived from the list (UpdatePlateNear); with more
+  // than 32 plates every plate is tested.
+  std::vector<uint32_t> plate_near_;
+  void UpdatePlateNear();
 
   // Runaway guard state (GuardStage).
   std::vector<double> shape_reach_;     // m, by shape: farthest sphere surface from the com

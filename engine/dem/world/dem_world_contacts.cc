@@ -3,10 +3,15 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include "engine/dem/contact/tangential_coulomb.h"
 #include "engine/dem/world/dem_world.h"
+
+// PointBatch's vector lanes pass through inlined helpers only: no ABI concern.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace sorter::engine::dem {
 namespace {
@@ -124,28 +129,48 @@ void DemWorld::TransferPairHistory() {
 }
 
 void DemWorld::PartitionSpheres() {
-  // Cut the spheres into contiguous ranges of about equal work, a pair or a sphere (its
-  // wall tests) counting one unit. Depends only on the list: deterministic.
+  // Cut the spheres into contiguous ranges of about equal work: a pair, a sphere (its
+  // integration and row) and a plate within its reach (plate_near_) count one unit each.
+  // Depends only on the list: deterministic.
   const std::vector<uint32_t>& offsets = neighbours_.offsets();
   const size_t n = sphere_hot_.size();
   const int parts = step_threads_;
   part_begin_.assign(parts + 1, n);
   part_begin_[0] = 0;
-  const double total = static_cast<double>(offsets[n]) + static_cast<double>(n);
-  for (int t = 1; t < parts; ++t) {
-    const double target = total * t / parts;
-    size_t lo = 0, hi = n;  // the first sphere whose cost reaches the target
-    while (lo < hi) {
-      const size_t mid = (lo + hi) / 2;
-      if (static_cast<double>(offsets[mid]) + static_cast<double>(mid) < target) {
-        lo = mid + 1;
-      } else {
-        hi = mid;
-      }
-    }
-    part_begin_[t] = std::max(lo, part_begin_[t - 1]);
+  if (parts == 1) {
+    partition_valid_ = true;
+    return;
+  }
+  const bool walls = plate_near_.size() == n;
+  auto plates = [&](size_t s) { return walls ? static_cast<double>(std::popcount(plate_near_[s])) : 0.0; };
+  double total = static_cast<double>(offsets[n]) + static_cast<double>(n);
+  for (size_t s = 0; s < n; ++s) total += plates(s);
+  // The first sphere whose cost before it reaches each part's share.
+  double before = 0.0;
+  int t = 1;
+  for (size_t s = 0; s < n && t < parts; ++s) {
+    while (t < parts && before >= total * t / parts) part_begin_[t++] = s;
+    before += static_cast<double>(offsets[s + 1] - offsets[s]) + 1.0 + plates(s);
   }
   partition_valid_ = true;
+}
+
+// (Defined here, next to their caller in the contact stage, so that they inline.)
+int DemWorld::CheckPoint(size_t c, bool bounded) const {
+  // Finite iff every value times zero is zero (inf * 0 and NaN * 0 are NaN); the remove
+  // stage's checks on the state the step leaves (Integrate's check_clump; a non-finite
+  // force or torque has just made the velocity or the spin non-finite).
+  const Eigen::Vector3d& x = state_.position[c];
+  const Eigen::Vector3d z = x * 0.0 + state_.velocity[c] * 0.0 + state_.body_rate[c] * 0.0;
+  if (!(z.x() == 0.0 && z.y() == 0.0 && z.z() == 0.0)) return 1;
+  return bounded && !model_.config().domain.Contains(x) ? 2 : 0;
+}
+
+int DemWorld::KickPoint(size_t c, bool bounded) {
+  const int sh = state_.shape[c];
+  state_.velocity[c] += shape_kick_v_[sh] * state_.force[c];
+  state_.body_rate[c] += shape_kick_w_[sh] * state_.torque[c];
+  return CheckPoint(c, bounded);
 }
 
 void DemWorld::ContactStage() {
@@ -168,28 +193,58 @@ void DemWorld::ContactStage() {
       std::fill(force, force + clumps, Eigen::Vector3d::Zero());
       std::fill(torque, torque + clumps, Eigen::Vector3d::Zero());
     }
-    if (fused_) {
+    if (fused_ && all_point_ && !shape_kernel_.empty()) {
+      if (shape_kernel_.size() == 1 && !shape_kernel_[0].rolling) {
+        PointRangeBatched(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
+      } else if (shape_kernel_.size() == 1) {
+        PointRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
+      } else {
+        PointRange<false>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
+      }
+    } else if (fused_) {
       ContactRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
     } else {
       ContactRange<false>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
     }
   };
+  // Point path: the second half kick (and the remove stage's checks) of each clump as soon
+  // as its force is complete, in the same pass (KickPoint; IntegrateSecondHalf is empty).
+  const bool kick = all_point_;
+  const bool bounded = !model_.config().domain.empty();
+  long long first_bad = static_cast<long long>(clumps);
+  bool outside = false;
   if (parts == 1) {
     run_part(0);
+    if (kick) {
+      for (size_t c = 0; c < clumps; ++c) {
+        const int r = KickPoint(c, bounded);
+        if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(c));
+        if (r == 2) outside = true;
+      }
+    }
   } else {
 #pragma omp parallel num_threads(parts)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       for (int p = t; p < parts; p += nt) run_part(p);
 #pragma omp barrier
-#pragma omp for schedule(static) nowait
+#pragma omp for schedule(static) nowait reduction(min : first_bad) reduction(|| : outside)
       for (size_t c = 0; c < clumps; ++c) {
         for (int p = 1; p < parts; ++p) {
           state_.force[c] += thread_force_[(p - 1) * clumps + c];
           state_.torque[c] += thread_torque_[(p - 1) * clumps + c];
         }
+        if (kick) {
+          const int r = KickPoint(c, bounded);
+          if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(c));
+          if (r == 2) outside = true;
+        }
       }
     }
+  }
+  if (kick) {
+    first_bad_ = first_bad;
+    outside_ = outside;
   }
   // The parts' wall contacts, in part order, are in sphere order: key-sorted.
   next_wall_history_.clear();
@@ -378,6 +433,10 @@ void DemWorld::FusedRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torqu
 void DemWorld::WallContacts(size_t s, const WallHistory*& cursor, const WallHistory* last, Eigen::Vector3d* force,
                             Eigen::Vector3d* torque, ThreadScratch* scratch) const {
   const DemModelConfig& cfg = model_.config();
+  // No plate within reach until the next list build, and no mesh: nothing to do (the
+  // history cursor catches up at the next sphere that has a wall to test).
+  const uint32_t near = plate_near_[s];
+  if (near == 0 && cfg.walls.meshes.empty()) return;
   const SphereHot& hot = sphere_hot_[s];
   const uint32_t c = sphere_owner_[s];
   const uint64_t key = sphere_key_[s];
@@ -408,10 +467,14 @@ void DemWorld::WallContacts(size_t s, const WallHistory*& cursor, const WallHist
     ++scratch->contacts;
   };
   geometry::WallContact wc;
-  for (size_t w = 0; w < cfg.walls.plates.size(); ++w) {
-    const geometry::Plate& plate = cfg.walls.plates[w];
+  const bool point = fused_ && point_sphere_[sphere_kin_[s].shape];
+  for (size_t w = 0; w < plate_view_.size(); ++w) {
+    if (w < 32 && !(near >> w & 1u)) continue;
+    const PlateView& pv = plate_view_[w];
     // Farther from the plate's plane than a radius: no contact (cheap test first).
-    if (std::abs((hot.centre - plate.centre).dot(plate_normal_[w])) >= hot.radius) continue;
+    if (std::abs((hot.centre - pv.centre).dot(pv.normal)) >= hot.radius) continue;
+    if (point && FusedPlateContact(s, w, mine, mine_end, force, torque, scratch)) continue;
+    const geometry::Plate& plate = cfg.walls.plates[w];
     if (geometry::SpherePlateContact(hot.centre, hot.radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
   }
   for (const auto& mesh : cfg.walls.meshes) {
@@ -419,6 +482,374 @@ void DemWorld::WallContacts(size_t s, const WallHistory*& cursor, const WallHist
     geometry::SphereMeshContacts(hot.centre, hot.radius, mesh, &scratch->mesh_contacts);
     for (const auto& m : scratch->mesh_contacts) apply(m, mesh.properties.surface_velocity);
   }
+}
+
+namespace {
+
+// Four lanes of doubles (GCC vector extensions: two SSE2 registers on the x86-64 baseline,
+// one AVX register where the compiler may use it). Every lane does the scalar kernel's
+// operations in the same order: the same bits as PointRow, on any host.
+// (Only inlined helpers take or return them: no ABI question, hence -Wpsabi off for this
+// file, above.)
+typedef double V4 __attribute__((vector_size(32)));
+typedef long long M4 __attribute__((vector_size(32)));
+[[gnu::always_inline]] inline V4 Select(M4 mask, V4 a, V4 b) {  // mask ? a : b, lane by lane
+  return (V4)(((M4)a & mask) | ((M4)b & ~mask));
+}
+// Correctly rounded square roots (IEEE), lane by lane; the packed instruction where there is one.
+[[gnu::always_inline]] inline V4 Sqrt(V4 x) {
+#if defined(__AVX__)
+  return __builtin_ia32_sqrtpd256(x);
+#elif defined(__SSE2__)
+  typedef double V2 __attribute__((vector_size(16)));
+  const V2 lo = __builtin_ia32_sqrtpd(V2{x[0], x[1]}), hi = __builtin_ia32_sqrtpd(V2{x[2], x[3]});
+  return V4{lo[0], lo[1], hi[0], hi[1]};
+#else
+  return V4{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
+#endif
+}
+
+}  // namespace
+
+// The touching pairs of PointRow, four at a time: lane l is pair b.k[l] of spheres b.i[l]
+// and b.j[l], whose centre difference and radii the scan left in b.dx .. b.rj. Lanes past
+// `count` repeat lane 0 and are not stored. Same expressions as PointRow.
+//
+// Two versions (function multiversioning, chosen once at load time by the CPU): AVX2,
+// where each lane group is one register (the baseline's SSE2 needs two and spills), and
+// the x86-64 baseline. Both do the same IEEE operations (no FMA: -ffp-contract=off and no
+// "fma" target), so both give the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void DemWorld::PointBatch(PairBatch* b, int count, Eigen::Vector3d* force, Eigen::Vector3d* torque,
+                          size_t* contacts) {
+  const PairKernel& kc = shape_kernel_[0];
+  const double dt = model_.config().time_step;
+  const SphereKin* kin = sphere_kin_.data();
+  uint8_t* touching = pair_touching_.data();
+  Eigen::Vector3d* pxi = pair_xi_.data();
+  for (int l = count; l < 4; ++l) {
+    b->i[l] = b->i[0], b->j[l] = b->j[0], b->k[l] = b->k[0];
+    b->dx[l] = b->dx[0], b->dy[l] = b->dy[0], b->dz[l] = b->dz[0], b->ri[l] = b->ri[0], b->rj[l] = b->rj[0];
+  }
+  V4 vix, viy, viz, wix, wiy, wiz, vjx, vjy, vjz, wjx, wjy, wjz, ox, oy, oz;
+  M4 carried;
+  for (int l = 0; l < 4; ++l) {
+    const SphereKin& ki = kin[b->i[l]];
+    const SphereKin& kj = kin[b->j[l]];
+    vix[l] = ki.velocity.x(), viy[l] = ki.velocity.y(), viz[l] = ki.velocity.z();
+    wix[l] = ki.omega.x(), wiy[l] = ki.omega.y(), wiz[l] = ki.omega.z();
+    vjx[l] = kj.velocity.x(), vjy[l] = kj.velocity.y(), vjz[l] = kj.velocity.z();
+    wjx[l] = kj.omega.x(), wjy[l] = kj.omega.y(), wjz[l] = kj.omega.z();
+    const Eigen::Vector3d& old = pxi[b->k[l]];
+    ox[l] = old.x(), oy[l] = old.y(), oz[l] = old.z();
+    carried[l] = touching[b->k[l]] != 0 ? -1 : 0;
+  }
+  const V4 zero = {0.0, 0.0, 0.0, 0.0};
+  // A slot's spring means something only while its pair touched (else it may be stale).
+  ox = Select(carried, ox, zero), oy = Select(carried, oy, zero), oz = Select(carried, oz, zero);
+  V4 dx, dy, dz, ri, rj;
+  std::memcpy(&dx, b->dx, sizeof dx), std::memcpy(&dy, b->dy, sizeof dy), std::memcpy(&dz, b->dz, sizeof dz);
+  std::memcpy(&ri, b->ri, sizeof ri), std::memcpy(&rj, b->rj, sizeof rj);
+  const V4 reach = ri + rj;
+  const V4 r2 = dx * dx + dy * dy + dz * dz;
+  const V4 dist = Sqrt(r2);
+  const V4 delta = reach - dist;
+  const M4 overlap = delta > zero;
+  const V4 inv = 1.0 / dist;
+  const V4 nx = dx * inv, ny = dy * inv, nz = dz * inv;
+  const V4 ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
+  const V4 sx = ai * wix + aj * wjx, sy = ai * wiy + aj * wjy, sz = ai * wiz + aj * wjz;
+  const V4 vrx = (vix - vjx) - (sy * nz - sz * ny);
+  const V4 vry = (viy - vjy) - (sz * nx - sx * nz);
+  const V4 vrz = (viz - vjz) - (sx * ny - sy * nx);
+  const V4 v_n = vrx * nx + vry * ny + vrz * nz;
+  const V4 vtx = vrx - v_n * nx, vty = vry - v_n * ny, vtz = vrz - v_n * nz;
+  const V4 fn_raw = kc.k_n * delta - kc.gamma_n * v_n;
+  const V4 f_n = Select(zero < fn_raw, fn_raw, zero);  // std::max(0.0, fn_raw)
+  // The old spring rotated into the tangent plane, its length kept (zero stays zero).
+  const V4 len2 = ox * ox + oy * oy + oz * oz;
+  const V4 on = ox * nx + oy * ny + oz * nz;
+  const V4 px = ox - on * nx, py = oy - on * ny, pz = oz - on * nz;
+  const V4 p2 = px * px + py * py + pz * pz;
+  const M4 rotate = (len2 != zero) & (p2 != zero);
+  const V4 scale = Sqrt(Select(rotate, len2 / Select(rotate, p2, len2), zero));
+  V4 ex = Select(rotate, px * scale, zero), ey = Select(rotate, py * scale, zero), ez = Select(rotate, pz * scale, zero);
+  ex += vtx * dt, ey += vty * dt, ez += vtz * dt;
+  V4 ftx = -kc.k_t * ex - kc.gamma_t * vtx, fty = -kc.k_t * ey - kc.gamma_t * vty, ftz = -kc.k_t * ez - kc.gamma_t * vtz;
+  const V4 cap = kc.mu * f_n;
+  const V4 f2 = ftx * ftx + fty * fty + ftz * ftz;
+  const M4 slide = f2 > cap * cap;
+  const V4 s2 = cap / Sqrt(Select(slide, f2, cap * cap + 1.0));
+  ftx = Select(slide, ftx * s2, ftx), fty = Select(slide, fty * s2, fty), ftz = Select(slide, ftz * s2, ftz);
+  if (kc.k_t > 0.0) {
+    ex = Select(slide, -(ftx + kc.gamma_t * vtx) / kc.k_t, ex);
+    ey = Select(slide, -(fty + kc.gamma_t * vty) / kc.k_t, ey);
+    ez = Select(slide, -(ftz + kc.gamma_t * vtz) / kc.k_t, ez);
+  } else {
+    ex = Select(slide, zero, ex), ey = Select(slide, zero, ey), ez = Select(slide, zero, ez);
+  }
+  const V4 fx = f_n * nx + ftx, fy = f_n * ny + fty, fz = f_n * nz + ftz;
+  const V4 mx = ny * ftz - nz * fty, my = nz * ftx - nx * ftz, mz = nx * fty - ny * ftx;
+  const V4 tix = -ai * mx, tiy = -ai * my, tiz = -ai * mz, tjx = -aj * mx, tjy = -aj * my, tjz = -aj * mz;
+  for (int l = 0; l < count; ++l) {
+    const uint32_t k = b->k[l];
+    if (!overlap[l]) {  // touching by the squared test, not by the exact one
+      touching[k] = 0;
+      continue;
+    }
+    const uint32_t i = b->i[l], j = b->j[l];
+    pxi[k] = Eigen::Vector3d(ex[l], ey[l], ez[l]);
+    touching[k] = 1;
+    const Eigen::Vector3d f(fx[l], fy[l], fz[l]);
+    force[i] += f;
+    force[j] -= f;
+    torque[i] += Eigen::Vector3d(tix[l], tiy[l], tiz[l]);
+    torque[j] += Eigen::Vector3d(tjx[l], tjy[l], tjz[l]);
+    ++*contacts;
+  }
+}
+
+// PointRange for one shape without rolling: the list's rows scanned for touching pairs,
+// which go to PointBatch four at a time, in list order (so the sums are in a fixed order).
+void DemWorld::PointRangeBatched(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
+                                 ThreadScratch* scratch) {
+  scratch->wall_out.clear();
+  scratch->contacts = 0;
+  const WallHistory* last = wall_history_.data() + wall_history_.size();
+  const WallHistory* cursor =
+      begin < end ? std::lower_bound(static_cast<const WallHistory*>(wall_history_.data()), last, sphere_key_[begin],
+                                     [](const WallHistory& h, uint64_t key) { return h.sphere_key < key; })
+                  : last;
+  size_t contacts = 0;
+  const SpherePair* pp = neighbours_.pairs().data();
+  const uint32_t* offsets = neighbours_.offsets().data();
+  const SphereHot* hot = sphere_hot_.data();
+  uint8_t* touching = pair_touching_.data();
+  PairBatch batch;
+  int count = 0;
+  for (size_t a = begin; a < end; ++a) {
+    const SphereHot& hi = hot[a];
+    const double xa = hi.centre.x(), ya = hi.centre.y(), za = hi.centre.z(), ra = hi.radius;
+    const uint32_t k_end = offsets[a + 1];
+    for (uint32_t k = offsets[a]; k < k_end; ++k) {
+      const uint32_t b = pp[k].j;
+      const SphereHot& hj = hot[b];
+      const double dx = xa - hj.centre.x(), dy = ya - hj.centre.y(), dz = za - hj.centre.z();
+      const double reach = ra + hj.radius;
+      if (dx * dx + dy * dy + dz * dz >= reach * reach) {
+        touching[k] = 0;
+        continue;
+      }
+      batch.i[count] = static_cast<uint32_t>(a), batch.j[count] = b, batch.k[count] = k;
+      batch.dx[count] = dx, batch.dy[count] = dy, batch.dz[count] = dz, batch.ri[count] = ra,
+      batch.rj[count] = hj.radius;
+      if (++count == 4) {
+        PointBatch(&batch, 4, force, torque, &contacts);
+        count = 0;
+      }
+    }
+    WallContacts(a, cursor, last, force, torque, scratch);
+  }
+  if (count > 0) PointBatch(&batch, count, force, torque, &contacts);
+  scratch->contacts += contacts;
+}
+
+bool DemWorld::FusedPlateContact(size_t s, size_t w, const WallHistory* mine, const WallHistory* mine_end,
+                                 Eigen::Vector3d* force, Eigen::Vector3d* torque, ThreadScratch* scratch) const {
+  const PlateView& pv = plate_view_[w];
+  const SphereHot& hot = sphere_hot_[s];
+  const SphereKin& kin = sphere_kin_[s];
+  const PairKernel& kc = plate_kernel_[static_cast<size_t>(kin.shape) * plate_view_.size() + w];
+  if (kc.rolling) return false;
+  const Eigen::Vector3d d = hot.centre - pv.centre;
+  // Only a centre that projects strictly inside the plate: the closest point is then the
+  // projection and the contact normal the plate's (SpherePlateContact); rims take the
+  // general path.
+  if (!(std::abs(d.dot(pv.u)) < pv.half_u && std::abs(d.dot(pv.v)) < pv.half_v)) return false;
+  const double h = d.dot(pv.normal);
+  // One-sided: only the face pushes, out along +n, for a centre less than a radius deep.
+  // Two-sided: from the side the centre is on.
+  const bool front = pv.one_sided || h >= 0.0;
+  const Eigen::Vector3d n = front ? pv.normal : Eigen::Vector3d(-pv.normal);
+  const double height = front ? h : -h;
+  const double delta = hot.radius - height;
+  if (!(delta > 0.0)) return true;  // no contact (and none on the general path either)
+  // SphereWallGeometry and ContactLaw::Compute for a point sphere (com = centre): the
+  // lever is -a n, a = r - delta / 2.
+  const double a = hot.radius - 0.5 * delta;
+  const Eigen::Vector3d v_rel = kin.velocity - a * kin.omega.cross(n) - pv.surface_velocity;
+  const double v_n = v_rel.dot(n);
+  const Eigen::Vector3d v_t = v_rel - v_n * n;
+  const double f_n = std::max(0.0, kc.k_n * delta - kc.gamma_n * v_n);
+  ContactState st;
+  for (const WallHistory* p = mine; p != mine_end; ++p) {
+    if (p->feature == pv.feature) {
+      st = p->state;
+      break;
+    }
+  }
+  const double dt = model_.config().time_step;
+  Eigen::Vector3d xi = RotateXi(st.xi, n);
+  xi += v_t * dt;
+  Eigen::Vector3d f = -kc.k_t * xi - kc.gamma_t * v_t;
+  const double cap = kc.mu * f_n;
+  const double f2 = f.squaredNorm();
+  if (f2 > cap * cap) {
+    f *= cap / std::sqrt(f2);
+    xi = kc.k_t > 0.0 ? Eigen::Vector3d(-(f + kc.gamma_t * v_t) / kc.k_t) : Eigen::Vector3d::Zero();
+  }
+  st.xi = xi;
+  const uint32_t c = kin.owner;
+  force[c] += f_n * n + f;
+  torque[c] += -a * n.cross(f);
+  scratch->wall_out.push_back({sphere_key_[s], pv.feature, st});
+  ++scratch->contacts;
+  return true;
+}
+
+template <bool kOneShape>
+void DemWorld::PointRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
+                          ThreadScratch* scratch) {
+  scratch->wall_out.clear();
+  scratch->contacts = 0;
+  const WallHistory* last = wall_history_.data() + wall_history_.size();
+  const WallHistory* cursor =
+      begin < end ? std::lower_bound(static_cast<const WallHistory*>(wall_history_.data()), last, sphere_key_[begin],
+                                     [](const WallHistory& h, uint64_t key) { return h.sphere_key < key; })
+                  : last;
+  size_t contacts = 0;
+  for (size_t a = begin; a < end; ++a) {
+    PointRow<kOneShape>(a, force, torque, &contacts);
+    WallContacts(a, cursor, last, force, torque, scratch);
+  }
+  scratch->contacts += contacts;
+}
+
+// The fused kernel (FusedRow) for two point spheres: the centre is the centre of mass, so
+// with a_i = r_i - delta / 2 and a_j = r_j - delta / 2 the levers are -a_i n and +a_j n,
+// the velocity of i relative to j at the contact point is
+//   v_i - v_j - (a_i w_i + a_j w_j) x n,
+// and the torques are -a_i n x F and -a_j n x F (the normal part has no moment). The same
+// model as the general law, in fewer operations (so not the same last bits).
+template <bool kOneShape>
+void DemWorld::PointRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torque, size_t* contacts) {
+  const double dt = model_.config().time_step;
+  const SpherePair* pp = neighbours_.pairs().data();
+  const uint32_t* offsets = neighbours_.offsets().data();
+  const size_t shape_count = model_.config().shapes.size();
+  const SphereHot* hot = sphere_hot_.data();
+  const SphereKin* kin = sphere_kin_.data();
+  const SphereHot& hi = hot[a];
+  const SphereKin& ki = kin[a];
+  const size_t shape_row = static_cast<size_t>(ki.shape) * shape_count;
+  const double xa = hi.centre.x(), ya = hi.centre.y(), za = hi.centre.z(), ra = hi.radius;
+  const double vxa = ki.velocity.x(), vya = ki.velocity.y(), vza = ki.velocity.z();
+  const double wxa = ki.omega.x(), wya = ki.omega.y(), wza = ki.omega.z();
+  double fxa = 0.0, fya = 0.0, fza = 0.0, txa = 0.0, tya = 0.0, tza = 0.0;
+  size_t n_contacts = 0;
+  uint8_t* touching = pair_touching_.data();
+  Eigen::Vector3d* pxi = pair_xi_.data();
+  const uint32_t k_end = offsets[a + 1];
+  for (uint32_t k = offsets[a]; k < k_end; ++k) {
+    const uint32_t b = pp[k].j;
+    const SphereHot& hj = hot[b];
+    const double dx = xa - hj.centre.x(), dy = ya - hj.centre.y(), dz = za - hj.centre.z();
+    const double reach = ra + hj.radius;
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    if (r2 >= reach * reach) {  // sqrt is monotonic: dist >= reach, no overlap
+      touching[k] = 0;
+      continue;
+    }
+    const double dist = std::sqrt(r2);
+    const double delta = reach - dist;
+    if (!(delta > 0.0)) {
+      touching[k] = 0;
+      continue;
+    }
+    const SphereKin& kj = kin[b];
+    const PairKernel& kc = kOneShape ? shape_kernel_[0] : shape_kernel_[shape_row + kj.shape];
+    const double inv = 1.0 / dist;
+    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+    const double ai = ra - 0.5 * delta, aj = hj.radius - 0.5 * delta;
+    // s = a_i w_i + a_j w_j; v_rel = v_i - v_j - s x n
+    const double sx = ai * wxa + aj * kj.omega.x(), sy = ai * wya + aj * kj.omega.y(), sz = ai * wza + aj * kj.omega.z();
+    const double vrx = (vxa - kj.velocity.x()) - (sy * nz - sz * ny);
+    const double vry = (vya - kj.velocity.y()) - (sz * nx - sx * nz);
+    const double vrz = (vza - kj.velocity.z()) - (sx * ny - sy * nx);
+    const double v_n = vrx * nx + vry * ny + vrz * nz;
+    const double vtx = vrx - v_n * nx, vty = vry - v_n * ny, vtz = vrz - v_n * nz;
+    const double f_n = std::max(0.0, kc.k_n * delta - kc.gamma_n * v_n);
+    // Tangential spring: the old one rotated into the new tangent plane (length kept),
+    // plus v_t dt; Coulomb cap mu f_n.
+    double ex = 0.0, ey = 0.0, ez = 0.0;
+    if (touching[k]) {
+      const Eigen::Vector3d& old = pxi[k];
+      const double len2 = old.x() * old.x() + old.y() * old.y() + old.z() * old.z();
+      if (len2 != 0.0) {
+        const double on = old.x() * nx + old.y() * ny + old.z() * nz;
+        const double px = old.x() - on * nx, py = old.y() - on * ny, pz = old.z() - on * nz;
+        const double p2 = px * px + py * py + pz * pz;
+        if (p2 != 0.0) {
+          const double scale = std::sqrt(len2 / p2);
+          ex = px * scale, ey = py * scale, ez = pz * scale;
+        }
+      }
+    }
+    ex += vtx * dt, ey += vty * dt, ez += vtz * dt;
+    double ftx = -kc.k_t * ex - kc.gamma_t * vtx, fty = -kc.k_t * ey - kc.gamma_t * vty,
+           ftz = -kc.k_t * ez - kc.gamma_t * vtz;
+    const double cap = kc.mu * f_n;
+    const double f2 = ftx * ftx + fty * fty + ftz * ftz;
+    if (f2 > cap * cap) {
+      const double scale = cap / std::sqrt(f2);
+      ftx *= scale, fty *= scale, ftz *= scale;
+      if (kc.k_t > 0.0) {
+        ex = -(ftx + kc.gamma_t * vtx) / kc.k_t, ey = -(fty + kc.gamma_t * vty) / kc.k_t,
+        ez = -(ftz + kc.gamma_t * vtz) / kc.k_t;
+      } else {
+        ex = ey = ez = 0.0;
+      }
+    }
+    pxi[k] = Eigen::Vector3d(ex, ey, ez);
+    const double fx = f_n * nx + ftx, fy = f_n * ny + fty, fz = f_n * nz + ftz;
+    // n x F_t: the moment arm of both torques.
+    const double mx = ny * ftz - nz * fty, my = nz * ftx - nx * ftz, mz = nx * fty - ny * ftx;
+    Eigen::Vector3d ti(-ai * mx, -ai * my, -ai * mz), tj(-aj * mx, -aj * my, -aj * mz);
+    if (kc.rolling) {
+      // The rolling model wants the full geometry: rebuild it (rare: mu_r > 0 only).
+      PairForce out;
+      out.force = Eigen::Vector3d(fx, fy, fz);
+      out.torque_i = ti;
+      out.torque_j = tj;
+      const Eigen::Vector3d n(nx, ny, nz);
+      const Eigen::Vector3d contact_point = hi.centre - ai * n;
+      const Eigen::Vector3d v_rel(vrx, vry, vrz), v_t(vtx, vty, vtz);
+      NormalResult normal;
+      normal.k_n = kc.k_n;
+      normal.gamma_n = kc.gamma_n;
+      normal.force = f_n;
+      TangentialResult tangential;
+      tangential.k_t = kc.k_t;
+      tangential.force = Eigen::Vector3d(ftx, fty, ftz);
+      tangential.sliding = f2 > cap * cap;
+      FusedRolling(Side(a), Side(b), dt, model_.law(), model_.Pair(sphere_material_[a], sphere_material_[b]), normal,
+                   tangential, n, delta, contact_point, contact_point - hi.centre, contact_point - hj.centre, v_rel,
+                   v_n, v_t, kc.m_eff, pxi[k], &out);
+      ti = out.torque_i;
+      tj = out.torque_j;
+    }
+    fxa += fx, fya += fy, fza += fz;
+    txa += ti.x(), tya += ti.y(), tza += ti.z();
+    force[b] -= Eigen::Vector3d(fx, fy, fz);
+    torque[b] += tj;
+    touching[k] = 1;
+    ++n_contacts;
+  }
+  force[a] += Eigen::Vector3d(fxa, fya, fza);
+  torque[a] += Eigen::Vector3d(txa, tya, tza);
+  *contacts += n_contacts;
 }
 
 }  // namespace sorter::engine::dem

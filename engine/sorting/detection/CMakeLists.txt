@@ -11,4 +11,4 @@ add_library(sorter_sorting_detection STATIC
   tracker.cc
   nozzle_choice.cc)
 target_include_directories(sorter_sorting_detection PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_sorting_detection PUBLIC Eigen3::Eigen)
+target_link_libraries(sorter_sorting_detection PUBLIC Eigen3::Eigen sorter_state_stream)

@@ -52,4 +52,11 @@ void CvKalmanFilter::Update(const Eigen::Vector2d& z, double sigma) {
   covariance_ = i_kh * covariance_ * i_kh.transpose() + sigma * sigma * gain * gain.transpose();
 }
 
+void CvKalmanFilter::SaveState(StateWriter* w) const {
+  w->Dense(mean_);
+  w->Dense(covariance_);
+}
+
+bool CvKalmanFilter::LoadState(StateReader* r) { return r->Dense(&mean_) && r->Dense(&covariance_); }
+
 }  // namespace sorter::engine::sorting

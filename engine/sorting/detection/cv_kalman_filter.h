@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/state_stream.h"
+
 namespace sorter::engine::sorting {
 
 Eigen::Matrix4d CvTransition(double dt);
@@ -35,6 +37,10 @@ class CvKalmanFilter {
   const Eigen::Matrix4d& covariance() const { return covariance_; }
   Eigen::Vector2d position() const { return mean_.head<2>(); }
   Eigen::Vector2d velocity() const { return mean_.tail<2>(); }
+
+  // Checkpoints: the mean and covariance, bit for bit.
+  void SaveState(StateWriter* out) const;
+  bool LoadState(StateReader* in);
 
  private:
   Eigen::Vector4d mean_;

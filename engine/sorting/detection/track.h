@@ -34,12 +34,18 @@ class Track {
   int MajorityTruthHits() const;
   double Extent(ExtentRule rule) const;
 
-  CvKalmanFilter filter;
+  // Checkpoints: the filter, the votes and the counts. LoadState returns a track only
+  // when the bytes hold a valid one.
+  void SaveState(StateWriter* out) const;
+  static bool LoadState(StateReader* in, Track* out);
+
+  CvKalmanFilter filter{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0.0, 0.0};
   double time = 0.0;   // s, the time of the filter's state
   int misses = 0;      // consecutive frames without a hit
   bool confirmed = false;
 
  private:
+  Track() = default;  // for LoadState
   struct TruthVote {
     uint32_t truth_id;
     int count;
@@ -47,7 +53,7 @@ class Track {
   };
   const TruthVote& Majority() const;
 
-  uint64_t id_;
+  uint64_t id_ = 0;
   int hits_ = 0;
   int reject_votes_ = 0;
   double extent_sum_ = 0.0;

@@ -152,4 +152,39 @@ void Tracker::StartTracks(double t, const std::vector<Measurement>& in_area,
   }
 }
 
+void Tracker::SaveState(StateWriter* w) const {
+  w->Section("tracker");
+  w->Vector(tracks_, [](StateWriter& o, const Track& t) { t.SaveState(&o); });
+  const TrackerCounters& c = counters_;
+  for (long long v : {c.started, c.confirmed, c.emitted, c.dropped, c.dropped_confirmed, c.left_unconfirmed}) {
+    w->Pod<int64_t>(v);
+  }
+  w->Pod(next_track_id_);
+  w->Pod(last_frame_time_);
+}
+
+EngineError Tracker::LoadState(StateReader* r) {
+  std::vector<Track> tracks;
+  int64_t v[6] = {};
+  uint64_t next_id = 0;
+  double last_frame = 0.0;
+  if (!r->Section("tracker")) return r->error();
+  size_t n = 0;
+  if (!r->Size(&n, 20 * sizeof(double))) return r->error();
+  tracks.reserve(n);
+  for (size_t k = 0; k < n; ++k) {
+    tracks.emplace_back(0, 0.0, Measurement{}, CvKalmanFilter(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 0, 0));
+    if (!Track::LoadState(r, &tracks.back())) return r->error();
+  }
+  for (int64_t& x : v) {
+    if (!r->Pod(&x)) return r->error();
+  }
+  if (!r->Pod(&next_id) || !r->Pod(&last_frame)) return r->error();
+  tracks_ = std::move(tracks);
+  counters_ = TrackerCounters{v[0], v[1], v[2], v[3], v[4], v[5]};
+  next_track_id_ = next_id;
+  last_frame_time_ = last_frame;
+  return EngineError::Ok();
+}
+
 }  // namespace sorter::engine::sorting

@@ -70,6 +70,11 @@ class Tracker {
   // Tracks alive now (tentative and confirmed), in the order they started.
   const std::vector<Track>& tracks() const { return tracks_; }
 
+  // Checkpoints (docs/checkpoints.md): the tracks, counters and frame clock; the config is
+  // the constructor's. LoadState into a tracker built from the same config.
+  void SaveState(StateWriter* out) const;
+  EngineError LoadState(StateReader* in);
+
  private:
   void PredictTracks(double t);
   void EndLeavingTracks(double t, std::vector<ArrivalPrediction>* out);

@@ -4,3 +4,4 @@
 add_library(sorter_sorting_rates STATIC particle_fate.cc wilson_interval.cc fate_counter.cc sorting_rates.cc
   rate_series.cc)
 target_include_directories(sorter_sorting_rates PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sorter_sorting_rates PUBLIC sorter_state_stream)

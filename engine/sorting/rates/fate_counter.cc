@@ -45,4 +45,68 @@ EngineError FateCounter::FinishInFlight(std::span<const PresentParticle> present
   return EngineError::Ok();
 }
 
+void FateCounter::SaveState(StateWriter* w) const {
+  w->Section("fate_counter");
+  w->Vector(records_, [](StateWriter& o, const FateRecord& r) {
+    o.Pod(r.particle);
+    o.Pod<int32_t>(static_cast<int32_t>(r.cls));
+    o.Pod<int32_t>(static_cast<int32_t>(r.fate));
+    o.Pod(r.mass);
+    o.Pod(r.time);
+  });
+  for (const auto& row : tally_.count) {
+    for (long long n : row) w->Pod<int64_t>(n);
+  }
+  for (const auto& row : tally_.mass) {
+    for (double m : row) w->Pod(m);
+  }
+}
+
+EngineError FateCounter::LoadState(StateReader* r) {
+  std::vector<FateRecord> records;
+  FateTally tally;
+  if (!r->Section("fate_counter") ||
+      !r->Vector(
+          &records,
+          [](StateReader& in, FateRecord* rec) {
+            int32_t cls = 0, fate = 0;
+            if (!in.Pod(&rec->particle) || !in.Pod(&cls) || !in.Pod(&fate) || !in.Pod(&rec->mass) ||
+                !in.Pod(&rec->time)) {
+              return false;
+            }
+            if (cls < 0 || cls >= kParticleClassCount || fate < 0 || fate >= kFateCount) {
+              return in.Fail("a fate record holds class " + std::to_string(cls) + ", fate " + std::to_string(fate));
+            }
+            rec->cls = static_cast<ParticleClass>(cls);
+            rec->fate = static_cast<Fate>(fate);
+            return true;
+          },
+          4 + 2 * sizeof(int32_t) + 2 * sizeof(double))) {
+    return r->error();
+  }
+  for (auto& row : tally.count) {
+    for (long long& n : row) {
+      int64_t v = 0;
+      if (!r->Pod(&v)) return r->error();
+      n = v;
+    }
+  }
+  for (auto& row : tally.mass) {
+    for (double& m : row) {
+      if (!r->Pod(&m)) return r->error();
+    }
+  }
+  std::unordered_set<uint32_t> recorded;
+  for (const FateRecord& rec : records) {
+    if (!recorded.insert(rec.particle).second) {
+      r->Fail("particle " + std::to_string(rec.particle) + " has two fate records");
+      return r->error();
+    }
+  }
+  recorded_ = std::move(recorded);
+  records_ = std::move(records);
+  tally_ = tally;
+  return EngineError::Ok();
+}
+
 }  // namespace sorter::engine::sorting

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/core/engine_error.h"
+#include "engine/core/state_stream.h"
 #include "engine/sorting/rates/particle_fate.h"
 
 namespace sorter::engine::sorting {
@@ -51,6 +52,11 @@ class FateCounter {
   bool HasFate(uint32_t particle) const { return recorded_.contains(particle); }
   const FateTally& tally() const { return tally_; }
   const std::vector<FateRecord>& records() const { return records_; }  // in record order
+
+  // Checkpoints (docs/checkpoints.md): the records and the tally (the set of particles
+  // with a fate is rebuilt from the records).
+  void SaveState(StateWriter* out) const;
+  EngineError LoadState(StateReader* in);
 
  private:
   std::unordered_set<uint32_t> recorded_;

@@ -39,6 +39,8 @@ class JetDragForcing : public dem::ClumpForcing {
   double MaxSpeed() const override { return bar_ != nullptr ? bar_->field().MaxSpeed() : 0.0; }
 
   long long coupled_clump_steps() const { return coupled_; }
+  // Checkpoints: the counter is the forcing's only state (bar and valves are set again).
+  void set_coupled_clump_steps(long long n) { coupled_ = n; }
 
  private:
   const SortingShapes& shapes_;

@@ -11,6 +11,8 @@
 #include <tuple>
 #include <utility>
 
+#include "engine/core/state_stream.h"
+#include "engine/core/version.h"
 #include "engine/dem/transport/feed_inlet.h"
 #include "engine/dem/world/dem_world.h"
 #include "engine/fluid/analytic_twin_jet_field.h"
@@ -54,6 +56,169 @@ struct ParticleInfo {
   Eigen::Vector3d previous = Eigen::Vector3d::Zero();
 };
 
+
+// --- checkpoints (docs/checkpoints.md) --------------------------------------------------
+//
+// The state, in this order (the reader follows it):
+//   header      engine version, layout version, step, step count, time, threads, config
+//               fingerprint: InspectSortingState reads this part alone
+//   DEM world   dem_world_state.cc (clumps, contact history, neighbour list, counters)
+//   feed inlet  its generator and what it fed
+//   runner      generator, arrangement (and the optimiser's row), line-scan velocity,
+//               jets built, valves, tracker, what is known of every particle, fates,
+//               warm-up sums, counters, the drag forcing's counter
+//   outputs     the partial rate series and adjustment row of the result
+// Derived parts (the nozzle bar, the capture, the predictors, the tracker's config) are
+// rebuilt from the config and the arrangement by Arrange, exactly as the run built them.
+
+constexpr const char* kSortingStateKind = "sorting-run";
+// Bumped when the layout changes; a state of another layout is refused.
+constexpr uint32_t kSortingStateVersion = 1;
+
+void SaveArrangement(StateWriter* w, const SortingArrangement& a) {
+  for (double v : {a.nozzle.x, a.nozzle.z, a.nozzle.jet_angle_deg, a.reject.x, a.reject.z, a.reject.opening_angle_deg,
+                   a.reject.opening_length, a.reject.depth, a.accept.z, a.accept.opening_width, a.accept.depth,
+                   a.accept_x, a.activation_x, a.activation_duration}) {
+    w->Pod(v);
+  }
+}
+
+bool LoadArrangement(StateReader* r, SortingArrangement* a) {
+  for (double* v : {&a->nozzle.x, &a->nozzle.z, &a->nozzle.jet_angle_deg, &a->reject.x, &a->reject.z,
+                    &a->reject.opening_angle_deg, &a->reject.opening_length, &a->reject.depth, &a->accept.z,
+                    &a->accept.opening_width, &a->accept.depth, &a->accept_x, &a->activation_x,
+                    &a->activation_duration}) {
+    if (!r->Pod(v)) return false;
+  }
+  return true;
+}
+
+void SaveAdjustmentRow(StateWriter* w, const AdjustmentRow& a) {
+  w->String(a.material);
+  for (double v : {a.belt_velocity, a.particle_velocity, a.d_alpha_deg, a.d_beta_deg, a.d_x_c, a.d_x_n, a.alpha_deg,
+                   a.beta_deg, a.x_c, a.x_n, a.activation_duration, a.activation_offset, a.edge_x, a.activation_x,
+                   a.accept_x, a.objective_geometry, a.objective_timing, a.term_distance, a.term_crossing,
+                   a.term_angle, a.deflection_angle_deg}) {
+    w->Pod(v);
+  }
+  for (int v : {a.particle_count, a.hits_geometry, a.hits_timing, a.generations_geometry, a.generations_timing}) {
+    w->Pod<int32_t>(v);
+  }
+  w->Pod<int64_t>(a.evaluations);
+}
+
+bool LoadAdjustmentRow(StateReader* r, AdjustmentRow* a) {
+  if (!r->String(&a->material)) return false;
+  for (double* v : {&a->belt_velocity, &a->particle_velocity, &a->d_alpha_deg, &a->d_beta_deg, &a->d_x_c, &a->d_x_n,
+                    &a->alpha_deg, &a->beta_deg, &a->x_c, &a->x_n, &a->activation_duration, &a->activation_offset,
+                    &a->edge_x, &a->activation_x, &a->accept_x, &a->objective_geometry, &a->objective_timing,
+                    &a->term_distance, &a->term_crossing, &a->term_angle, &a->deflection_angle_deg}) {
+    if (!r->Pod(v)) return false;
+  }
+  for (int* v : {&a->particle_count, &a->hits_geometry, &a->hits_timing, &a->generations_geometry,
+                 &a->generations_timing}) {
+    int32_t x = 0;
+    if (!r->Pod(&x)) return false;
+    *v = x;
+  }
+  int64_t evaluations = 0;
+  if (!r->Pod(&evaluations)) return false;
+  a->evaluations = evaluations;
+  return true;
+}
+
+// What the state must belong to: every config value the run reads (threads apart: the
+// resumed run takes them from the state) and the shapes built from the libraries. A
+// gridded field (imported CFD) is identified by its presence only.
+uint64_t ConfigFingerprint(const SortingRunConfig& c, const SortingShapes& shapes) {
+  StateWriter w("sorting-config");
+  const geometry::SorterSceneGeometryConfig& g = c.geometry;
+  for (double v : {g.belt_length, g.belt_width, g.belt_velocity, g.side_wall_height, g.chute_length, g.chute_angle_deg,
+                   g.chute_lower_edge_x, g.chute_lower_edge_z, g.chute_side_wall_height}) {
+    w.Pod(v);
+  }
+  w.String(g.belt_material);
+  w.String(g.wall_material);
+  w.Bool(g.chute_side_walls);
+  w.Vector(c.materials, [](StateWriter& o, const SortingMaterial& m) {
+    o.String(m.name);
+    o.String(m.pair_code);
+    o.Pod(m.mass_fraction);
+    o.Bool(m.reject);
+    o.Size(m.library.templates.size());
+  });
+  w.Vector(shapes.shapes, [](StateWriter& o, const dem::ClumpShape& s) {
+    o.DenseVector(s.offsets);
+    o.PodVector(s.radii);
+    o.Pod(s.mass);
+    o.Dense(s.principal_moments);
+    o.Pod<int32_t>(s.material);
+  });
+  w.Pod(c.mass_flow);
+  w.Vector(c.particles, [](StateWriter& o, const SortingParticle& p) {
+    o.Pod<int32_t>(p.material);
+    o.Pod<int32_t>(p.template_index);
+    o.Dense(p.position);
+    o.Dense(p.velocity);
+  });
+  for (double v : {c.dem.contact_time, c.dem.time_step, c.dem.min_steps_per_contact, c.dem.skin, c.dem.poisson_ratio,
+                   c.gravity}) {
+    w.Pod(v);
+  }
+  w.Dense(c.feed_box.min);
+  w.Dense(c.feed_box.max);
+  w.Bool(c.field != nullptr);
+  w.Pod<int32_t>(c.nozzle_count);
+  for (double v : {c.nozzle_pitch, c.air_density, c.air_viscosity}) w.Pod(v);
+  w.Pod<int32_t>(static_cast<int32_t>(c.drag_area));
+  w.Pod<int32_t>(static_cast<int32_t>(c.arrangement_source));
+  SaveArrangement(&w, c.arrangement);
+  w.Pod<int32_t>(static_cast<int32_t>(c.model));
+  const DetectionSettings& d = c.detection;
+  for (double v : {d.detect_x, d.camera_length, d.frame_rate, d.mean_particle_velocity, d.position_noise,
+                   d.misclassification, d.tracking_measurement_sigma}) {
+    w.Pod(v);
+  }
+  w.Pod<int32_t>(d.max_nozzles);
+  w.Pod<int32_t>(static_cast<int32_t>(c.valves.mode));
+  w.Pod(c.valves.open_lag);
+  w.Pod(c.valves.close_lag);
+  w.Bool(c.valves.permanently_open);
+  for (double v : {c.duration, c.warmup, c.rate_sample_interval, c.target_interval_width}) w.Pod(v);
+  w.Pod(c.seed);
+  w.Bool(c.prune_unused_subsystems);
+  w.Pod<int32_t>(c.recheck_sample);
+  return StateChecksum(w.Finish());
+}
+
+// The header, shared by LoadState and InspectSortingState.
+struct StateHeader {
+  std::string engine_version;
+  uint32_t version = 0;
+  int64_t step = 0, step_count = 0;
+  double time = 0.0;
+  int32_t threads = 0, adjustment_threads = 0;
+  uint64_t fingerprint = 0;
+};
+
+EngineError ReadStateHeader(StateReader* r, StateHeader* h) {
+  if (!r->Section("sorting_run") || !r->String(&h->engine_version) || !r->Pod(&h->version)) return r->error();
+  if (h->engine_version != kEngineVersion) {
+    r->Fail("written by engine " + h->engine_version + ", this is engine " + kEngineVersion);
+    return r->error();
+  }
+  if (h->version != kSortingStateVersion) {
+    r->Fail("sorting state layout " + std::to_string(h->version) + ", this engine reads " +
+            std::to_string(kSortingStateVersion));
+    return r->error();
+  }
+  if (!r->Pod(&h->step) || !r->Pod(&h->step_count) || !r->Pod(&h->time) || !r->Pod(&h->threads) ||
+      !r->Pod(&h->adjustment_threads) || !r->Pod(&h->fingerprint)) {
+    return r->error();
+  }
+  return EngineError::Ok();
+}
+
 class SortingRunner {
  public:
   SortingRunner(const SortingRunConfig& c, const SortingShapes& shapes, const dem::DemModel& model)
@@ -75,10 +240,17 @@ class SortingRunner {
     }
   }
 
+  // `resume`: a state SaveState wrote for this config, or null for a fresh run.
   EngineError Run(RunObserver& observer, dem::SnapshotSink* snapshots, double snapshot_interval,
-                  SortingRunResult* out);
+                  const std::string* resume, SortingRunResult* out);
 
  private:
+  // The run's whole state after `step` of `step_count` steps, with the partial outputs
+  // (rate series, adjustment row) from *partial (docs/checkpoints.md).
+  std::string SaveState(long long step, long long step_count, const SortingRunResult& partial) const;
+  // The inverse, into a runner just constructed (and its valves built): sets *step and the
+  // partial outputs. InvalidConfig "state: ..." when the bytes do not fit.
+  EngineError LoadState(const std::string& bytes, long long step_count, long long* step, SortingRunResult* partial);
   EngineError PlaceParticles();
   EngineError Arrange(const SortingArrangement& a);
   void EnsureJets(double t);
@@ -133,6 +305,7 @@ class SortingRunner {
   std::vector<double> warmup_velocity_sum_, warmup_velocity_count_;
   long long commands_before_warmup_ = 0;
   bool counting_ = false;
+  long long sphere_steps_at_start_ = 0;  // DEM sphere-steps before this attempt (resumed runs)
 };
 
 EngineError SortingRunner::PlaceParticles() {
@@ -427,7 +600,7 @@ EngineError SortingRunner::Snapshot(dem::SnapshotSink* sink) {
 }
 
 EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapshots, double snapshot_interval,
-                               SortingRunResult* out) {
+                               const std::string* resume, SortingRunResult* out) {
   const auto t0 = Clock::now();
   if (EngineError e = ValveBank::Build(ValveBankConfigOf(c_), &valves_); !e.ok()) return e;
   drag_.SetValves(&valves_, c_.valves.permanently_open);
@@ -435,17 +608,25 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
   noise_.misclassification_rate = 0.0;  // per particle, NoteNewParticles
   warmup_velocity_sum_.assign(c_.materials.size(), 0.0);
   warmup_velocity_count_.assign(c_.materials.size(), 0.0);
-  if (EngineError e = Arrange(c_.arrangement); !e.ok()) return e;
-  if (c_.valves.permanently_open || !c_.prune_unused_subsystems) EnsureJets(0.0);
-  if (EngineError e = PlaceParticles(); !e.ok()) return e;
+  const double dt = c_.dem.time_step;
+  const long long steps = std::llround(c_.duration / dt);
+  long long first_step = 1;
+  if (resume != nullptr) {
+    long long done = 0;
+    if (EngineError e = LoadState(*resume, steps, &done, out); !e.ok()) return e;
+    first_step = done + 1;
+  } else {
+    if (EngineError e = Arrange(c_.arrangement); !e.ok()) return e;
+    if (c_.valves.permanently_open || !c_.prune_unused_subsystems) EnsureJets(0.0);
+    if (EngineError e = PlaceParticles(); !e.ok()) return e;
+  }
+  sphere_steps_at_start_ = world_.profile().sphere_steps;
   if (snapshots) {
     std::vector<std::string> names;
     for (const SortingMaterial& m : c_.materials) names.push_back(m.name);
     if (EngineError e = snapshots->Begin(names); !e.ok()) return e;
   }
 
-  const double dt = c_.dem.time_step;
-  const long long steps = std::llround(c_.duration / dt);
   const long long warmup_steps = std::llround(c_.warmup / dt);
   const long long sample_every = std::max(1LL, std::llround(c_.rate_sample_interval / dt));
   const long long snapshot_every = snapshot_interval > 0.0 ? std::max(1LL, std::llround(snapshot_interval / dt)) : 0;
@@ -453,12 +634,13 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
   const long long forget_every = std::max(1LL, std::llround(0.05 / dt));
   RunProgress progress;
   progress.step_count = steps;
-  if (warmup_steps == 0) {
+  if (warmup_steps == 0 && resume == nullptr) {
     if (EngineError e = Optimise(out); !e.ok()) return e;
     counting_ = true;
   }
-  long long k = 1;
-  for (; k <= steps; ++k) {
+  // A run that writes snapshots takes no checkpoints: the sink's state is not in them.
+  const bool can_checkpoint = snapshots == nullptr;
+  for (long long k = first_step; k <= steps; ++k) {
     const double t_prev = world_.state().time;
     if (EngineError e = world_.Step(); !e.ok()) {
       e.message = Format("sorting run v_belt = %.3g m/s: ", c_.geometry.belt_velocity) + e.message;
@@ -491,8 +673,11 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
       progress.step_index = k;
       progress.detail = ProgressDetail(t);
       progress.elapsed_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      progress.sphere_steps = world_.profile().sphere_steps - sphere_steps_at_start_;
       observer.OnProgress(progress);
     }
+    // A safe point: step k is complete, and the next iteration reads nothing else.
+    if (can_checkpoint && k < steps && observer.ShouldCheckpoint()) observer.OnCheckpoint(SaveState(k, steps, *out), t);
   }
   Finish(std::chrono::duration<double>(Clock::now() - t0).count(), out);
   return Recheck(out);
@@ -516,6 +701,261 @@ EngineError SortingRunner::Recheck(SortingRunResult* out) {
   sample.resize(n);
   const FlightScene scene{&c_, &shapes_, capture_.get(), bar_.get(), &valves_.log()};
   return RecheckFlights(scene, model_, sample, &out->error_budget);
+}
+
+
+std::string SortingRunner::SaveState(long long step, long long step_count, const SortingRunResult& partial) const {
+  StateWriter w(kSortingStateKind);
+  w.Section("sorting_run");
+  w.String(kEngineVersion);
+  w.Pod(kSortingStateVersion);
+  w.Pod<int64_t>(step);
+  w.Pod<int64_t>(step_count);
+  w.Pod(world_.state().time);
+  w.Pod<int32_t>(c_.threads);
+  w.Pod<int32_t>(c_.adjustment.threads);
+  w.Pod(ConfigFingerprint(c_, shapes_));
+
+  world_.SaveState(&w);
+  w.Bool(inlet_ != nullptr);
+  if (inlet_) inlet_->SaveState(&w);
+
+  w.Section("sorting_run.runner");
+  w.Rng(rng_);
+  SaveArrangement(&w, arrangement_);
+  w.Bool(optimised_);
+  SaveAdjustmentRow(&w, adjustment_row_);
+  w.Pod(line_scan_velocity_);
+  w.Pod(measured_velocity_);
+  w.Bool(bar_ != nullptr);
+  w.Pod(jets_built_at_);
+  valves_.SaveState(&w);
+  w.Bool(tracker_ != nullptr);
+  if (tracker_) tracker_->SaveState(&w);
+
+  w.Section("sorting_run.particles");
+  w.Vector(info_, [](StateWriter& o, const ParticleInfo& p) {
+    o.Pod<int32_t>(p.shape);
+    o.Bool(p.reject);
+    o.Bool(p.classified_reject);
+    o.Bool(p.detected);
+    o.Bool(p.predicted);
+    o.Pod<int32_t>(p.commands);
+    o.Bool(p.has_fate);
+    o.Pod(p.edge_velocity);
+    o.Pod<int32_t>(static_cast<int32_t>(p.fate));
+    o.Bool(p.cleared_edge);
+    o.Dense(p.previous);
+  });
+  w.Vector(flight_starts_, [](StateWriter& o, const FlightStart& f) {
+    o.Pod(f.id);
+    o.Pod<int32_t>(f.shape);
+    o.Pod(f.time);
+    o.Dense(f.position);
+    o.Dense(f.velocity);
+    o.Dense(f.orientation.coeffs());
+    o.Dense(f.body_rate);
+    o.Pod<int32_t>(static_cast<int32_t>(f.run_fate));
+  });
+  w.Size(removed_seen_);
+  fates_.SaveState(&w);
+  w.Vector(fate_rows_, [](StateWriter& o, const ParticleFateRow& f) {
+    o.Pod(f.particle);
+    o.String(f.material);
+    o.Bool(f.reject);
+    o.Bool(f.detected);
+    o.Bool(f.classified_reject);
+    o.Pod<int32_t>(f.commands);
+    o.String(f.fate);
+    o.Pod(f.time);
+    o.Pod(f.mass);
+    o.Pod(f.edge_velocity);
+  });
+  w.PodVector(warmup_velocity_sum_);
+  w.PodVector(warmup_velocity_count_);
+  w.Pod<int64_t>(commands_before_warmup_);
+  w.Bool(counting_);
+  w.Pod<int64_t>(drag_.coupled_clump_steps());
+
+  w.Section("sorting_run.outputs");
+  w.Vector(partial.rate_series, [](StateWriter& o, const RateSampleRow& r) {
+    o.Pod(r.time);
+    o.Pod<int64_t>(r.reject_with_fate);
+    o.Pod<int64_t>(r.accept_with_fate);
+    for (double v : {r.tnr, r.tnr_lo, r.tnr_hi, r.tpr, r.tpr_lo, r.tpr_hi}) o.Pod(v);
+    o.Pod<int64_t>(r.activations);
+  });
+  SaveAdjustmentRow(&w, partial.adjustment_row);
+  w.Section("sorting_run.end");
+  return w.Finish();
+}
+
+EngineError SortingRunner::LoadState(const std::string& bytes, long long step_count, long long* step,
+                                     SortingRunResult* partial) {
+  StateReader r;
+  if (EngineError e = StateReader::Open(bytes, kSortingStateKind, &r); !e.ok()) return e;
+  StateHeader h;
+  if (EngineError e = ReadStateHeader(&r, &h); !e.ok()) return e;
+  if (h.fingerprint != ConfigFingerprint(c_, shapes_)) {
+    r.Fail("the state belongs to another configuration (the config fingerprint differs)");
+    return r.error();
+  }
+  if (h.step_count != step_count || h.step < 1 || h.step >= step_count) {
+    r.Fail("step " + std::to_string(h.step) + " of " + std::to_string(h.step_count) + " does not fit a run of " +
+           std::to_string(step_count) + " steps");
+    return r.error();
+  }
+  if (h.threads != c_.threads || h.adjustment_threads != c_.adjustment.threads) {
+    r.Fail("written with " + std::to_string(h.threads) + " threads, resumed with " + std::to_string(c_.threads));
+    return r.error();
+  }
+
+  if (EngineError e = world_.LoadState(&r); !e.ok()) return e;
+  bool has_inlet = false;
+  if (!r.Bool(&has_inlet)) return r.error();
+  if (has_inlet != (inlet_ != nullptr)) {
+    r.Fail("the state's feed inlet does not match the config's mass flow");
+    return r.error();
+  }
+  if (inlet_) {
+    if (EngineError e = inlet_->LoadState(&r); !e.ok()) return e;
+  }
+
+  bool jets = false;
+  if (!r.Section("sorting_run.runner") || !r.Rng(&rng_) || !LoadArrangement(&r, &arrangement_) ||
+      !r.Bool(&optimised_) || !LoadAdjustmentRow(&r, &adjustment_row_) || !r.Pod(&line_scan_velocity_) ||
+      !r.Pod(&measured_velocity_) || !r.Bool(&jets) || !r.Pod(&jets_built_at_)) {
+    return r.error();
+  }
+  // The arrangement's derived parts, as the run built them: bar config, capture, layout,
+  // predictors and a fresh tracker (line_scan_velocity_ is already the run's).
+  if (EngineError e = Arrange(arrangement_); !e.ok()) {
+    r.Fail("the state's arrangement is refused: " + e.message);
+    return r.error();
+  }
+  if (jets) {
+    BuildJets();
+    world_.AddForcing(&drag_);
+  }
+  if (EngineError e = valves_.LoadState(&r); !e.ok()) return e;
+  bool has_tracker = false;
+  if (!r.Bool(&has_tracker)) return r.error();
+  if (has_tracker != (tracker_ != nullptr)) {
+    r.Fail("the state's tracker does not match the config's sorting model");
+    return r.error();
+  }
+  if (tracker_) {
+    if (EngineError e = tracker_->LoadState(&r); !e.ok()) return e;
+  }
+
+  const int shape_count = static_cast<int>(shapes_.shapes.size());
+  if (!r.Section("sorting_run.particles") ||
+      !r.Vector(
+          &info_,
+          [shape_count](StateReader& in, ParticleInfo* p) {
+            int32_t shape = 0, commands = 0, fate = 0;
+            if (!in.Pod(&shape) || !in.Bool(&p->reject) || !in.Bool(&p->classified_reject) || !in.Bool(&p->detected) ||
+                !in.Bool(&p->predicted) || !in.Pod(&commands) || !in.Bool(&p->has_fate) ||
+                !in.Pod(&p->edge_velocity) || !in.Pod(&fate) || !in.Bool(&p->cleared_edge) || !in.Dense(&p->previous)) {
+              return false;
+            }
+            // -1: an id the run never saw (clump ids have no gaps in a sorting run, but
+            // the state does not rely on it).
+            if (shape < -1 || shape >= shape_count || fate < 0 || fate >= kFateCount) {
+              return in.Fail("a particle record holds shape " + std::to_string(shape) + ", fate " + std::to_string(fate));
+            }
+            p->shape = shape;
+            p->commands = commands;
+            p->fate = static_cast<Fate>(fate);
+            return true;
+          },
+          8) ||
+      !r.Vector(
+          &flight_starts_,
+          [shape_count](StateReader& in, FlightStart* f) {
+            int32_t shape = 0, fate = 0;
+            if (!in.Pod(&f->id) || !in.Pod(&shape) || !in.Pod(&f->time) || !in.Dense(&f->position) ||
+                !in.Dense(&f->velocity) || !in.Dense(&f->orientation.coeffs()) || !in.Dense(&f->body_rate) ||
+                !in.Pod(&fate)) {
+              return false;
+            }
+            if (shape < 0 || shape >= shape_count || fate < 0 || fate >= kFateCount) {
+              return in.Fail("a flight start holds shape " + std::to_string(shape));
+            }
+            f->shape = shape;
+            f->run_fate = static_cast<Fate>(fate);
+            return true;
+          },
+          8) ||
+      !r.Size(&removed_seen_)) {
+    return r.error();
+  }
+  if (EngineError e = fates_.LoadState(&r); !e.ok()) return e;
+  int64_t commands_before_warmup = 0, coupled = 0;
+  if (!r.Vector(
+          &fate_rows_,
+          [](StateReader& in, ParticleFateRow* f) {
+            int32_t commands = 0;
+            if (!in.Pod(&f->particle) || !in.String(&f->material) || !in.Bool(&f->reject) || !in.Bool(&f->detected) ||
+                !in.Bool(&f->classified_reject) || !in.Pod(&commands) || !in.String(&f->fate) || !in.Pod(&f->time) ||
+                !in.Pod(&f->mass) || !in.Pod(&f->edge_velocity)) {
+              return false;
+            }
+            f->commands = commands;
+            return true;
+          },
+          8) ||
+      !r.PodVector(&warmup_velocity_sum_) || !r.PodVector(&warmup_velocity_count_) ||
+      !r.Pod(&commands_before_warmup) || !r.Bool(&counting_) || !r.Pod(&coupled)) {
+    return r.error();
+  }
+  commands_before_warmup_ = commands_before_warmup;
+  drag_.set_coupled_clump_steps(coupled);
+  if (warmup_velocity_sum_.size() != c_.materials.size() || warmup_velocity_count_.size() != c_.materials.size()) {
+    r.Fail("the warm-up sums do not match the materials");
+    return r.error();
+  }
+  // Every clump in the world and every flight start is a particle the run knows.
+  const dem::DemState& s = world_.state();
+  if ((s.size() > 0 && s.id.back() >= info_.size()) || removed_seen_ > world_.removed().size()) {
+    r.Fail("the particle records do not cover the DEM world's clumps");
+    return r.error();
+  }
+  for (const FlightStart& f : flight_starts_) {
+    if (f.id >= info_.size()) {
+      r.Fail("a flight start names an unknown particle");
+      return r.error();
+    }
+  }
+  for (const FateRecord& f : fates_.records()) {
+    if (f.particle >= info_.size()) {
+      r.Fail("a fate names an unknown particle");
+      return r.error();
+    }
+  }
+
+  if (!r.Section("sorting_run.outputs") ||
+      !r.Vector(
+          &partial->rate_series,
+          [](StateReader& in, RateSampleRow* row) {
+            int64_t reject = 0, accept = 0, activations = 0;
+            if (!in.Pod(&row->time) || !in.Pod(&reject) || !in.Pod(&accept)) return false;
+            for (double* v : {&row->tnr, &row->tnr_lo, &row->tnr_hi, &row->tpr, &row->tpr_lo, &row->tpr_hi}) {
+              if (!in.Pod(v)) return false;
+            }
+            if (!in.Pod(&activations)) return false;
+            row->reject_with_fate = reject;
+            row->accept_with_fate = accept;
+            row->activations = activations;
+            return true;
+          },
+          10 * sizeof(double)) ||
+      !LoadAdjustmentRow(&r, &partial->adjustment_row) || !r.Section("sorting_run.end")) {
+    return r.error();
+  }
+  if (EngineError e = r.Finish(); !e.ok()) return e;
+  *step = h.step;
+  return EngineError::Ok();
 }
 
 void SortingRunner::Finish(double wall_seconds, SortingRunResult* out) {
@@ -596,14 +1036,21 @@ void SortingRunner::Finish(double wall_seconds, SortingRunResult* out) {
   m.steps = prof.steps;
   m.sphere_steps = prof.sphere_steps;
   m.wall_time_seconds = wall_seconds;
-  m.sphere_steps_per_second = wall_seconds > 0.0 ? static_cast<double>(prof.sphere_steps) / wall_seconds : 0.0;
+  // This attempt's rate: a resumed run times only the steps it ran itself.
+  const long long timed_sphere_steps = prof.sphere_steps - sphere_steps_at_start_;
+  m.sphere_steps_per_second = wall_seconds > 0.0 ? static_cast<double>(timed_sphere_steps) / wall_seconds : 0.0;
   out->threads = c_.threads;
 }
 
 }  // namespace
 
-EngineError RunSorting(const SortingRunConfig& config, RunObserver& observer, SortingRunResult* out,
-                       dem::SnapshotSink* snapshots, double snapshot_interval) {
+namespace {
+
+// RunSorting and ResumeSorting: `resume` null for a fresh run. *state_refused is set when
+// LoadState refused the bytes (nothing ran).
+EngineError RunOrResume(const SortingRunConfig& config, RunObserver& observer, SortingRunResult* out,
+                        dem::SnapshotSink* snapshots, double snapshot_interval, const std::string* resume,
+                        bool* state_refused) {
   if (EngineError e = ValidateSortingRun(config); !e.ok()) return e;
   if (snapshot_interval > 0.0 && snapshots == nullptr) {
     return EngineError::Invalid("sorting.snapshot_interval: set, but nobody receives the snapshots");
@@ -613,9 +1060,54 @@ EngineError RunSorting(const SortingRunConfig& config, RunObserver& observer, So
   if (EngineError e = BuildSortingModel(config, shapes, &model); !e.ok()) return e;
   SortingRunResult result;
   SortingRunner runner(config, shapes, model);
-  if (EngineError e = runner.Run(observer, snapshots, snapshot_interval, &result); !e.ok()) return e;
+  if (EngineError e = runner.Run(observer, snapshots, snapshot_interval, resume, &result); !e.ok()) {
+    if (state_refused != nullptr && resume != nullptr && e.kind == EngineErrorKind::kInvalidConfig &&
+        e.message.rfind("state: ", 0) == 0) {
+      *state_refused = true;
+    }
+    return e;
+  }
   result.warnings = FeedOccupancyWarnings(config, shapes);
   *out = std::move(result);
+  return EngineError::Ok();
+}
+
+}  // namespace
+
+EngineError RunSorting(const SortingRunConfig& config, RunObserver& observer, SortingRunResult* out,
+                       dem::SnapshotSink* snapshots, double snapshot_interval) {
+  return RunOrResume(config, observer, out, snapshots, snapshot_interval, nullptr, nullptr);
+}
+
+EngineError ResumeSorting(const SortingRunConfig& config, const std::string& state, RunObserver& observer,
+                          SortingRunResult* out, bool* state_refused) {
+  if (state_refused != nullptr) *state_refused = false;
+  StateReader r;
+  StateHeader h;
+  EngineError e = StateReader::Open(state, kSortingStateKind, &r);
+  if (e.ok()) e = ReadStateHeader(&r, &h);
+  if (!e.ok()) {
+    if (state_refused != nullptr) *state_refused = true;
+    return e;
+  }
+  // The run continues with the thread counts it started with.
+  SortingRunConfig c = config;
+  c.threads = h.threads;
+  c.adjustment.threads = h.adjustment_threads;
+  return RunOrResume(c, observer, out, nullptr, 0.0, &state, state_refused);
+}
+
+EngineError InspectSortingState(const std::string& state, SortingStateInfo* out) {
+  StateReader r;
+  if (EngineError e = StateReader::Open(state, kSortingStateKind, &r); !e.ok()) return e;
+  StateHeader h;
+  if (EngineError e = ReadStateHeader(&r, &h); !e.ok()) return e;
+  out->engine_version = h.engine_version;
+  out->step = h.step;
+  out->step_count = h.step_count;
+  out->simulated_time = h.time;
+  out->threads = h.threads;
+  out->adjustment_threads = h.adjustment_threads;
   return EngineError::Ok();
 }
 

@@ -152,4 +152,114 @@ std::span<const ValveWindow> ValveBank::Windows(int nozzle) const {
   return std::span<const ValveWindow>(nz.windows).subspan(nz.head);
 }
 
+namespace {
+
+void SaveCommand(StateWriter& w, const ValveCommand& c) {
+  w.Pod<int32_t>(c.nozzle);
+  w.Pod(c.particle);
+  w.Pod(c.requested_start);
+  w.Pod(c.requested_end);
+  w.Pod(c.effective_start);
+  w.Pod(c.effective_end);
+  w.Bool(c.narrowed);
+  w.Bool(c.blocked);
+  w.Bool(c.merged);
+  w.Pod(c.issued_at);
+}
+
+bool LoadCommand(StateReader& r, ValveCommand* c) {
+  int32_t nozzle = 0;
+  if (!r.Pod(&nozzle)) return false;
+  c->nozzle = nozzle;
+  return r.Pod(&c->particle) && r.Pod(&c->requested_start) && r.Pod(&c->requested_end) &&
+         r.Pod(&c->effective_start) && r.Pod(&c->effective_end) && r.Bool(&c->narrowed) && r.Bool(&c->blocked) &&
+         r.Bool(&c->merged) && r.Pod(&c->issued_at);
+}
+
+}  // namespace
+
+void ValveBank::SaveState(StateWriter* w) const {
+  w->Section("valve_bank");
+  w->Size(nozzles_.size());
+  w->Pod(lead_);
+  w->Pod(close_ramp_);
+  w->Pod(gap_);
+  for (const Nozzle& nz : nozzles_) {
+    w->Vector(nz.windows, [](StateWriter& o, const ValveWindow& x) {
+      o.Pod(x.start);
+      o.Pod(x.end);
+    });
+    w->Size(nz.head);
+    w->Pod(nz.forgotten_end);
+    w->Bool(nz.forgot_any);
+  }
+  w->Vector(log_, SaveCommand);
+  w->Pod<int64_t>(counters_.commands);
+  w->Pod<int64_t>(counters_.activations);
+  w->Pod<int64_t>(counters_.narrowed);
+  w->Pod<int64_t>(counters_.blocked);
+  w->Pod<int64_t>(counters_.merged);
+  w->Pod<int64_t>(counters_.openings);
+  w->PodVector(counters_.open_time);
+  w->Pod(last_issued_at_);
+  w->Bool(any_command_);
+}
+
+EngineError ValveBank::LoadState(StateReader* r) {
+  size_t count = 0;
+  double lead = 0.0, close_ramp = 0.0, gap = 0.0;
+  if (!r->Section("valve_bank") || !r->Size(&count) || !r->Pod(&lead) || !r->Pod(&close_ramp) || !r->Pod(&gap)) {
+    return r->error();
+  }
+  if (count != nozzles_.size() || lead != lead_ || close_ramp != close_ramp_ || gap != gap_) {
+    r->Fail("the valve bank state belongs to another valve configuration");
+    return r->error();
+  }
+  std::vector<Nozzle> nozzles(count);
+  for (Nozzle& nz : nozzles) {
+    if (!r->Vector(
+            &nz.windows, [](StateReader& in, ValveWindow* x) { return in.Pod(&x->start) && in.Pod(&x->end); },
+            2 * sizeof(double)) ||
+        !r->Size(&nz.head) || !r->Pod(&nz.forgotten_end) || !r->Bool(&nz.forgot_any)) {
+      return r->error();
+    }
+    if (nz.head > nz.windows.size()) {
+      r->Fail("a nozzle's retained windows start past its schedule");
+      return r->error();
+    }
+  }
+  std::vector<ValveCommand> log;
+  ValveCounters counters;
+  int64_t v[6] = {};
+  double last_issued_at = 0.0;
+  bool any_command = false;
+  if (!r->Vector(&log, LoadCommand, 4) || !r->Pod(&v[0]) || !r->Pod(&v[1]) || !r->Pod(&v[2]) || !r->Pod(&v[3]) ||
+      !r->Pod(&v[4]) || !r->Pod(&v[5]) || !r->PodVector(&counters.open_time) || !r->Pod(&last_issued_at) ||
+      !r->Bool(&any_command)) {
+    return r->error();
+  }
+  if (counters.open_time.size() != count) {
+    r->Fail("the valve bank's open times do not match its nozzles");
+    return r->error();
+  }
+  for (const ValveCommand& c : log) {
+    if (c.nozzle < 0 || static_cast<size_t>(c.nozzle) >= count) {
+      r->Fail("a logged command names nozzle " + std::to_string(c.nozzle));
+      return r->error();
+    }
+  }
+  counters.commands = v[0];
+  counters.activations = v[1];
+  counters.narrowed = v[2];
+  counters.blocked = v[3];
+  counters.merged = v[4];
+  counters.openings = v[5];
+  nozzles_ = std::move(nozzles);
+  log_ = std::move(log);
+  counters_ = std::move(counters);
+  last_issued_at_ = last_issued_at;
+  any_command_ = any_command;
+  return EngineError::Ok();
+}
+
 }  // namespace sorter::engine::sorting

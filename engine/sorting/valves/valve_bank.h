@@ -49,6 +49,7 @@
 #include <vector>
 
 #include "engine/core/engine_error.h"
+#include "engine/core/state_stream.h"
 #include "engine/sorting/valves/valve_bank_config.h"
 #include "engine/sorting/valves/valve_command.h"
 #include "engine/sorting/valves/valve_window.h"
@@ -86,6 +87,12 @@ class ValveBank {
   int nozzle_count() const { return static_cast<int>(nozzles_.size()); }
   // The retained windows of a nozzle, sorted by time (for output and tests).
   std::span<const ValveWindow> Windows(int nozzle) const;
+
+  // Checkpoints (docs/checkpoints.md): the schedule (dropped windows included, so that the
+  // restored bank compacts exactly as the original), the log and the counters. LoadState
+  // into a bank built from the same config; InvalidConfig "state: ..." otherwise.
+  void SaveState(StateWriter* out) const;
+  EngineError LoadState(StateReader* in);
 
  private:
   struct Nozzle {

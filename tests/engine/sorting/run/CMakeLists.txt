@@ -23,3 +23,9 @@ gtest_discover_tests(sorting_pruning_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABEL
 add_executable(sorting_error_budget_tests sorting_error_budget_test.cc)
 target_link_libraries(sorting_error_budget_tests PRIVATE sorter_sorting_run GTest::gtest_main)
 gtest_discover_tests(sorting_error_budget_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 600)
+
+# Checkpoint and resume (docs/checkpoints.md): resumed runs equal the uninterrupted one bit
+# for bit; the strong test of the state the sorting run saves.
+add_executable(sorting_resume_tests sorting_resume_test.cc)
+target_link_libraries(sorting_resume_tests PRIVATE sorter_sorting_run GTest::gtest_main)
+gtest_discover_tests(sorting_resume_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 900)
