@@ -117,6 +117,14 @@ class AuthEndToEnd : public ::testing::Test {
     WithToken(&ctx, token);
     return stub_->CancelJob(&ctx, req, &job);
   }
+  grpc::Status Retry(const std::string& token, const std::string& id) {
+    v1::RetryJobRequest req;
+    req.set_id(id);
+    v1::Job job;
+    grpc::ClientContext ctx;
+    WithToken(&ctx, token);
+    return stub_->RetryJob(&ctx, req, &job);
+  }
   grpc::Status Results(const std::string& token, const std::string& id) {
     v1::GetResultsRequest req;
     req.set_id(id);
@@ -206,6 +214,7 @@ TEST_F(AuthEndToEnd, ATenantSeesNothingOfAnotherTenantsJobOnAnyRpc) {
   EXPECT_EQ(Cancel("bob-secret", id).error_code(), grpc::StatusCode::NOT_FOUND);
   EXPECT_EQ(Results("bob-secret", id).error_code(), grpc::StatusCode::NOT_FOUND);
   EXPECT_EQ(Activations("bob-secret", id).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(Retry("bob-secret", id).error_code(), grpc::StatusCode::NOT_FOUND);
   grpc::Status watch;
   EXPECT_TRUE(Watch("bob-secret", id, &watch).empty());
   EXPECT_EQ(watch.error_code(), grpc::StatusCode::NOT_FOUND);
