@@ -26,7 +26,7 @@ struct RunRequest {
   std::string output_path;     // final HDF5 path (written via a .tmp and renamed)
   int threads = 0;             // used when the scenario leaves threads at 0; 0 = all cores
   // A state from RunObserver::OnCheckpoint of an earlier attempt of the same scenario:
-  // the run continues from it (the sorting kind; other kinds start over). A state the
+  // the run continues from it (the sorting and transport kinds; other kinds start over). A state the
   // engine refuses (damaged, another engine or scenario) is reported in report->resume_refused
   // and the run starts from scratch. The run checkpoints whenever the observer asks.
   std::string resume_state = {};

@@ -1,4 +1,5 @@
-// The transport run kind (PHYSICS.md §7, seed §4.1) as a worker job.
+// The transport run kind (PHYSICS.md §7, seed §4.1) as a worker job. It continues from
+// RunRequest::resume_state when given (docs/checkpoints.md).
 #include <algorithm>
 #include <thread>
 
@@ -18,12 +19,39 @@ Status RunTransportJob(const v1::Scenario& scenario, const RunRequest& request, 
   if (config.threads == 0) config.threads = request.threads;
   // 0 = all cores; the transport engine wants a count.
   if (config.threads <= 0) config.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = config.threads;
   // Snapshots of the first point go to a sidecar file next to the result file.
   SnapshotOutput snapshots(request.output_path);
   if (config.snapshot_interval > 0.0) config.snapshots = &snapshots;
 
   engine::dem::TransportStudyResult study;
-  if (Status s = ToStatus(engine::dem::RunTransportStudy(config, observer, &study)); !s.ok()) return s;
+  engine::EngineError e;
+  bool resumed = false;
+  if (!request.resume_state.empty()) {
+    // Checkpoints (docs/checkpoints.md): continue where the earlier attempt stopped, with
+    // the thread count it ran with (bit-identity needs it).
+    engine::dem::TransportStateInfo info;
+    bool refused = true;
+    e = engine::dem::InspectTransportState(request.resume_state, &info);
+    if (e.ok()) {
+      config.threads = info.threads;
+      e = engine::dem::ResumeTransportStudy(config, request.resume_state, observer, &study, &refused);
+    }
+    if (refused) {
+      if (request.report != nullptr) request.report->resume_refused = e.message;
+      config.threads = threads;
+    } else {
+      resumed = true;
+      if (request.report != nullptr) {
+        request.report->resumed = true;
+        request.report->resumed_at = info.simulated_time;
+        request.report->resumed_step = info.point * info.step_count + info.step;
+        request.report->step_count = info.point_count * info.step_count;
+      }
+    }
+  }
+  if (!resumed) e = engine::dem::RunTransportStudy(config, observer, &study);
+  if (Status s = ToStatus(e); !s.ok()) return s;
   if (config.snapshots != nullptr) {
     if (Status s = snapshots.Finish(); !s.ok()) return s;
   }

@@ -30,6 +30,7 @@ add_library(sorter_dem_transport STATIC
   feed_inlet.cc
   edge_statistics.cc
   occupancy_raster.cc
+  transport_state.cc
   transport_study.cc)
 target_include_directories(sorter_dem_transport PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_dem_transport PUBLIC sorter_engine sorter_dem_world sorter_dem_clump Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -27,6 +27,21 @@ void EdgeCounter::Observe(const DemWorld& world, std::vector<EdgeCrossing>* out)
   }
 }
 
+void EdgeCounter::SaveState(StateWriter* w) const {
+  w->Section("edge_counter");
+  w->PodVector(crossed_);
+  w->PodVector(upstream_);
+}
+
+bool EdgeCounter::LoadState(StateReader* r) {
+  std::vector<char> crossed, upstream;
+  if (!r->Section("edge_counter") || !r->PodVector(&crossed) || !r->PodVector(&upstream)) return false;
+  if (crossed.size() != upstream.size()) return r->Fail("the edge counter's tables differ in length");
+  crossed_ = std::move(crossed);
+  upstream_ = std::move(upstream);
+  return true;
+}
+
 SampleSummary Summarise(std::vector<double> v) {
   SampleSummary s;
   s.count = static_cast<long long>(v.size());

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/core/state_stream.h"
 #include "engine/dem/world/dem_world.h"
 
 namespace sorter::engine::dem {
@@ -27,6 +28,9 @@ class EdgeCounter {
   // Call after every step; appends this step's crossings to *out.
   void Observe(const DemWorld& world, std::vector<EdgeCrossing>* out);
   bool Crossed(uint32_t clump) const { return clump < crossed_.size() && crossed_[clump]; }
+  // Checkpoints (docs/checkpoints.md): which clumps were seen upstream and which crossed.
+  void SaveState(StateWriter* out) const;
+  bool LoadState(StateReader* in);
 
  private:
   double edge_x_;

@@ -11,6 +11,7 @@
 #include "engine/dem/transport/edge_statistics.h"
 #include "engine/dem/transport/feed_inlet.h"
 #include "engine/dem/transport/occupancy_raster.h"
+#include "engine/dem/transport/transport_state.h"
 #include "engine/dem/world/dem_world.h"
 #include "engine/core/format.h"
 
@@ -138,11 +139,20 @@ class PointRun {
                                 c.geometry.side_wall_height, c.occupancy_cell},
                 static_cast<int>(c.materials.size())) {
     world_.AddSource(&inlet_);
+    occupancy_samples_.assign(c.materials.size() + 1, {});
   }
 
-  // progress(fraction of this point) is called now and then.
-  EngineError Run(RunObserver& observer, const std::function<void(double)>& progress, TransportStudyResult* out);
+  // progress(fraction of this point) is called now and then; checkpoint(steps done) when
+  // the observer asks for one between two steps. Starts after `first_step` steps (a
+  // resumed point, after LoadState).
+  EngineError Run(RunObserver& observer, const std::function<void(double)>& progress,
+                  const std::function<void(long long)>& checkpoint, long long first_step, TransportStudyResult* out);
   long long sphere_steps() const { return world_.profile().sphere_steps; }  // of this point so far
+  double time() const { return world_.state().time; }
+  // Checkpoints (docs/checkpoints.md): everything a point needs to continue bit for bit.
+  // The occupancy raster is cleared at every sample and holds nothing between them.
+  void SaveState(StateWriter* w) const;
+  EngineError LoadState(StateReader* r);
 
  private:
   void Sample(TransportStudyResult* out);
@@ -165,6 +175,7 @@ class PointRun {
 };
 
 EngineError PointRun::Run(RunObserver& observer, const std::function<void(double)>& progress,
+                          const std::function<void(long long)>& checkpoint, long long first_step,
                           TransportStudyResult* out) {
   const auto t0 = Clock::now();
   const double dt = c_.dem.time_step;
@@ -172,8 +183,10 @@ EngineError PointRun::Run(RunObserver& observer, const std::function<void(double
   const long long sample_every = std::max(1LL, std::llround(c_.sample_interval / dt));
   const long long snapshot_every = c_.snapshot_interval > 0.0 ? std::max(1LL, std::llround(c_.snapshot_interval / dt)) : 0;
   const long long report_every = std::max(1LL, steps / 200);
-  occupancy_samples_.assign(c_.materials.size() + 1, {});
-  for (long long k = 1; k <= steps; ++k) {
+  // A study that writes snapshots takes no checkpoints: the snapshot file of an earlier
+  // attempt is not carried over, and a resumed study would lack it.
+  const bool can_checkpoint = !(c_.snapshot_interval > 0.0);
+  for (long long k = first_step + 1; k <= steps; ++k) {
     if (EngineError e = world_.Step(); !e.ok()) {
       e.message = Format("transport point v_belt = %.3g m/s, mass flow = %.3g kg/s: ", v_belt_, flow_) + e.message;
       return e;
@@ -188,6 +201,7 @@ EngineError PointRun::Run(RunObserver& observer, const std::function<void(double
       if (observer.ShouldStop()) return EngineError::Cancelled();
       progress(static_cast<double>(k) / static_cast<double>(steps));
     }
+    if (can_checkpoint && k < steps && observer.ShouldCheckpoint()) checkpoint(k);
   }
   Finish(std::chrono::duration<double>(Clock::now() - t0).count(), out);
   return EngineError::Ok();
@@ -230,6 +244,51 @@ void PointRun::Sample(TransportStudyResult* out) {
     row.clumps_in_scene = static_cast<long long>(s.size());
     out->time_series.push_back(row);
   }
+}
+
+void PointRun::SaveState(StateWriter* w) const {
+  world_.SaveState(w);
+  inlet_.SaveState(w);
+  edge_.SaveState(w);
+  w->Section("transport_point");
+  w->Vector(crossings_, [](StateWriter& o, const EdgeCrossing& x) {
+    o.Pod(x.time);
+    o.Pod(x.clump);
+    o.Pod<int32_t>(x.material);
+    o.Pod(x.mass);
+    o.Dense(x.velocity);
+  });
+  w->Pod<uint64_t>(bin_start_);
+  w->Vector(occupancy_samples_, [](StateWriter& o, const std::vector<double>& v) { o.PodVector(v); });
+  w->Pod<int64_t>(peak_);
+}
+
+EngineError PointRun::LoadState(StateReader* r) {
+  if (EngineError e = world_.LoadState(r); !e.ok()) return e;
+  if (EngineError e = inlet_.LoadState(r); !e.ok()) return e;
+  if (!edge_.LoadState(r) || !r->Section("transport_point")) return r->error();
+  const int materials = static_cast<int>(c_.materials.size());
+  const bool crossings_ok = r->Vector(&crossings_, [materials](StateReader& in, EdgeCrossing* x) {
+    int32_t material = 0;
+    const bool ok = in.Pod(&x->time) && in.Pod(&x->clump) && in.Pod(&material) && in.Pod(&x->mass) &&
+                    in.Dense(&x->velocity);
+    x->material = material;
+    return ok && (material >= 0 && material < materials ? true : in.Fail("an edge crossing of an unknown material"));
+  });
+  uint64_t bin_start = 0;
+  int64_t peak = 0;
+  if (!crossings_ok || !r->Pod(&bin_start) ||
+      !r->Vector(&occupancy_samples_, [](StateReader& in, std::vector<double>* v) { return in.PodVector(v); }) ||
+      !r->Pod(&peak)) {
+    return r->error();
+  }
+  if (bin_start > crossings_.size() || occupancy_samples_.size() != c_.materials.size() + 1) {
+    r->Fail("the transport point's tables do not fit its crossings or materials");
+    return r->error();
+  }
+  bin_start_ = static_cast<size_t>(bin_start);
+  peak_ = peak;
+  return EngineError::Ok();
 }
 
 EngineError PointRun::Snapshot() {
@@ -320,7 +379,12 @@ uint64_t PointSeed(uint64_t seed, uint64_t point) {
 
 }  // namespace
 
-EngineError RunTransportStudy(const TransportStudyConfig& config, RunObserver& observer, TransportStudyResult* out) {
+namespace {
+
+// RunTransportStudy and ResumeTransportStudy: `resume` null for a fresh study.
+// *state_refused is set when the state was refused before anything ran.
+EngineError RunOrResume(const TransportStudyConfig& config, RunObserver& observer, TransportStudyResult* out,
+                        const std::string* resume, bool* state_refused) {
   if (EngineError e = Validate(config); !e.ok()) return e;
   const auto t0 = Clock::now();
   const SharedModel shared = BuildShared(config);
@@ -330,20 +394,54 @@ EngineError RunTransportStudy(const TransportStudyConfig& config, RunObserver& o
   for (size_t v = 0; v < config.belt_velocities.size(); ++v) {
     if (EngineError e = BuildModel(config, shared, config.belt_velocities[v], &models[v]); !e.ok()) return e;
   }
-  if (config.snapshot_interval > 0.0) {
+  const size_t points = config.belt_velocities.size() * config.mass_flows.size();
+  const long long steps_per_point = std::llround(config.duration / config.dem.time_step);
+  const uint64_t fingerprint = TransportConfigFingerprint(config);
+
+  TransportStudyResult result;
+  result.threads = std::max(1, config.threads);
+  StateReader reader;
+  TransportStateHeader header;
+  if (resume != nullptr) {
+    auto refuse = [&](EngineError e) {
+      if (state_refused != nullptr) *state_refused = true;
+      return e;
+    };
+    if (EngineError e = StateReader::Open(*resume, kTransportStateKind, &reader); !e.ok()) return refuse(e);
+    if (EngineError e = ReadTransportHeader(&reader, &header); !e.ok()) return refuse(e);
+    if (header.fingerprint != fingerprint || header.point_count != static_cast<int64_t>(points) ||
+        header.step_count != steps_per_point || header.point < 0 || header.point >= header.point_count ||
+        header.step < 0 || header.step >= header.step_count || header.threads != result.threads) {
+      reader.Fail("the state belongs to another configuration (the config fingerprint, point or step count differs)");
+      return refuse(reader.error());
+    }
+    if (!ReadTransportRows(&reader, &result)) return refuse(reader.error());
+  } else if (config.snapshot_interval > 0.0) {
     std::vector<std::string> names;
     for (const TransportMaterial& m : config.materials) names.push_back(m.name);
     if (EngineError e = config.snapshots->Begin(names); !e.ok()) return e;
   }
 
-  TransportStudyResult result;
-  result.threads = std::max(1, config.threads);
-  const size_t points = config.belt_velocities.size() * config.mass_flows.size();
   size_t index = 0;
   for (double flow : config.mass_flows) {
     for (size_t v = 0; v < config.belt_velocities.size(); ++v, ++index) {
+      if (resume != nullptr && static_cast<int64_t>(index) < header.point) continue;  // finished before
       const double v_belt = config.belt_velocities[v];
-      PointRun run(config, shared, models[v], v_belt, flow, PointSeed(config.seed, index), index == 0);
+      const bool resumed_point = resume != nullptr && static_cast<int64_t>(index) == header.point;
+      PointRun run(config, shared, models[v], v_belt, flow, PointSeed(config.seed, index),
+                   index == 0 && resume == nullptr);
+      long long first_step = 0;
+      if (resumed_point) {
+        if (EngineError e = run.LoadState(&reader); !e.ok()) {
+          if (state_refused != nullptr) *state_refused = true;
+          return e;
+        }
+        if (EngineError e = reader.Finish(); !e.ok()) {
+          if (state_refused != nullptr) *state_refused = true;
+          return e;
+        }
+        first_step = header.step;
+      }
       const auto progress = [&](double f) {
         RunProgress p;
         p.fraction = (static_cast<double>(index) + f) / static_cast<double>(points);
@@ -355,11 +453,66 @@ EngineError RunTransportStudy(const TransportStudyConfig& config, RunObserver& o
         for (const auto& done : result.points) p.sphere_steps += done.sphere_steps;
         observer.OnProgress(p);
       };
-      if (EngineError e = run.Run(observer, progress, &result); !e.ok()) return e;
+      const auto checkpoint = [&](long long k) {
+        StateWriter w(kTransportStateKind);
+        TransportStateHeader h;
+        h.point = static_cast<int64_t>(index);
+        h.point_count = static_cast<int64_t>(points);
+        h.step = k;
+        h.step_count = steps_per_point;
+        h.time = run.time();
+        h.threads = result.threads;
+        h.fingerprint = fingerprint;
+        WriteTransportHeader(h, &w);
+        WriteTransportRows(result, &w);
+        run.SaveState(&w);
+        observer.OnCheckpoint(w.Finish(), run.time());
+      };
+      if (EngineError e = run.Run(observer, progress, checkpoint, first_step, &result); !e.ok()) return e;
     }
   }
   result.wall_time_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   *out = std::move(result);
+  return EngineError::Ok();
+}
+
+}  // namespace
+
+EngineError RunTransportStudy(const TransportStudyConfig& config, RunObserver& observer, TransportStudyResult* out) {
+  return RunOrResume(config, observer, out, nullptr, nullptr);
+}
+
+EngineError ResumeTransportStudy(const TransportStudyConfig& config, const std::string& state, RunObserver& observer,
+                                 TransportStudyResult* out, bool* state_refused) {
+  if (state_refused != nullptr) *state_refused = false;
+  // The study continues with the thread count it started with.
+  StateReader r;
+  TransportStateHeader h;
+  EngineError e = StateReader::Open(state, kTransportStateKind, &r);
+  if (e.ok()) e = ReadTransportHeader(&r, &h);
+  if (!e.ok()) {
+    if (state_refused != nullptr) *state_refused = true;
+    return e;
+  }
+  TransportStudyConfig c = config;
+  c.threads = h.threads;
+  c.snapshot_interval = 0.0;
+  c.snapshots = nullptr;
+  return RunOrResume(c, observer, out, &state, state_refused);
+}
+
+EngineError InspectTransportState(const std::string& state, TransportStateInfo* out) {
+  StateReader r;
+  if (EngineError e = StateReader::Open(state, kTransportStateKind, &r); !e.ok()) return e;
+  TransportStateHeader h;
+  if (EngineError e = ReadTransportHeader(&r, &h); !e.ok()) return e;
+  out->engine_version = h.engine_version;
+  out->point = h.point;
+  out->point_count = h.point_count;
+  out->step = h.step;
+  out->step_count = h.step_count;
+  out->simulated_time = h.time;
+  out->threads = h.threads;
   return EngineError::Ok();
 }
 

@@ -137,6 +137,27 @@ struct TransportStudyResult {
 // warm-up >= duration, a material pair missing from the table, templates outside the
 // sieve range); kNumerical with the safe step for a step too large for the contact time,
 // and with time and cause when a run diverges; kCancelled when the observer says stop.
+// The study checkpoints whenever observer.ShouldCheckpoint() says so between two steps
+// (docs/checkpoints.md), except when it writes snapshots.
 EngineError RunTransportStudy(const TransportStudyConfig& config, RunObserver& observer, TransportStudyResult* out);
+
+// Continues a study from a state that RunObserver::OnCheckpoint of an earlier run of the
+// same config handed out, with the thread count that run used; the result equals the
+// uninterrupted run's except for wall times (a finished point keeps the wall time it
+// took; the point in progress counts only this attempt's). A state that is damaged, from
+// another engine version or from another config is refused (InvalidConfig "state: ...",
+// *state_refused = true) before anything runs. Snapshots are never written on resume.
+EngineError ResumeTransportStudy(const TransportStudyConfig& config, const std::string& state, RunObserver& observer,
+                                 TransportStudyResult* out, bool* state_refused = nullptr);
+
+// Where a state stands, read from its header alone.
+struct TransportStateInfo {
+  std::string engine_version;
+  long long point = 0, point_count = 0;  // the point in progress, of all points
+  long long step = 0, step_count = 0;    // steps of that point done, of a point's steps
+  double simulated_time = 0.0;           // s, in that point
+  int threads = 0;
+};
+EngineError InspectTransportState(const std::string& state, TransportStateInfo* out);
 
 }  // namespace sorter::engine::dem
