@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "engine/core/version.h"
+
 namespace sorter::engine {
 namespace {
 
@@ -135,6 +137,26 @@ bool StateReader::Rng(std::mt19937_64* rng) {
   in >> r;
   if (in.fail()) return Fail("the random generator's state does not parse");
   *rng = r;
+  return true;
+}
+
+void WriteVersionedSection(StateWriter* w, std::string_view tag, uint32_t layout_version) {
+  w->Section(tag);
+  w->String(kEngineVersion);
+  w->Pod(layout_version);
+}
+
+bool ReadVersionedSection(StateReader* r, std::string_view tag, std::string_view what, uint32_t layout_version,
+                          std::string* engine_version) {
+  uint32_t version = 0;
+  if (!r->Section(tag) || !r->String(engine_version) || !r->Pod(&version)) return false;
+  if (*engine_version != kEngineVersion) {
+    return r->Fail("written by engine " + *engine_version + ", this is engine " + kEngineVersion);
+  }
+  if (version != layout_version) {
+    return r->Fail(std::string(what) + " state layout " + std::to_string(version) + ", this engine reads " +
+                   std::to_string(layout_version));
+  }
   return true;
 }
 

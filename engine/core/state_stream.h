@@ -172,4 +172,12 @@ class StateReader {
   std::string section_;
 };
 
+// The opening of a run's state: section `tag`, the engine version that wrote it and the
+// run's own layout version. The reader refuses another engine version or layout with a
+// message naming both (e.g. "sorting state layout 2, this engine reads 3"); `what` names
+// the layout's owner in it. *engine_version receives the version read.
+void WriteVersionedSection(StateWriter* w, std::string_view tag, uint32_t layout_version);
+bool ReadVersionedSection(StateReader* r, std::string_view tag, std::string_view what, uint32_t layout_version,
+                          std::string* engine_version);
+
 }  // namespace sorter::engine

@@ -2,7 +2,6 @@
 
 #include <type_traits>
 
-#include "engine/core/version.h"
 
 namespace sorter::engine::dem {
 
@@ -45,9 +44,7 @@ uint64_t TransportConfigFingerprint(const TransportStudyConfig& c) {
 }
 
 void WriteTransportHeader(const TransportStateHeader& h, StateWriter* w) {
-  w->Section("transport_study");
-  w->String(kEngineVersion);
-  w->Pod(kTransportStateVersion);
+  WriteVersionedSection(w, "transport_study", kTransportStateVersion);
   w->Pod(h.point);
   w->Pod(h.point_count);
   w->Pod(h.step);
@@ -58,16 +55,10 @@ void WriteTransportHeader(const TransportStateHeader& h, StateWriter* w) {
 }
 
 EngineError ReadTransportHeader(StateReader* r, TransportStateHeader* h) {
-  if (!r->Section("transport_study") || !r->String(&h->engine_version) || !r->Pod(&h->version)) return r->error();
-  if (h->engine_version != kEngineVersion) {
-    r->Fail("written by engine " + h->engine_version + ", this is engine " + kEngineVersion);
+  if (!ReadVersionedSection(r, "transport_study", "transport", kTransportStateVersion, &h->engine_version)) {
     return r->error();
   }
-  if (h->version != kTransportStateVersion) {
-    r->Fail("transport state layout " + std::to_string(h->version) + ", this engine reads " +
-            std::to_string(kTransportStateVersion));
-    return r->error();
-  }
+  h->version = kTransportStateVersion;
   if (!r->Pod(&h->point) || !r->Pod(&h->point_count) || !r->Pod(&h->step) || !r->Pod(&h->step_count) ||
       !r->Pod(&h->time) || !r->Pod(&h->threads) || !r->Pod(&h->fingerprint)) {
     return r->error();

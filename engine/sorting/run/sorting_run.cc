@@ -12,7 +12,6 @@
 #include <utility>
 
 #include "engine/core/state_stream.h"
-#include "engine/core/version.h"
 #include "engine/dem/transport/feed_inlet.h"
 #include "engine/dem/world/dem_world.h"
 #include "engine/fluid/analytic_twin_jet_field.h"
@@ -202,16 +201,8 @@ struct StateHeader {
 };
 
 EngineError ReadStateHeader(StateReader* r, StateHeader* h) {
-  if (!r->Section("sorting_run") || !r->String(&h->engine_version) || !r->Pod(&h->version)) return r->error();
-  if (h->engine_version != kEngineVersion) {
-    r->Fail("written by engine " + h->engine_version + ", this is engine " + kEngineVersion);
-    return r->error();
-  }
-  if (h->version != kSortingStateVersion) {
-    r->Fail("sorting state layout " + std::to_string(h->version) + ", this engine reads " +
-            std::to_string(kSortingStateVersion));
-    return r->error();
-  }
+  if (!ReadVersionedSection(r, "sorting_run", "sorting", kSortingStateVersion, &h->engine_version)) return r->error();
+  h->version = kSortingStateVersion;
   if (!r->Pod(&h->step) || !r->Pod(&h->step_count) || !r->Pod(&h->time) || !r->Pod(&h->threads) ||
       !r->Pod(&h->adjustment_threads) || !r->Pod(&h->fingerprint)) {
     return r->error();
@@ -706,9 +697,7 @@ EngineError SortingRunner::Recheck(SortingRunResult* out) {
 
 std::string SortingRunner::SaveState(long long step, long long step_count, const SortingRunResult& partial) const {
   StateWriter w(kSortingStateKind);
-  w.Section("sorting_run");
-  w.String(kEngineVersion);
-  w.Pod(kSortingStateVersion);
+  WriteVersionedSection(&w, "sorting_run", kSortingStateVersion);
   w.Pod<int64_t>(step);
   w.Pod<int64_t>(step_count);
   w.Pod(world_.state().time);
