@@ -130,6 +130,7 @@ DemWorld::DemWorld(const DemModel& model, int threads)
       }
     }
   }
+  uniform_ = all_point_ && fused_ && shape_kernel_.size() == 1 && !shape_kernel_[0].rolling;
 }
 
 void DemWorld::SetThreads(int threads) {
@@ -352,7 +353,7 @@ EngineError DemWorld::Step() {
     StageTimer t(&profile_, Stage::kForcing);
     for (ClumpForcing* f : forcings_) f->Apply(state_.time, model_.config().time_step, &state_);
   }
-  const size_t spheres = sphere_hot_.size();
+  const size_t spheres = sphere_radius_.size();
   EngineError e;
   { StageTimer t(&profile_, Stage::kRemove); e = RemoveStage(); }
   state_.time += model_.config().time_step;
@@ -428,7 +429,9 @@ EngineError DemWorld::GuardStage() {
 }
 
 void DemWorld::IntegrateFirstHalf() {
-  if (all_point_) {
+  if (uniform_) {
+    IntegrateUniform();
+  } else if (all_point_) {
     IntegratePoints(/*drift=*/true);
   } else {
     Integrate(/*drift=*/true);

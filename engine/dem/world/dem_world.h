@@ -46,12 +46,13 @@
 // at its centre of mass with isotropic inertia (all_point_), sphere k is clump k and the
 // step takes lean versions of the same stages: the first half kick also writes the contact
 // view (sphere_hot_, sphere_kin_) and does the Verlet displacement check (no separate pass
-// in kNeighbours); the sphere-sphere kernel (PointRow; with one shape and no rolling,
-// PointBatch: the touching pairs four at a time in vector lanes) uses levers along the
-// normal; plates are tested only for the spheres that were within reach of them when the
+// in kNeighbours); the sphere-sphere kernel (PointRow) uses levers along the normal; plates are tested only for the spheres that were within reach of them when the
 // list was built (plate_near_), and a contact inside a plate takes the fused law
 // (FusedPlateContact). Same model, other operations: the last bits differ from the general
-// path (tests/engine/dem/world/dem_point_path_test.cc checks the two agree).
+// path (tests/engine/dem/world/dem_point_path_test.cc checks the two agree). With one
+// shape and no rolling (uniform_, dem_world_uniform.cc) the stages read the state arrays
+// themselves (no contact view), scan the list without branches into a buffer of touching
+// candidates, and compute those four at a time in vector lanes (UniformBatches).
 //
 // Contact history (the tangential spring, the rolling spring) belongs to a contact, named
 // by the stable keys of its two spheres (clump id << 5 | sphere) or of the sphere and the
@@ -232,6 +233,8 @@ class DemWorld {
     std::vector<WallHistory> wall_out;
     std::vector<geometry::WallContact> mesh_contacts;
     size_t contacts = 0;
+    long long first_bad = 0;  // KickUniform's checks of the part's clumps
+    bool outside = false;
   };
 
   EngineError InsertStage();
@@ -266,6 +269,8 @@ class DemWorld {
   template <bool kFused>
   void ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
                     ThreadScratch* scratch);
+  // The first wall-contact history entry of spheres [begin, end) (the end when empty).
+  const WallHistory* WallHistoryFrom(size_t begin, size_t end) const;
   void WallContacts(size_t s, const WallHistory*& cursor, const WallHistory* last, Eigen::Vector3d* force,
                     Eigen::Vector3d* torque, ThreadScratch* scratch) const;
   // Sphere-sphere contacts of row a of the Verlet list with the fused kernel.
@@ -276,14 +281,22 @@ class DemWorld {
   void PointRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torque, size_t* contacts);
   template <bool kOneShape>
   void PointRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque, ThreadScratch* scratch);
-  // One shape, no rolling: the touching pairs in batches of four (vector lanes).
-  void PointRangeBatched(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
-                         ThreadScratch* scratch);
-  struct alignas(32) PairBatch {
-    double dx[4], dy[4], dz[4], ri[4], rj[4];  // centre i - centre j, radii
-    uint32_t i[4], j[4], k[4];                 // spheres, pair slot
-  };
-  void PointBatch(PairBatch* batch, int count, Eigen::Vector3d* force, Eigen::Vector3d* torque, size_t* contacts);
+  // The uniform point path (dem_world_uniform.cc): all_point_, one shape, the fused law
+  // without rolling. Its stages read the state arrays themselves: no contact view.
+  bool uniform_ = false;
+  struct CandidatePairs;
+  void IntegrateUniform();
+  void UniformRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
+                    ThreadScratch* scratch);
+  void UniformBatches(CandidatePairs* candidates, int count, Eigen::Vector3d* force, Eigen::Vector3d* torque,
+                      size_t* contacts);
+  // Clumps [c0, c1): the parts' force buffers added, the second half kick and the remove
+  // stage's checks (into scratch->first_bad, scratch->outside).
+  void KickUniform(size_t c0, size_t c1, int parts, bool bounded, ThreadScratch* scratch);
+  // What the wall contacts read of sphere s: the contact view, or on the uniform path the state.
+  const Eigen::Vector3d& SphereCentre(size_t s) const {
+    return uniform_ ? state_.position[s] : sphere_hot_[s].centre;
+  }
   // The first half kick of a point-sphere world (drift): also drifts, writes the contact
   // view (sphere_hot_, sphere_kin_) and does the Verlet displacement check in the same
   // pass. (drift = false: the second half kick alone; the step does it in the contact

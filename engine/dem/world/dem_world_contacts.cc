@@ -10,9 +10,6 @@
 #include "engine/dem/contact/tangential_coulomb.h"
 #include "engine/dem/world/dem_world.h"
 
-// PointBatch's vector lanes pass through inlined helpers only: no ABI concern.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
 namespace sorter::engine::dem {
 namespace {
 
@@ -133,7 +130,7 @@ void DemWorld::PartitionSpheres() {
   // integration and row) and a plate within its reach (plate_near_) count one unit each.
   // Depends only on the list: deterministic.
   const std::vector<uint32_t>& offsets = neighbours_.offsets();
-  const size_t n = sphere_hot_.size();
+  const size_t n = sphere_radius_.size();
   const int parts = step_threads_;
   part_begin_.assign(parts + 1, n);
   part_begin_[0] = 0;
@@ -193,10 +190,10 @@ void DemWorld::ContactStage() {
       std::fill(force, force + clumps, Eigen::Vector3d::Zero());
       std::fill(torque, torque + clumps, Eigen::Vector3d::Zero());
     }
-    if (fused_ && all_point_ && !shape_kernel_.empty()) {
-      if (shape_kernel_.size() == 1 && !shape_kernel_[0].rolling) {
-        PointRangeBatched(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
-      } else if (shape_kernel_.size() == 1) {
+    if (uniform_) {
+      UniformRange(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
+    } else if (fused_ && all_point_ && !shape_kernel_.empty()) {
+      if (shape_kernel_.size() == 1) {
         PointRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
       } else {
         PointRange<false>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
@@ -215,7 +212,11 @@ void DemWorld::ContactStage() {
   bool outside = false;
   if (parts == 1) {
     run_part(0);
-    if (kick) {
+    if (uniform_) {
+      KickUniform(0, clumps, 1, bounded, &scratch_[0]);
+      first_bad = scratch_[0].first_bad;
+      outside = scratch_[0].outside;
+    } else if (kick) {
       for (size_t c = 0; c < clumps; ++c) {
         const int r = KickPoint(c, bounded);
         if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(c));
@@ -223,22 +224,34 @@ void DemWorld::ContactStage() {
       }
     }
   } else {
+    for (ThreadScratch& sc : scratch_) sc.first_bad = static_cast<long long>(clumps), sc.outside = false;
 #pragma omp parallel num_threads(parts)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       for (int p = t; p < parts; p += nt) run_part(p);
 #pragma omp barrier
+      if (uniform_) {
+        // Thread t's share of the clumps; its checks go to its part's scratch (t < parts).
+        KickUniform(clumps * t / nt, clumps * (t + 1) / nt, parts, bounded, &scratch_[t]);
+      } else {
 #pragma omp for schedule(static) nowait reduction(min : first_bad) reduction(|| : outside)
-      for (size_t c = 0; c < clumps; ++c) {
-        for (int p = 1; p < parts; ++p) {
-          state_.force[c] += thread_force_[(p - 1) * clumps + c];
-          state_.torque[c] += thread_torque_[(p - 1) * clumps + c];
+        for (size_t c = 0; c < clumps; ++c) {
+          for (int p = 1; p < parts; ++p) {
+            state_.force[c] += thread_force_[(p - 1) * clumps + c];
+            state_.torque[c] += thread_torque_[(p - 1) * clumps + c];
+          }
+          if (kick) {
+            const int r = KickPoint(c, bounded);
+            if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(c));
+            if (r == 2) outside = true;
+          }
         }
-        if (kick) {
-          const int r = KickPoint(c, bounded);
-          if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(c));
-          if (r == 2) outside = true;
-        }
+      }
+    }
+    if (uniform_) {
+      for (const ThreadScratch& sc : scratch_) {
+        first_bad = std::min(first_bad, sc.first_bad);
+        outside = outside || sc.outside;
       }
     }
   }
@@ -266,10 +279,7 @@ void DemWorld::ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
   scratch->wall_out.clear();
   scratch->contacts = 0;
   const WallHistory* last = wall_history_.data() + wall_history_.size();
-  const WallHistory* cursor =
-      begin < end ? std::lower_bound(static_cast<const WallHistory*>(wall_history_.data()), last, sphere_key_[begin],
-                                     [](const WallHistory& h, uint64_t key) { return h.sphere_key < key; })
-                  : last;
+  const WallHistory* cursor = WallHistoryFrom(begin, end);
   size_t contacts = 0;
   for (size_t a = begin; a < end; ++a) {
     if constexpr (kFused) {
@@ -315,7 +325,26 @@ void DemWorld::ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
   scratch->contacts += contacts;
 }
 
+const DemWorld::WallHistory* DemWorld::WallHistoryFrom(size_t begin, size_t end) const {
+  const WallHistory* last = wall_history_.data() + wall_history_.size();
+  if (begin >= end) return last;
+  return std::lower_bound(wall_history_.data(), last, sphere_key_[begin],
+                          [](const WallHistory& h, uint64_t key) { return h.sphere_key < key; });
+}
+
 ContactSide DemWorld::Side(size_t s) const {
+  if (uniform_) {
+    // Sphere s is clump s, at its centre of mass; body_rate is the world rate (Append).
+    ContactSide side;
+    side.centre = state_.position[s];
+    side.radius = sphere_radius_[s];
+    side.com = state_.position[s];
+    side.velocity = state_.velocity[s];
+    side.omega = state_.body_rate[s];
+    side.mass = shape_mass_[0];
+    side.inertia = shape_inertia_[0];
+    return side;
+  }
   const SphereHot& h = sphere_hot_[s];
   const SphereKin& k = sphere_kin_[s];
   ContactSide side;
@@ -437,7 +466,8 @@ void DemWorld::WallContacts(size_t s, const WallHistory*& cursor, const WallHist
   // history cursor catches up at the next sphere that has a wall to test).
   const uint32_t near = plate_near_[s];
   if (near == 0 && cfg.walls.meshes.empty()) return;
-  const SphereHot& hot = sphere_hot_[s];
+  const Eigen::Vector3d& centre = SphereCentre(s);
+  const double radius = sphere_radius_[s];
   const uint32_t c = sphere_owner_[s];
   const uint64_t key = sphere_key_[s];
   // This sphere's wall contacts of the last step (the history is sorted by sphere key).
@@ -467,203 +497,35 @@ void DemWorld::WallContacts(size_t s, const WallHistory*& cursor, const WallHist
     ++scratch->contacts;
   };
   geometry::WallContact wc;
-  const bool point = fused_ && point_sphere_[sphere_kin_[s].shape];
+  const bool point = fused_ && (uniform_ || point_sphere_[sphere_kin_[s].shape]);
   for (size_t w = 0; w < plate_view_.size(); ++w) {
     if (w < 32 && !(near >> w & 1u)) continue;
     const PlateView& pv = plate_view_[w];
     // Farther from the plate's plane than a radius: no contact (cheap test first).
-    if (std::abs((hot.centre - pv.centre).dot(pv.normal)) >= hot.radius) continue;
+    if (std::abs((centre - pv.centre).dot(pv.normal)) >= radius) continue;
     if (point && FusedPlateContact(s, w, mine, mine_end, force, torque, scratch)) continue;
     const geometry::Plate& plate = cfg.walls.plates[w];
-    if (geometry::SpherePlateContact(hot.centre, hot.radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
+    if (geometry::SpherePlateContact(centre, radius, plate, &wc)) apply(wc, plate.properties.surface_velocity);
   }
   for (const auto& mesh : cfg.walls.meshes) {
     scratch->mesh_contacts.clear();
-    geometry::SphereMeshContacts(hot.centre, hot.radius, mesh, &scratch->mesh_contacts);
+    geometry::SphereMeshContacts(centre, radius, mesh, &scratch->mesh_contacts);
     for (const auto& m : scratch->mesh_contacts) apply(m, mesh.properties.surface_velocity);
   }
-}
-
-namespace {
-
-// Four lanes of doubles (GCC vector extensions: two SSE2 registers on the x86-64 baseline,
-// one AVX register where the compiler may use it). Every lane does the scalar kernel's
-// operations in the same order: the same bits as PointRow, on any host.
-// (Only inlined helpers take or return them: no ABI question, hence -Wpsabi off for this
-// file, above.)
-typedef double V4 __attribute__((vector_size(32)));
-typedef long long M4 __attribute__((vector_size(32)));
-[[gnu::always_inline]] inline V4 Select(M4 mask, V4 a, V4 b) {  // mask ? a : b, lane by lane
-  return (V4)(((M4)a & mask) | ((M4)b & ~mask));
-}
-// Correctly rounded square roots (IEEE), lane by lane; the packed instruction where there is one.
-[[gnu::always_inline]] inline V4 Sqrt(V4 x) {
-#if defined(__AVX__)
-  return __builtin_ia32_sqrtpd256(x);
-#elif defined(__SSE2__)
-  typedef double V2 __attribute__((vector_size(16)));
-  const V2 lo = __builtin_ia32_sqrtpd(V2{x[0], x[1]}), hi = __builtin_ia32_sqrtpd(V2{x[2], x[3]});
-  return V4{lo[0], lo[1], hi[0], hi[1]};
-#else
-  return V4{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
-#endif
-}
-
-}  // namespace
-
-// The touching pairs of PointRow, four at a time: lane l is pair b.k[l] of spheres b.i[l]
-// and b.j[l], whose centre difference and radii the scan left in b.dx .. b.rj. Lanes past
-// `count` repeat lane 0 and are not stored. Same expressions as PointRow.
-//
-// Two versions (function multiversioning, chosen once at load time by the CPU): AVX2,
-// where each lane group is one register (the baseline's SSE2 needs two and spills), and
-// the x86-64 baseline. Both do the same IEEE operations (no FMA: -ffp-contract=off and no
-// "fma" target), so both give the same bits.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void DemWorld::PointBatch(PairBatch* b, int count, Eigen::Vector3d* force, Eigen::Vector3d* torque,
-                          size_t* contacts) {
-  const PairKernel& kc = shape_kernel_[0];
-  const double dt = model_.config().time_step;
-  const SphereKin* kin = sphere_kin_.data();
-  uint8_t* touching = pair_touching_.data();
-  Eigen::Vector3d* pxi = pair_xi_.data();
-  for (int l = count; l < 4; ++l) {
-    b->i[l] = b->i[0], b->j[l] = b->j[0], b->k[l] = b->k[0];
-    b->dx[l] = b->dx[0], b->dy[l] = b->dy[0], b->dz[l] = b->dz[0], b->ri[l] = b->ri[0], b->rj[l] = b->rj[0];
-  }
-  V4 vix, viy, viz, wix, wiy, wiz, vjx, vjy, vjz, wjx, wjy, wjz, ox, oy, oz;
-  M4 carried;
-  for (int l = 0; l < 4; ++l) {
-    const SphereKin& ki = kin[b->i[l]];
-    const SphereKin& kj = kin[b->j[l]];
-    vix[l] = ki.velocity.x(), viy[l] = ki.velocity.y(), viz[l] = ki.velocity.z();
-    wix[l] = ki.omega.x(), wiy[l] = ki.omega.y(), wiz[l] = ki.omega.z();
-    vjx[l] = kj.velocity.x(), vjy[l] = kj.velocity.y(), vjz[l] = kj.velocity.z();
-    wjx[l] = kj.omega.x(), wjy[l] = kj.omega.y(), wjz[l] = kj.omega.z();
-    const Eigen::Vector3d& old = pxi[b->k[l]];
-    ox[l] = old.x(), oy[l] = old.y(), oz[l] = old.z();
-    carried[l] = touching[b->k[l]] != 0 ? -1 : 0;
-  }
-  const V4 zero = {0.0, 0.0, 0.0, 0.0};
-  // A slot's spring means something only while its pair touched (else it may be stale).
-  ox = Select(carried, ox, zero), oy = Select(carried, oy, zero), oz = Select(carried, oz, zero);
-  V4 dx, dy, dz, ri, rj;
-  std::memcpy(&dx, b->dx, sizeof dx), std::memcpy(&dy, b->dy, sizeof dy), std::memcpy(&dz, b->dz, sizeof dz);
-  std::memcpy(&ri, b->ri, sizeof ri), std::memcpy(&rj, b->rj, sizeof rj);
-  const V4 reach = ri + rj;
-  const V4 r2 = dx * dx + dy * dy + dz * dz;
-  const V4 dist = Sqrt(r2);
-  const V4 delta = reach - dist;
-  const M4 overlap = delta > zero;
-  const V4 inv = 1.0 / dist;
-  const V4 nx = dx * inv, ny = dy * inv, nz = dz * inv;
-  const V4 ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
-  const V4 sx = ai * wix + aj * wjx, sy = ai * wiy + aj * wjy, sz = ai * wiz + aj * wjz;
-  const V4 vrx = (vix - vjx) - (sy * nz - sz * ny);
-  const V4 vry = (viy - vjy) - (sz * nx - sx * nz);
-  const V4 vrz = (viz - vjz) - (sx * ny - sy * nx);
-  const V4 v_n = vrx * nx + vry * ny + vrz * nz;
-  const V4 vtx = vrx - v_n * nx, vty = vry - v_n * ny, vtz = vrz - v_n * nz;
-  const V4 fn_raw = kc.k_n * delta - kc.gamma_n * v_n;
-  const V4 f_n = Select(zero < fn_raw, fn_raw, zero);  // std::max(0.0, fn_raw)
-  // The old spring rotated into the tangent plane, its length kept (zero stays zero).
-  const V4 len2 = ox * ox + oy * oy + oz * oz;
-  const V4 on = ox * nx + oy * ny + oz * nz;
-  const V4 px = ox - on * nx, py = oy - on * ny, pz = oz - on * nz;
-  const V4 p2 = px * px + py * py + pz * pz;
-  const M4 rotate = (len2 != zero) & (p2 != zero);
-  const V4 scale = Sqrt(Select(rotate, len2 / Select(rotate, p2, len2), zero));
-  V4 ex = Select(rotate, px * scale, zero), ey = Select(rotate, py * scale, zero), ez = Select(rotate, pz * scale, zero);
-  ex += vtx * dt, ey += vty * dt, ez += vtz * dt;
-  V4 ftx = -kc.k_t * ex - kc.gamma_t * vtx, fty = -kc.k_t * ey - kc.gamma_t * vty, ftz = -kc.k_t * ez - kc.gamma_t * vtz;
-  const V4 cap = kc.mu * f_n;
-  const V4 f2 = ftx * ftx + fty * fty + ftz * ftz;
-  const M4 slide = f2 > cap * cap;
-  const V4 s2 = cap / Sqrt(Select(slide, f2, cap * cap + 1.0));
-  ftx = Select(slide, ftx * s2, ftx), fty = Select(slide, fty * s2, fty), ftz = Select(slide, ftz * s2, ftz);
-  if (kc.k_t > 0.0) {
-    ex = Select(slide, -(ftx + kc.gamma_t * vtx) / kc.k_t, ex);
-    ey = Select(slide, -(fty + kc.gamma_t * vty) / kc.k_t, ey);
-    ez = Select(slide, -(ftz + kc.gamma_t * vtz) / kc.k_t, ez);
-  } else {
-    ex = Select(slide, zero, ex), ey = Select(slide, zero, ey), ez = Select(slide, zero, ez);
-  }
-  const V4 fx = f_n * nx + ftx, fy = f_n * ny + fty, fz = f_n * nz + ftz;
-  const V4 mx = ny * ftz - nz * fty, my = nz * ftx - nx * ftz, mz = nx * fty - ny * ftx;
-  const V4 tix = -ai * mx, tiy = -ai * my, tiz = -ai * mz, tjx = -aj * mx, tjy = -aj * my, tjz = -aj * mz;
-  for (int l = 0; l < count; ++l) {
-    const uint32_t k = b->k[l];
-    if (!overlap[l]) {  // touching by the squared test, not by the exact one
-      touching[k] = 0;
-      continue;
-    }
-    const uint32_t i = b->i[l], j = b->j[l];
-    pxi[k] = Eigen::Vector3d(ex[l], ey[l], ez[l]);
-    touching[k] = 1;
-    const Eigen::Vector3d f(fx[l], fy[l], fz[l]);
-    force[i] += f;
-    force[j] -= f;
-    torque[i] += Eigen::Vector3d(tix[l], tiy[l], tiz[l]);
-    torque[j] += Eigen::Vector3d(tjx[l], tjy[l], tjz[l]);
-    ++*contacts;
-  }
-}
-
-// PointRange for one shape without rolling: the list's rows scanned for touching pairs,
-// which go to PointBatch four at a time, in list order (so the sums are in a fixed order).
-void DemWorld::PointRangeBatched(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
-                                 ThreadScratch* scratch) {
-  scratch->wall_out.clear();
-  scratch->contacts = 0;
-  const WallHistory* last = wall_history_.data() + wall_history_.size();
-  const WallHistory* cursor =
-      begin < end ? std::lower_bound(static_cast<const WallHistory*>(wall_history_.data()), last, sphere_key_[begin],
-                                     [](const WallHistory& h, uint64_t key) { return h.sphere_key < key; })
-                  : last;
-  size_t contacts = 0;
-  const SpherePair* pp = neighbours_.pairs().data();
-  const uint32_t* offsets = neighbours_.offsets().data();
-  const SphereHot* hot = sphere_hot_.data();
-  uint8_t* touching = pair_touching_.data();
-  PairBatch batch;
-  int count = 0;
-  for (size_t a = begin; a < end; ++a) {
-    const SphereHot& hi = hot[a];
-    const double xa = hi.centre.x(), ya = hi.centre.y(), za = hi.centre.z(), ra = hi.radius;
-    const uint32_t k_end = offsets[a + 1];
-    for (uint32_t k = offsets[a]; k < k_end; ++k) {
-      const uint32_t b = pp[k].j;
-      const SphereHot& hj = hot[b];
-      const double dx = xa - hj.centre.x(), dy = ya - hj.centre.y(), dz = za - hj.centre.z();
-      const double reach = ra + hj.radius;
-      if (dx * dx + dy * dy + dz * dz >= reach * reach) {
-        touching[k] = 0;
-        continue;
-      }
-      batch.i[count] = static_cast<uint32_t>(a), batch.j[count] = b, batch.k[count] = k;
-      batch.dx[count] = dx, batch.dy[count] = dy, batch.dz[count] = dz, batch.ri[count] = ra,
-      batch.rj[count] = hj.radius;
-      if (++count == 4) {
-        PointBatch(&batch, 4, force, torque, &contacts);
-        count = 0;
-      }
-    }
-    WallContacts(a, cursor, last, force, torque, scratch);
-  }
-  if (count > 0) PointBatch(&batch, count, force, torque, &contacts);
-  scratch->contacts += contacts;
 }
 
 bool DemWorld::FusedPlateContact(size_t s, size_t w, const WallHistory* mine, const WallHistory* mine_end,
                                  Eigen::Vector3d* force, Eigen::Vector3d* torque, ThreadScratch* scratch) const {
   const PlateView& pv = plate_view_[w];
-  const SphereHot& hot = sphere_hot_[s];
-  const SphereKin& kin = sphere_kin_[s];
-  const PairKernel& kc = plate_kernel_[static_cast<size_t>(kin.shape) * plate_view_.size() + w];
+  // The sphere as the contact view has it, or (uniform path) as the state does.
+  const Eigen::Vector3d& centre = SphereCentre(s);
+  const double radius = sphere_radius_[s];
+  const size_t shape = uniform_ ? 0 : sphere_kin_[s].shape;
+  const Eigen::Vector3d& velocity = uniform_ ? state_.velocity[s] : sphere_kin_[s].velocity;
+  const Eigen::Vector3d& omega = uniform_ ? state_.body_rate[s] : sphere_kin_[s].omega;
+  const PairKernel& kc = plate_kernel_[shape * plate_view_.size() + w];
   if (kc.rolling) return false;
-  const Eigen::Vector3d d = hot.centre - pv.centre;
+  const Eigen::Vector3d d = centre - pv.centre;
   // Only a centre that projects strictly inside the plate: the closest point is then the
   // projection and the contact normal the plate's (SpherePlateContact); rims take the
   // general path.
@@ -674,12 +536,12 @@ bool DemWorld::FusedPlateContact(size_t s, size_t w, const WallHistory* mine, co
   const bool front = pv.one_sided || h >= 0.0;
   const Eigen::Vector3d n = front ? pv.normal : Eigen::Vector3d(-pv.normal);
   const double height = front ? h : -h;
-  const double delta = hot.radius - height;
+  const double delta = radius - height;
   if (!(delta > 0.0)) return true;  // no contact (and none on the general path either)
   // SphereWallGeometry and ContactLaw::Compute for a point sphere (com = centre): the
   // lever is -a n, a = r - delta / 2.
-  const double a = hot.radius - 0.5 * delta;
-  const Eigen::Vector3d v_rel = kin.velocity - a * kin.omega.cross(n) - pv.surface_velocity;
+  const double a = radius - 0.5 * delta;
+  const Eigen::Vector3d v_rel = velocity - a * omega.cross(n) - pv.surface_velocity;
   const double v_n = v_rel.dot(n);
   const Eigen::Vector3d v_t = v_rel - v_n * n;
   const double f_n = std::max(0.0, kc.k_n * delta - kc.gamma_n * v_n);
@@ -701,7 +563,7 @@ bool DemWorld::FusedPlateContact(size_t s, size_t w, const WallHistory* mine, co
     xi = kc.k_t > 0.0 ? Eigen::Vector3d(-(f + kc.gamma_t * v_t) / kc.k_t) : Eigen::Vector3d::Zero();
   }
   st.xi = xi;
-  const uint32_t c = kin.owner;
+  const uint32_t c = sphere_owner_[s];
   force[c] += f_n * n + f;
   torque[c] += -a * n.cross(f);
   scratch->wall_out.push_back({sphere_key_[s], pv.feature, st});
@@ -715,10 +577,7 @@ void DemWorld::PointRange(size_t begin, size_t end, Eigen::Vector3d* force, Eige
   scratch->wall_out.clear();
   scratch->contacts = 0;
   const WallHistory* last = wall_history_.data() + wall_history_.size();
-  const WallHistory* cursor =
-      begin < end ? std::lower_bound(static_cast<const WallHistory*>(wall_history_.data()), last, sphere_key_[begin],
-                                     [](const WallHistory& h, uint64_t key) { return h.sphere_key < key; })
-                  : last;
+  const WallHistory* cursor = WallHistoryFrom(begin, end);
   size_t contacts = 0;
   for (size_t a = begin; a < end; ++a) {
     PointRow<kOneShape>(a, force, torque, &contacts);

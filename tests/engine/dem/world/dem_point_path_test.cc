@@ -1,8 +1,9 @@
 // The point-sphere path of DemWorld (a world whose shapes are all single spheres at their
-// centre of mass: IntegratePoints, PointRow, PointBatch, FusedPlateContact) against the
-// general paths on the same scene: the fused clump kernel (FusedRow, taken when the model
-// also has a clump shape, unused) and the sub-model calls (ContactLaw, taken with a
-// rolling model the fused kernels do not cover, here one that gives no torque). They are
+// centre of mass: IntegratePoints, PointRow, FusedPlateContact, and with one shape the
+// uniform path of dem_world_uniform.cc) against the general paths on the same scene: the
+// fused clump kernel (FusedRow, taken when the model also has a clump shape, unused) and
+// the sub-model calls (ContactLaw, taken with a rolling model the fused kernels do not
+// cover, here one that gives no torque). They are
 // the same contact model written with other operations, so they agree to round-off; and
 // the point path is bit-reproducible run to run, for one and two threads.
 #include <gtest/gtest.h>

@@ -1,0 +1,352 @@
+// The uniform point path of DemWorld (dem_world.h, docs/dem-performance.md): every clump is
+// one sphere of the one shape at its centre of mass, and the law is the fused one without
+// rolling. Then a sphere's contact view is the state itself (centre = position, omega =
+// body_rate, every reach the same 2 r), so the stages read and write the state arrays as
+// flat runs of doubles, four coordinates at a time, with no per-sphere copy:
+//
+//   IntegrateUniform  first half kick and drift; the Verlet displacement check as a
+//                     max-norm filter (exact per-sphere test only when it fires)
+//   UniformRange      the list rows scanned without branches into a buffer of touching
+//                     candidates, then UniformBatches (four pairs per vector lane group);
+//                     wall contacts only for spheres that have a plate within reach
+//   KickUniform       per-thread force buffers added, second half kick, NaN/domain checks
+//
+// Same model, same stage order, the same per-pair expressions as PointRow; the sums into a
+// sphere's force come in another (fixed) order, so the last bits differ from the other
+// point paths (tests/engine/dem/world/dem_point_path_test.cc compares them).
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/dem/world/dem_world.h"
+#include "engine/dem/world/vector_lanes.h"
+
+namespace sorter::engine::dem {
+
+using lanes::Any;
+using lanes::Any2;
+using lanes::Load;
+using lanes::Load2;
+using lanes::M2;
+using lanes::M4;
+using lanes::Select;
+using lanes::Select2;
+using lanes::Sqrt;
+using lanes::Store;
+using lanes::Store2;
+using lanes::V2;
+using lanes::V4;
+
+// Touching candidates of a range of list rows, in list order, as structure of arrays: the
+// batch kernel loads four centre differences with one vector load each.
+struct DemWorld::CandidatePairs {
+  static constexpr int kCapacity = 256;  // a multiple of 4
+  alignas(32) double dx[kCapacity + 4], dy[kCapacity + 4], dz[kCapacity + 4];  // centre i - centre j
+  uint32_t i[kCapacity + 4], j[kCapacity + 4], k[kCapacity + 4];             // spheres, pair slot
+  // UniformBatches' first passes: the unit normal (i - j), the overlap, and the pair's old
+  // spring rotated into the new tangent plane.
+  alignas(32) double nx[kCapacity + 4], ny[kCapacity + 4], nz[kCapacity + 4], delta[kCapacity + 4];
+  alignas(32) double ex[kCapacity + 4], ey[kCapacity + 4], ez[kCapacity + 4];
+};
+
+namespace {
+
+double* Flat(std::vector<Eigen::Vector3d>& v) { return v.empty() ? nullptr : v.data()->data(); }
+const double* Flat(const std::vector<Eigen::Vector3d>& v) { return v.empty() ? nullptr : v.data()->data(); }
+
+}  // namespace
+
+void DemWorld::IntegrateUniform() {
+  const size_t n = state_.size();
+  const double dt = model_.config().time_step;
+  const double kv = shape_kick_v_[0], kw = shape_kick_w_[0];
+  double* x = Flat(state_.position);
+  double* v = Flat(state_.velocity);
+  double* w = Flat(state_.body_rate);
+  const double* f = Flat(state_.force);
+  const double* t = Flat(state_.torque);
+  const bool check = neighbours_.CanCheck(n);
+  const double* ref = check ? Flat(neighbours_.reference()) : nullptr;
+  // A sphere can have moved more than skin/2 only if one of its coordinates moved more than
+  // skin / (2 sqrt 3); the 0.999 covers the rounding of the exact test's squared norm. So
+  // the exact test (the same decision as before) runs only when this filter fires.
+  const double limit = 0.999 * neighbours_.skin() / (2.0 * std::sqrt(3.0));
+  bool far = false;
+  const int parts = step_threads_;
+#pragma omp parallel num_threads(parts) if (parts > 1) reduction(|| : far)
+  {
+    const size_t th = static_cast<size_t>(omp_get_thread_num()), nt = static_cast<size_t>(omp_get_num_threads());
+    const size_t end = 3 * (n * (th + 1) / nt);
+    size_t i = 3 * (n * th / nt);
+    // The expressions of IntegratePoints (v += h F / m, w += h T / J, x += dt v): the same
+    // bits. Two coordinates at a time (the baseline's vector width).
+    V2 largest = {0.0, 0.0};
+    for (; i + 2 <= end; i += 2) {
+      const V2 vel = Load2(v + i) + kv * Load2(f + i);
+      const V2 rate = Load2(w + i) + kw * Load2(t + i);
+      const V2 pos = Load2(x + i) + dt * vel;
+      Store2(v + i, vel), Store2(w + i, rate), Store2(x + i, pos);
+      if (ref) {
+        const V2 d = lanes::Abs2(pos - Load2(ref + i));
+        largest = Select2(d > largest, d, largest);
+      }
+    }
+    double tail = 0.0;
+    for (; i < end; ++i) {
+      v[i] += kv * f[i];
+      w[i] += kw * t[i];
+      x[i] += dt * v[i];
+      if (ref) tail = std::max(tail, std::abs(x[i] - ref[i]));
+    }
+    far = std::max({largest[0], largest[1], tail}) > limit;
+  }
+  bool moved = !check;
+  for (size_t s = 0; check && far && !moved && s < n; ++s) moved = neighbours_.MovedTooFar(s, state_.position[s]);
+  centres_valid_ = false;
+  point_moved_ = moved;
+}
+
+void DemWorld::UniformRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
+                            ThreadScratch* scratch) {
+  scratch->wall_out.clear();
+  scratch->contacts = 0;
+  const WallHistory* last = wall_history_.data() + wall_history_.size();
+  const WallHistory* cursor = WallHistoryFrom(begin, end);
+  const double* x = Flat(state_.position);
+  const SpherePair* pp = neighbours_.pairs().data();
+  const uint32_t* offsets = neighbours_.offsets().data();
+  uint8_t* touching = pair_touching_.data();
+  const double reach = 2.0 * model_.config().shapes[0].radii[0];
+  const double reach2 = reach * reach;
+  const bool meshes = !model_.config().walls.meshes.empty();
+  const bool walls = meshes || !plate_view_.empty();
+  CandidatePairs buffer;
+  int count = 0;
+  size_t contacts = 0;
+  for (size_t a = begin; a < end; ++a) {
+    const double xa = x[3 * a], ya = x[3 * a + 1], za = x[3 * a + 2];
+    const uint32_t k_end = offsets[a + 1];
+    for (uint32_t k = offsets[a]; k < k_end; ++k) {
+      // No branch on the outcome (touching or not is a coin toss in a dense bed): every
+      // entry is written at `count`, which moves on only for a touching one.
+      const uint32_t b = pp[k].j;
+      const double* xb = x + 3 * static_cast<size_t>(b);
+      const double dx = xa - xb[0], dy = ya - xb[1], dz = za - xb[2];
+      const bool in = dx * dx + dy * dy + dz * dz < reach2;
+      buffer.i[count] = static_cast<uint32_t>(a), buffer.j[count] = b, buffer.k[count] = k;
+      buffer.dx[count] = dx, buffer.dy[count] = dy, buffer.dz[count] = dz;
+      touching[k] &= static_cast<uint8_t>(in);  // apart: no spring; touching: the batch reads it
+      count += in;
+      if (count == CandidatePairs::kCapacity) {
+        UniformBatches(&buffer, count, force, torque, &contacts);
+        count = 0;
+      }
+    }
+    // (Skipping a sphere is safe: the history cursor catches up at the next call.)
+    if (walls && (meshes || plate_near_[a] != 0)) WallContacts(a, cursor, last, force, torque, scratch);
+  }
+  if (count > 0) UniformBatches(&buffer, count, force, torque, &contacts);
+  scratch->contacts += contacts;
+}
+
+// PointRow's expressions for the one shape, four candidate pairs per lane group: lane l of
+// group q is candidate q + l. The last group's missing lanes repeat its first and are not
+// stored.
+//
+// Two versions (function multiversioning, chosen once at load time by the CPU): AVX2, where
+// each lane group is one register (the baseline's SSE2 needs two and spills), and the
+// x86-64 baseline. Both do the same IEEE operations (no FMA: -ffp-contract=off and no "fma"
+// target), so both give the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* force, Eigen::Vector3d* torque,
+                              size_t* contacts) {
+  const PairKernel& kc = shape_kernel_[0];
+  const double dt = model_.config().time_step;
+  const double* vel = Flat(state_.velocity);
+  const double* rate = Flat(state_.body_rate);
+  const double ra = model_.config().shapes[0].radii[0];
+  uint8_t* touching = pair_touching_.data();
+  double* spring = Flat(pair_xi_);
+  double* fo = force->data();
+  double* to = torque->data();
+  for (int l = count; l % 4 != 0; ++l) {
+    const int first = count & ~3;
+    c->i[l] = c->i[first], c->j[l] = c->j[first], c->k[l] = c->k[first];
+    c->dx[l] = c->dx[first], c->dy[l] = c->dy[first], c->dz[l] = c->dz[first];
+  }
+  const V4 zero = {0.0, 0.0, 0.0, 0.0};
+  // Three passes: the normals, the rotated springs, then the forces. Each of the first two
+  // is a root and a division per lane group, independent from group to group, so the CPU
+  // overlaps them; in one pass each group would wait for its root, division, second
+  // division and second root in a row.
+  const V4 reach = ra + V4{ra, ra, ra, ra};
+  for (int q = 0; q < count; q += 4) {
+    const V4 dx = Load(c->dx + q), dy = Load(c->dy + q), dz = Load(c->dz + q);
+    const V4 dist = Sqrt(dx * dx + dy * dy + dz * dz);
+    const V4 inv = 1.0 / dist;
+    Store(c->delta + q, reach - dist);
+    Store(c->nx + q, dx * inv), Store(c->ny + q, dy * inv), Store(c->nz + q, dz * inv);
+  }
+  for (int q = 0; q < count; q += 4) {
+    const uint32_t* K = c->k + q;
+    const double *o0 = spring + 3 * size_t{K[0]}, *o1 = spring + 3 * size_t{K[1]}, *o2 = spring + 3 * size_t{K[2]},
+                 *o3 = spring + 3 * size_t{K[3]};
+    // A slot's spring means something only while its pair touched (else it may be stale).
+    const M4 carried = {-static_cast<long long>(touching[K[0]]), -static_cast<long long>(touching[K[1]]),
+                        -static_cast<long long>(touching[K[2]]), -static_cast<long long>(touching[K[3]])};
+    const V4 ox = Select(carried, V4{o0[0], o1[0], o2[0], o3[0]}, zero);
+    const V4 oy = Select(carried, V4{o0[1], o1[1], o2[1], o3[1]}, zero);
+    const V4 oz = Select(carried, V4{o0[2], o1[2], o2[2], o3[2]}, zero);
+    const V4 nx = Load(c->nx + q), ny = Load(c->ny + q), nz = Load(c->nz + q);
+    // The old spring rotated into the tangent plane, its length kept (zero stays zero).
+    const V4 len2 = ox * ox + oy * oy + oz * oz;
+    const V4 on = ox * nx + oy * ny + oz * nz;
+    const V4 px = ox - on * nx, py = oy - on * ny, pz = oz - on * nz;
+    const V4 p2 = px * px + py * py + pz * pz;
+    const M4 rotate = (len2 != zero) & (p2 != zero);
+    const V4 scale = Sqrt(Select(rotate, len2 / Select(rotate, p2, len2), zero));
+    Store(c->ex + q, Select(rotate, px * scale, zero));
+    Store(c->ey + q, Select(rotate, py * scale, zero));
+    Store(c->ez + q, Select(rotate, pz * scale, zero));
+  }
+  size_t n_contacts = 0;
+  for (int q = 0; q < count; q += 4) {
+    const uint32_t* I = c->i + q;
+    const uint32_t* J = c->j + q;
+    const uint32_t* K = c->k + q;
+    const double *vi0 = vel + 3 * size_t{I[0]}, *vi1 = vel + 3 * size_t{I[1]}, *vi2 = vel + 3 * size_t{I[2]},
+                 *vi3 = vel + 3 * size_t{I[3]};
+    const double *vj0 = vel + 3 * size_t{J[0]}, *vj1 = vel + 3 * size_t{J[1]}, *vj2 = vel + 3 * size_t{J[2]},
+                 *vj3 = vel + 3 * size_t{J[3]};
+    const double *wi0 = rate + 3 * size_t{I[0]}, *wi1 = rate + 3 * size_t{I[1]}, *wi2 = rate + 3 * size_t{I[2]},
+                 *wi3 = rate + 3 * size_t{I[3]};
+    const double *wj0 = rate + 3 * size_t{J[0]}, *wj1 = rate + 3 * size_t{J[1]}, *wj2 = rate + 3 * size_t{J[2]},
+                 *wj3 = rate + 3 * size_t{J[3]};
+    const V4 vix = {vi0[0], vi1[0], vi2[0], vi3[0]}, viy = {vi0[1], vi1[1], vi2[1], vi3[1]},
+             viz = {vi0[2], vi1[2], vi2[2], vi3[2]};
+    const V4 vjx = {vj0[0], vj1[0], vj2[0], vj3[0]}, vjy = {vj0[1], vj1[1], vj2[1], vj3[1]},
+             vjz = {vj0[2], vj1[2], vj2[2], vj3[2]};
+    const V4 wix = {wi0[0], wi1[0], wi2[0], wi3[0]}, wiy = {wi0[1], wi1[1], wi2[1], wi3[1]},
+             wiz = {wi0[2], wi1[2], wi2[2], wi3[2]};
+    const V4 wjx = {wj0[0], wj1[0], wj2[0], wj3[0]}, wjy = {wj0[1], wj1[1], wj2[1], wj3[1]},
+             wjz = {wj0[2], wj1[2], wj2[2], wj3[2]};
+    const V4 delta = Load(c->delta + q);
+    const M4 overlap = delta > zero;
+    const V4 nx = Load(c->nx + q), ny = Load(c->ny + q), nz = Load(c->nz + q);
+    const V4 ai = ra - 0.5 * delta, aj = ra - 0.5 * delta;
+    const V4 sx = ai * wix + aj * wjx, sy = ai * wiy + aj * wjy, sz = ai * wiz + aj * wjz;
+    const V4 vrx = (vix - vjx) - (sy * nz - sz * ny);
+    const V4 vry = (viy - vjy) - (sz * nx - sx * nz);
+    const V4 vrz = (viz - vjz) - (sx * ny - sy * nx);
+    const V4 v_n = vrx * nx + vry * ny + vrz * nz;
+    const V4 vtx = vrx - v_n * nx, vty = vry - v_n * ny, vtz = vrz - v_n * nz;
+    const V4 fn_raw = kc.k_n * delta - kc.gamma_n * v_n;
+    const V4 f_n = Select(zero < fn_raw, fn_raw, zero);  // std::max(0.0, fn_raw)
+    V4 ex = Load(c->ex + q), ey = Load(c->ey + q), ez = Load(c->ez + q);
+    ex += vtx * dt, ey += vty * dt, ez += vtz * dt;
+    V4 ftx = -kc.k_t * ex - kc.gamma_t * vtx, fty = -kc.k_t * ey - kc.gamma_t * vty, ftz = -kc.k_t * ez - kc.gamma_t * vtz;
+    const V4 cap = kc.mu * f_n;
+    const V4 f2 = ftx * ftx + fty * fty + ftz * ftz;
+    const M4 slide = f2 > cap * cap;
+    if (Any(slide)) {  // rare in a bed at rest: skip the root and the divisions otherwise
+      const V4 s2 = cap / Sqrt(Select(slide, f2, cap * cap + 1.0));
+      ftx = Select(slide, ftx * s2, ftx), fty = Select(slide, fty * s2, fty), ftz = Select(slide, ftz * s2, ftz);
+      if (kc.k_t > 0.0) {
+        ex = Select(slide, -(ftx + kc.gamma_t * vtx) / kc.k_t, ex);
+        ey = Select(slide, -(fty + kc.gamma_t * vty) / kc.k_t, ey);
+        ez = Select(slide, -(ftz + kc.gamma_t * vtz) / kc.k_t, ez);
+      } else {
+        ex = Select(slide, zero, ex), ey = Select(slide, zero, ey), ez = Select(slide, zero, ez);
+      }
+    }
+    const V4 fx = f_n * nx + ftx, fy = f_n * ny + fty, fz = f_n * nz + ftz;
+    const V4 mx = ny * ftz - nz * fty, my = nz * ftx - nx * ftz, mz = nx * fty - ny * ftx;
+    const V4 tix = -ai * mx, tiy = -ai * my, tiz = -ai * mz, tjx = -aj * mx, tjy = -aj * my, tjz = -aj * mz;
+    const int lanes_used = std::min(4, count - q);
+    for (int l = 0; l < lanes_used; ++l) {
+      const size_t k = K[l];
+      if (!overlap[l]) {  // touching by the squared test, not by the exact one
+        touching[k] = 0;
+        continue;
+      }
+      double* e = spring + 3 * k;
+      e[0] = ex[l], e[1] = ey[l], e[2] = ez[l];
+      touching[k] = 1;
+      double* fi = fo + 3 * size_t{I[l]};
+      double* fj = fo + 3 * size_t{J[l]};
+      fi[0] += fx[l], fi[1] += fy[l], fi[2] += fz[l];
+      fj[0] -= fx[l], fj[1] -= fy[l], fj[2] -= fz[l];
+      double* ti = to + 3 * size_t{I[l]};
+      double* tj = to + 3 * size_t{J[l]};
+      ti[0] += tix[l], ti[1] += tiy[l], ti[2] += tiz[l];
+      tj[0] += tjx[l], tj[1] += tjy[l], tj[2] += tjz[l];
+      ++n_contacts;
+    }
+  }
+  *contacts += n_contacts;
+}
+
+void DemWorld::KickUniform(size_t c0, size_t c1, int parts, bool bounded, ThreadScratch* scratch) {
+  const size_t clumps = state_.size();
+  const double kv = shape_kick_v_[0], kw = shape_kick_w_[0];
+  double* f = Flat(state_.force);
+  double* t = Flat(state_.torque);
+  double* v = Flat(state_.velocity);
+  double* w = Flat(state_.body_rate);
+  const double* x = Flat(state_.position);
+  const double* thread_f = Flat(thread_force_);
+  const double* thread_t = Flat(thread_torque_);
+  const geometry::Aabb& domain = model_.config().domain;
+  // Two clumps are 6 coordinates, three lane pairs whose bounds repeat: x y | z x | y z.
+  V2 lo[3], hi[3];
+  for (int q = 0; q < 6; ++q) {
+    lo[q / 2][q % 2] = bounded ? domain.min[q % 3] : 0.0;
+    hi[q / 2][q % 2] = bounded ? domain.max[q % 3] : 0.0;
+  }
+  long long first_bad = static_cast<long long>(clumps);
+  bool outside = false;
+  const V2 zero = {0.0, 0.0};
+  size_t c = c0;
+  for (; c + 2 <= c1; c += 2) {
+    M2 bad = {0, 0}, out = {0, 0};
+    for (int q = 0; q < 3; ++q) {
+      const size_t i = 3 * c + 2 * static_cast<size_t>(q);
+      // The parts' buffers in part order, then the kick: KickPoint's expressions.
+      V2 force = Load2(f + i), torque = Load2(t + i);
+      for (int p = 1; p < parts; ++p) {
+        force += Load2(thread_f + 3 * (static_cast<size_t>(p - 1) * clumps) + i);
+        torque += Load2(thread_t + 3 * (static_cast<size_t>(p - 1) * clumps) + i);
+      }
+      const V2 vel = Load2(v + i) + kv * force, spin = Load2(w + i) + kw * torque;
+      if (parts > 1) Store2(f + i, force), Store2(t + i, torque);
+      Store2(v + i, vel), Store2(w + i, spin);
+      // CheckPoint: finite iff every value times zero is zero; inside the domain's box.
+      const V2 pos = Load2(x + i);
+      bad |= (pos * 0.0 + vel * 0.0 + spin * 0.0) != zero;
+      out |= ~((lo[q] <= pos) & (pos <= hi[q]));
+    }
+    if (Any2(bad) || (bounded && Any2(out))) {  // rare: find which clump, as CheckPoint would
+      for (size_t k = c; k < c + 2; ++k) {
+        const int r = CheckPoint(k, bounded);
+        if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(k));
+        if (r == 2) outside = true;
+      }
+    }
+  }
+  for (; c < c1; ++c) {
+    for (int p = 1; p < parts; ++p) {
+      state_.force[c] += thread_force_[static_cast<size_t>(p - 1) * clumps + c];
+      state_.torque[c] += thread_torque_[static_cast<size_t>(p - 1) * clumps + c];
+    }
+    const int r = KickPoint(c, bounded);
+    if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(c));
+    if (r == 2) outside = true;
+  }
+  scratch->first_bad = first_bad;
+  scratch->outside = outside;
+}
+
+}  // namespace sorter::engine::dem

@@ -1,0 +1,69 @@
+// Four lanes of doubles for the point-sphere kernels (GCC vector extensions: two SSE2
+// registers on the x86-64 baseline, one AVX register where the compiler may use it). Each
+// lane does the IEEE operations a scalar expression would, in the same order (no FMA: the
+// project's -ffp-contract=off), so the bits depend neither on the lane nor on the CPU.
+//
+// Only inlined helpers take or return these types: no ABI question, hence -Wpsabi off for
+// every file that includes this one (the only ones that use them).
+#pragma once
+
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#include <cmath>
+#include <cstring>
+
+namespace sorter::engine::dem::lanes {
+
+typedef double V4 __attribute__((vector_size(32)));
+typedef long long M4 __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline V4 Load(const double* p) {
+  V4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void Store(double* p, V4 v) { std::memcpy(p, &v, sizeof v); }
+
+// mask ? a : b, lane by lane.
+[[gnu::always_inline]] inline V4 Select(M4 mask, V4 a, V4 b) { return (V4)(((M4)a & mask) | ((M4)b & ~mask)); }
+
+[[gnu::always_inline]] inline bool Any(M4 mask) { return (mask[0] | mask[1] | mask[2] | mask[3]) != 0; }
+
+// |x|, lane by lane (the sign bit cleared).
+[[gnu::always_inline]] inline V4 Abs(V4 x) {
+  const M4 magnitude = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  return (V4)((M4)x & magnitude);
+}
+
+// Two lanes: one SSE2 register on the x86-64 baseline, where comparisons and selects of
+// the four-lane type would be split into scalar code. For code built for the baseline only.
+typedef double V2 __attribute__((vector_size(16)));
+typedef long long M2 __attribute__((vector_size(16)));
+
+[[gnu::always_inline]] inline V2 Load2(const double* p) {
+  V2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void Store2(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline V2 Select2(M2 mask, V2 a, V2 b) { return (V2)(((M2)a & mask) | ((M2)b & ~mask)); }
+[[gnu::always_inline]] inline bool Any2(M2 mask) { return (mask[0] | mask[1]) != 0; }
+[[gnu::always_inline]] inline V2 Abs2(V2 x) {
+  const M2 magnitude = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  return (V2)((M2)x & magnitude);
+}
+
+// Correctly rounded square roots (IEEE), lane by lane; the packed instruction where there is one.
+[[gnu::always_inline]] inline V4 Sqrt(V4 x) {
+#if defined(__AVX__)
+  return __builtin_ia32_sqrtpd256(x);
+#elif defined(__SSE2__)
+  typedef double V2 __attribute__((vector_size(16)));
+  const V2 lo = __builtin_ia32_sqrtpd(V2{x[0], x[1]}), hi = __builtin_ia32_sqrtpd(V2{x[2], x[3]});
+  return V4{lo[0], lo[1], hi[0], hi[1]};
+#else
+  return V4{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
+#endif
+}
+
+}  // namespace sorter::engine::dem::lanes
