@@ -151,6 +151,7 @@ int main(int argc, char** argv) {
     if (line == "quit" || std::sscanf(line.c_str(), "%d %d", &threads, &steps) != 2 || threads < 1 || steps < 1) break;
     bed->world->SetThreads(threads);
     if (!bed->world->Step().ok()) return 1;  // untimed: the new thread count's work split
+    const sorter::engine::dem::StepProfile before = bed->world->profile();
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpu0 = std::clock();
     // Under `valgrind --tool=callgrind --instr-atstart=no` only the timed steps are counted
@@ -166,6 +167,14 @@ int main(int argc, char** argv) {
                 threads, steps, seconds, 100.0 * cpu / seconds / threads,
                 static_cast<double>(spec.spheres()) * steps / seconds,
                 static_cast<double>(bed->world->contact_count()) / spec.spheres());
+    // Where the time went, per stage (us per step): on stderr, the script reads stdout.
+    const sorter::engine::dem::StepProfile& after = bed->world->profile();
+    std::fprintf(stderr, "STAGES threads=%d", threads);
+    for (size_t s = 0; s < after.seconds.size(); ++s) {
+      std::fprintf(stderr, " %s=%.1f", sorter::engine::dem::StageName(static_cast<sorter::engine::dem::Stage>(s)),
+                   1e6 * (after.seconds[s] - before.seconds[s]) / steps);
+    }
+    std::fprintf(stderr, "\n");
     std::fflush(stdout);
   }
   return 0;

@@ -290,9 +290,10 @@ class DemWorld {
                     ThreadScratch* scratch);
   void UniformBatches(CandidatePairs* candidates, int count, Eigen::Vector3d* force, Eigen::Vector3d* torque,
                       size_t* contacts);
-  // Clumps [c0, c1): the parts' force buffers added, the second half kick and the remove
-  // stage's checks (into scratch->first_bad, scratch->outside).
-  void KickUniform(size_t c0, size_t c1, int parts, bool bounded, ThreadScratch* scratch);
+  // Clumps [c0, c1): the force (with buffers > 0: the weight plus the first `buffers`
+  // parts' buffers, in part order; else the state's as it is), the second half kick and
+  // the remove stage's checks (into scratch->first_bad, scratch->outside).
+  void KickUniform(size_t c0, size_t c1, int buffers, bool bounded, ThreadScratch* scratch);
   // What the wall contacts read of sphere s: the contact view, or on the uniform path the state.
   const Eigen::Vector3d& SphereCentre(size_t s) const {
     return uniform_ ? state_.position[s] : sphere_hot_[s].centre;
@@ -413,6 +414,7 @@ class DemWorld {
   // Contact-stage work split and scratch, reused between steps.
   bool partition_valid_ = false;
   std::vector<size_t> part_begin_;                 // threads + 1 sphere boundaries
+  std::vector<size_t> part_reach_;  // by part: its buffer's entries from part_begin_ below this are used
   std::vector<Eigen::Vector3d> thread_force_, thread_torque_;  // (threads - 1) x clumps
   std::vector<ThreadScratch> scratch_;
 };

@@ -126,10 +126,18 @@ void DemWorld::TransferPairHistory() {
 }
 
 void DemWorld::PartitionSpheres() {
-  // Cut the spheres into contiguous ranges of about equal work: a pair, a sphere (its
-  // integration and row) and a plate within its reach (plate_near_) count one unit each.
-  // Depends only on the list: deterministic.
+  // Cut the spheres into contiguous ranges of about equal work. A sphere's cost: its
+  // integration, its list row (each entry a distance test, and a pair that touches a
+  // contact computed: measured ~5 times a test), and the plates within its reach
+  // (plate_near_; touching ones again weighed as contacts). On the 5k bed with 2 threads
+  // counting entries alone gave the lower part ~2.3 times the contact work of the upper.
+  // "Touching" is judged on the centres of the last list build, so the split depends
+  // only on the list and its reference centres (both restored from a checkpoint):
+  // deterministic, and a resumed run splits as the uninterrupted one did.
+  constexpr double kSphere = 2.0, kEntry = 1.0, kContact = 5.0;
   const std::vector<uint32_t>& offsets = neighbours_.offsets();
+  const std::vector<SpherePair>& pairs = neighbours_.pairs();
+  const std::vector<Eigen::Vector3d>& reference = neighbours_.reference();
   const size_t n = sphere_radius_.size();
   const int parts = step_threads_;
   part_begin_.assign(parts + 1, n);
@@ -139,15 +147,41 @@ void DemWorld::PartitionSpheres() {
     return;
   }
   const bool walls = plate_near_.size() == n;
-  auto plates = [&](size_t s) { return walls ? static_cast<double>(std::popcount(plate_near_[s])) : 0.0; };
-  double total = static_cast<double>(offsets[n]) + static_cast<double>(n);
-  for (size_t s = 0; s < n; ++s) total += plates(s);
+  const bool geometry = reference.size() == n;
+  std::vector<double> cost(n, kSphere);
+  double total = 0.0;
+  for (size_t s = 0; s < n; ++s) {
+    for (uint32_t k = offsets[s]; k < offsets[s + 1]; ++k) {
+      const uint32_t j = pairs[k].j;
+      const double reach = sphere_radius_[s] + sphere_radius_[j];
+      const bool touching = geometry && (reference[s] - reference[j]).squaredNorm() < reach * reach;
+      cost[s] += kEntry + (touching ? kContact : 0.0);
+    }
+    const uint32_t near = walls ? plate_near_[s] : 0u;
+    for (size_t w = 0; w < plate_view_.size() && w < 32; ++w) {
+      if (!(near >> w & 1u)) continue;
+      const PlateView& pv = plate_view_[w];
+      const bool touching = geometry && std::abs((reference[s] - pv.centre).dot(pv.normal)) < sphere_radius_[s];
+      cost[s] += kEntry + (touching ? kContact : 0.0);
+    }
+    total += cost[s];
+  }
   // The first sphere whose cost before it reaches each part's share.
   double before = 0.0;
   int t = 1;
   for (size_t s = 0; s < n && t < parts; ++s) {
     while (t < parts && before >= total * t / parts) part_begin_[t++] = s;
-    before += static_cast<double>(offsets[s + 1] - offsets[s]) + 1.0 + plates(s);
+    before += cost[s];
+  }
+  // How far each part's partners reach (the uniform path's buffers: KickUniform), two
+  // clumps beyond the last partner so that a pair of clumps is wholly inside or outside.
+  part_reach_.assign(parts, n);
+  for (int p = 0; p < parts; ++p) {
+    size_t reach = part_begin_[p + 1];
+    for (uint32_t k = offsets[part_begin_[p]]; k < offsets[part_begin_[p + 1]]; ++k) {
+      reach = std::max<size_t>(reach, pairs[k].j + 1);
+    }
+    part_reach_[p] = std::min(n, reach + 2);
   }
   partition_valid_ = true;
 }
@@ -173,12 +207,28 @@ int DemWorld::KickPoint(size_t c, bool bounded) {
 void DemWorld::ContactStage() {
   const size_t clumps = state_.size();
   const int parts = step_threads_;
-  thread_force_.resize(static_cast<size_t>(parts - 1) * clumps);
-  thread_torque_.resize(static_cast<size_t>(parts - 1) * clumps);
+  // Uniform path on several threads: every part has a buffer of its own (below).
+  const size_t buffers = static_cast<size_t>(uniform_ ? parts : parts - 1);
+  thread_force_.resize(buffers * clumps);
+  thread_torque_.resize(buffers * clumps);
   scratch_.resize(parts);
   // Every part zeroes its own buffer (part 0: the state, with gravity) and sums its
   // contacts into it; after the one barrier the buffers are added in part order.
   auto run_part = [&](int p) {
+    if (uniform_ && parts > 1) {
+      // Part p's buffer, zeroed from its first sphere to its farthest partner: a half
+      // list's partners come after the row's sphere, so the part writes nothing outside. The state's force,
+      // velocities and position of a part's clumps are then written by its own thread only
+      // (KickUniform sums the buffers into them, IntegrateUniform takes the same split):
+      // they stay in that core's cache.
+      const size_t first = part_begin_[p];
+      Eigen::Vector3d* force = &thread_force_[static_cast<size_t>(p) * clumps];
+      Eigen::Vector3d* torque = &thread_torque_[static_cast<size_t>(p) * clumps];
+      std::fill(force + first, force + part_reach_[p], Eigen::Vector3d::Zero());
+      std::fill(torque + first, torque + part_reach_[p], Eigen::Vector3d::Zero());
+      UniformRange(first, part_begin_[p + 1], force, torque, &scratch_[p]);
+      return;
+    }
     Eigen::Vector3d* force = p == 0 ? state_.force.data() : &thread_force_[(p - 1) * clumps];
     Eigen::Vector3d* torque = p == 0 ? state_.torque.data() : &thread_torque_[(p - 1) * clumps];
     if (p == 0) {
@@ -213,7 +263,7 @@ void DemWorld::ContactStage() {
   if (parts == 1) {
     run_part(0);
     if (uniform_) {
-      KickUniform(0, clumps, 1, bounded, &scratch_[0]);
+      KickUniform(0, clumps, 0, bounded, &scratch_[0]);
       first_bad = scratch_[0].first_bad;
       outside = scratch_[0].outside;
     } else if (kick) {
@@ -231,8 +281,8 @@ void DemWorld::ContactStage() {
       for (int p = t; p < parts; p += nt) run_part(p);
 #pragma omp barrier
       if (uniform_) {
-        // Thread t's share of the clumps; its checks go to its part's scratch (t < parts).
-        KickUniform(clumps * t / nt, clumps * (t + 1) / nt, parts, bounded, &scratch_[t]);
+        // Each part kicks its own clumps, with the buffers of the parts up to it.
+        for (int p = t; p < parts; p += nt) KickUniform(part_begin_[p], part_begin_[p + 1], p + 1, bounded, &scratch_[p]);
       } else {
 #pragma omp for schedule(static) nowait reduction(min : first_bad) reduction(|| : outside)
         for (size_t c = 0; c < clumps; ++c) {

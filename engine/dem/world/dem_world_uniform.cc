@@ -43,7 +43,7 @@ using lanes::V4;
 struct DemWorld::CandidatePairs {
   static constexpr int kCapacity = 256;  // a multiple of 4
   alignas(32) double dx[kCapacity + 4], dy[kCapacity + 4], dz[kCapacity + 4];  // centre i - centre j
-  uint32_t i[kCapacity + 4], j[kCapacity + 4], k[kCapacity + 4];             // spheres, pair slot
+  uint32_t k[kCapacity + 4];  // pair slot (its spheres: the list's entry)
   // UniformBatches' first passes: the unit normal (i - j), the overlap, and the pair's old
   // spring rotated into the new tangent plane.
   alignas(32) double nx[kCapacity + 4], ny[kCapacity + 4], nz[kCapacity + 4], delta[kCapacity + 4];
@@ -74,11 +74,15 @@ void DemWorld::IntegrateUniform() {
   const double limit = 0.999 * neighbours_.skin() / (2.0 * std::sqrt(3.0));
   bool far = false;
   const int parts = step_threads_;
+  const bool split = part_begin_.size() == static_cast<size_t>(parts) + 1 && part_begin_.back() == n;
 #pragma omp parallel num_threads(parts) if (parts > 1) reduction(|| : far)
   {
     const size_t th = static_cast<size_t>(omp_get_thread_num()), nt = static_cast<size_t>(omp_get_num_threads());
-    const size_t end = 3 * (n * (th + 1) / nt);
-    size_t i = 3 * (n * th / nt);
+    // The contact stage's split when it fits (each thread moves the clumps it kicks: they
+    // stay in its core's cache), else an even one; the bits do not depend on it.
+    const bool own = split && nt == static_cast<size_t>(parts);
+    const size_t end = 3 * (own ? part_begin_[th + 1] : n * (th + 1) / nt);
+    size_t i = 3 * (own ? part_begin_[th] : n * th / nt);
     // The expressions of IntegratePoints (v += h F / m, w += h T / J, x += dt v): the same
     // bits. Two coordinates at a time (the baseline's vector width).
     V2 largest = {0.0, 0.0};
@@ -134,8 +138,8 @@ void DemWorld::UniformRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
       const double* xb = x + 3 * static_cast<size_t>(b);
       const double dx = xa - xb[0], dy = ya - xb[1], dz = za - xb[2];
       const bool in = dx * dx + dy * dy + dz * dz < reach2;
-      buffer.i[count] = static_cast<uint32_t>(a), buffer.j[count] = b, buffer.k[count] = k;
-      buffer.dx[count] = dx, buffer.dy[count] = dy, buffer.dz[count] = dz;
+      // (Four stores per entry: the store port, not the arithmetic, bounds this loop.)
+      buffer.k[count] = k, buffer.dx[count] = dx, buffer.dy[count] = dy, buffer.dz[count] = dz;
       touching[k] &= static_cast<uint8_t>(in);  // apart: no spring; touching: the batch reads it
       count += in;
       if (count == CandidatePairs::kCapacity) {
@@ -170,11 +174,12 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
   const double ra = model_.config().shapes[0].radii[0];
   uint8_t* touching = pair_touching_.data();
   double* spring = Flat(pair_xi_);
+  const SpherePair* pp = neighbours_.pairs().data();
   double* fo = force->data();
   double* to = torque->data();
   for (int l = count; l % 4 != 0; ++l) {
     const int first = count & ~3;
-    c->i[l] = c->i[first], c->j[l] = c->j[first], c->k[l] = c->k[first];
+    c->k[l] = c->k[first];
     c->dx[l] = c->dx[first], c->dy[l] = c->dy[first], c->dz[l] = c->dz[first];
   }
   const V4 zero = {0.0, 0.0, 0.0, 0.0};
@@ -214,9 +219,9 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
   }
   size_t n_contacts = 0;
   for (int q = 0; q < count; q += 4) {
-    const uint32_t* I = c->i + q;
-    const uint32_t* J = c->j + q;
     const uint32_t* K = c->k + q;
+    const uint32_t I[4] = {pp[K[0]].i, pp[K[1]].i, pp[K[2]].i, pp[K[3]].i};
+    const uint32_t J[4] = {pp[K[0]].j, pp[K[1]].j, pp[K[2]].j, pp[K[3]].j};
     const double *vi0 = vel + 3 * size_t{I[0]}, *vi1 = vel + 3 * size_t{I[1]}, *vi2 = vel + 3 * size_t{I[2]},
                  *vi3 = vel + 3 * size_t{I[3]};
     const double *vj0 = vel + 3 * size_t{J[0]}, *vj1 = vel + 3 * size_t{J[1]}, *vj2 = vel + 3 * size_t{J[2]},
@@ -289,7 +294,7 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
   *contacts += n_contacts;
 }
 
-void DemWorld::KickUniform(size_t c0, size_t c1, int parts, bool bounded, ThreadScratch* scratch) {
+void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, ThreadScratch* scratch) {
   const size_t clumps = state_.size();
   const double kv = shape_kick_v_[0], kw = shape_kick_w_[0];
   double* f = Flat(state_.force);
@@ -297,14 +302,16 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int parts, bool bounded, Thread
   double* v = Flat(state_.velocity);
   double* w = Flat(state_.body_rate);
   const double* x = Flat(state_.position);
-  const double* thread_f = Flat(thread_force_);
-  const double* thread_t = Flat(thread_torque_);
+  const double* part_f = Flat(thread_force_);
+  const double* part_t = Flat(thread_torque_);
   const geometry::Aabb& domain = model_.config().domain;
-  // Two clumps are 6 coordinates, three lane pairs whose bounds repeat: x y | z x | y z.
-  V2 lo[3], hi[3];
+  const Eigen::Vector3d& weight = shape_weight_[0];
+  // Two clumps are 6 coordinates, three lane pairs whose constants repeat: x y | z x | y z.
+  V2 lo[3], hi[3], g[3];
   for (int q = 0; q < 6; ++q) {
     lo[q / 2][q % 2] = bounded ? domain.min[q % 3] : 0.0;
     hi[q / 2][q % 2] = bounded ? domain.max[q % 3] : 0.0;
+    g[q / 2][q % 2] = weight[q % 3];
   }
   long long first_bad = static_cast<long long>(clumps);
   bool outside = false;
@@ -314,14 +321,22 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int parts, bool bounded, Thread
     M2 bad = {0, 0}, out = {0, 0};
     for (int q = 0; q < 3; ++q) {
       const size_t i = 3 * c + 2 * static_cast<size_t>(q);
-      // The parts' buffers in part order, then the kick: KickPoint's expressions.
-      V2 force = Load2(f + i), torque = Load2(t + i);
-      for (int p = 1; p < parts; ++p) {
-        force += Load2(thread_f + 3 * (static_cast<size_t>(p - 1) * clumps) + i);
-        torque += Load2(thread_t + 3 * (static_cast<size_t>(p - 1) * clumps) + i);
+      // The weight and the parts' buffers in part order, then the kick: KickPoint's expressions.
+      V2 force, torque;
+      if (buffers == 0) {
+        force = Load2(f + i), torque = Load2(t + i);
+      } else {
+        // An earlier part's buffer only up to its reach (beyond it, no partner of the
+        // part and the entries not zeroed); the own buffer (the last) covers the own clumps.
+        force = g[q], torque = zero;
+        for (int p = 0; p < buffers; ++p) {
+          if (p + 1 < buffers && c + 2 > part_reach_[p]) continue;
+          force += Load2(part_f + 3 * (static_cast<size_t>(p) * clumps) + i);
+          torque += Load2(part_t + 3 * (static_cast<size_t>(p) * clumps) + i);
+        }
+        Store2(f + i, force), Store2(t + i, torque);
       }
       const V2 vel = Load2(v + i) + kv * force, spin = Load2(w + i) + kw * torque;
-      if (parts > 1) Store2(f + i, force), Store2(t + i, torque);
       Store2(v + i, vel), Store2(w + i, spin);
       // CheckPoint: finite iff every value times zero is zero; inside the domain's box.
       const V2 pos = Load2(x + i);
@@ -337,9 +352,14 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int parts, bool bounded, Thread
     }
   }
   for (; c < c1; ++c) {
-    for (int p = 1; p < parts; ++p) {
-      state_.force[c] += thread_force_[static_cast<size_t>(p - 1) * clumps + c];
-      state_.torque[c] += thread_torque_[static_cast<size_t>(p - 1) * clumps + c];
+    if (buffers > 0) {
+      state_.force[c] = weight;
+      state_.torque[c] = Eigen::Vector3d::Zero();
+      for (int p = 0; p < buffers; ++p) {
+        if (p + 1 < buffers && c >= part_reach_[p]) continue;
+        state_.force[c] += thread_force_[static_cast<size_t>(p) * clumps + c];
+        state_.torque[c] += thread_torque_[static_cast<size_t>(p) * clumps + c];
+      }
     }
     const int r = KickPoint(c, bounded);
     if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(c));
