@@ -207,25 +207,29 @@ int DemWorld::KickPoint(size_t c, bool bounded) {
 void DemWorld::ContactStage() {
   const size_t clumps = state_.size();
   const int parts = step_threads_;
-  // Uniform path on several threads: every part has a buffer of its own (below).
+  // Uniform path: every part has a buffer of its own (below), a clump longer than the
+  // state (UniformStride) so that its four-double writes never reach the next part's.
+  const size_t stride = uniform_ ? UniformStride() : clumps;
   const size_t buffers = static_cast<size_t>(uniform_ ? parts : parts - 1);
-  thread_force_.resize(buffers * clumps);
-  thread_torque_.resize(buffers * clumps);
+  thread_force_.resize(buffers * stride);
+  thread_torque_.resize(buffers * stride);
   scratch_.resize(parts);
   // Every part zeroes its own buffer (part 0: the state, with gravity) and sums its
   // contacts into it; after the one barrier the buffers are added in part order.
   auto run_part = [&](int p) {
-    if (uniform_ && parts > 1) {
+    if (uniform_) {
       // Part p's buffer, zeroed from its first sphere to its farthest partner: a half
-      // list's partners come after the row's sphere, so the part writes nothing outside. The state's force,
-      // velocities and position of a part's clumps are then written by its own thread only
-      // (KickUniform sums the buffers into them, IntegrateUniform takes the same split):
-      // they stay in that core's cache.
+      // list's partners come after the row's sphere, so the part writes nothing outside.
+      // The state's force, velocities and position of a part's clumps are then written by
+      // its own thread only (KickUniform sums the buffers into them, IntegrateUniform takes
+      // the same split): they stay in that core's cache.
       const size_t first = part_begin_[p];
-      Eigen::Vector3d* force = &thread_force_[static_cast<size_t>(p) * clumps];
-      Eigen::Vector3d* torque = &thread_torque_[static_cast<size_t>(p) * clumps];
-      std::fill(force + first, force + part_reach_[p], Eigen::Vector3d::Zero());
-      std::fill(torque + first, torque + part_reach_[p], Eigen::Vector3d::Zero());
+      const size_t reach = parts > 1 ? part_reach_[p] : clumps;
+      Eigen::Vector3d* force = &thread_force_[static_cast<size_t>(p) * stride];
+      Eigen::Vector3d* torque = &thread_torque_[static_cast<size_t>(p) * stride];
+      std::fill(force + first, force + reach, Eigen::Vector3d::Zero());
+      std::fill(torque + first, torque + reach, Eigen::Vector3d::Zero());
+      force[clumps] = torque[clumps] = Eigen::Vector3d::Zero();  // the padding clump
       UniformRange(first, part_begin_[p + 1], force, torque, &scratch_[p]);
       return;
     }
@@ -240,9 +244,7 @@ void DemWorld::ContactStage() {
       std::fill(force, force + clumps, Eigen::Vector3d::Zero());
       std::fill(torque, torque + clumps, Eigen::Vector3d::Zero());
     }
-    if (uniform_) {
-      UniformRange(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
-    } else if (fused_ && all_point_ && !shape_kernel_.empty()) {
+    if (fused_ && all_point_ && !shape_kernel_.empty()) {
       if (shape_kernel_.size() == 1) {
         PointRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
       } else {
@@ -263,7 +265,7 @@ void DemWorld::ContactStage() {
   if (parts == 1) {
     run_part(0);
     if (uniform_) {
-      KickUniform(0, clumps, 0, bounded, &scratch_[0]);
+      KickUniform(0, clumps, 1, bounded, &scratch_[0]);
       first_bad = scratch_[0].first_bad;
       outside = scratch_[0].outside;
     } else if (kick) {
@@ -575,48 +577,79 @@ bool DemWorld::FusedPlateContact(size_t s, size_t w, const WallHistory* mine, co
   const Eigen::Vector3d& omega = uniform_ ? state_.body_rate[s] : sphere_kin_[s].omega;
   const PairKernel& kc = plate_kernel_[shape * plate_view_.size() + w];
   if (kc.rolling) return false;
-  const Eigen::Vector3d d = centre - pv.centre;
+  // Scalar code on purpose: the same expressions as the Eigen form of ComputeSphereWall,
+  // without its temporaries (this runs for every sphere on a wall, every step).
+  const double dx = centre.x() - pv.centre.x(), dy = centre.y() - pv.centre.y(), dz = centre.z() - pv.centre.z();
   // Only a centre that projects strictly inside the plate: the closest point is then the
   // projection and the contact normal the plate's (SpherePlateContact); rims take the
   // general path.
-  if (!(std::abs(d.dot(pv.u)) < pv.half_u && std::abs(d.dot(pv.v)) < pv.half_v)) return false;
-  const double h = d.dot(pv.normal);
+  const double du = dx * pv.u.x() + dy * pv.u.y() + dz * pv.u.z();
+  const double dv = dx * pv.v.x() + dy * pv.v.y() + dz * pv.v.z();
+  if (!(std::abs(du) < pv.half_u && std::abs(dv) < pv.half_v)) return false;
+  const double h = dx * pv.normal.x() + dy * pv.normal.y() + dz * pv.normal.z();
   // One-sided: only the face pushes, out along +n, for a centre less than a radius deep.
   // Two-sided: from the side the centre is on.
   const bool front = pv.one_sided || h >= 0.0;
-  const Eigen::Vector3d n = front ? pv.normal : Eigen::Vector3d(-pv.normal);
+  const double sign = front ? 1.0 : -1.0;
+  const double nx = sign * pv.normal.x(), ny = sign * pv.normal.y(), nz = sign * pv.normal.z();
   const double height = front ? h : -h;
   const double delta = radius - height;
   if (!(delta > 0.0)) return true;  // no contact (and none on the general path either)
   // SphereWallGeometry and ContactLaw::Compute for a point sphere (com = centre): the
   // lever is -a n, a = r - delta / 2.
   const double a = radius - 0.5 * delta;
-  const Eigen::Vector3d v_rel = velocity - a * omega.cross(n) - pv.surface_velocity;
-  const double v_n = v_rel.dot(n);
-  const Eigen::Vector3d v_t = v_rel - v_n * n;
+  const double wx = omega.x(), wy = omega.y(), wz = omega.z();
+  const double vrx = velocity.x() - a * (wy * nz - wz * ny) - pv.surface_velocity.x();
+  const double vry = velocity.y() - a * (wz * nx - wx * nz) - pv.surface_velocity.y();
+  const double vrz = velocity.z() - a * (wx * ny - wy * nx) - pv.surface_velocity.z();
+  const double v_n = vrx * nx + vry * ny + vrz * nz;
+  const double vtx = vrx - v_n * nx, vty = vry - v_n * ny, vtz = vrz - v_n * nz;
   const double f_n = std::max(0.0, kc.k_n * delta - kc.gamma_n * v_n);
-  ContactState st;
+  const Eigen::Vector3d* old = nullptr;
   for (const WallHistory* p = mine; p != mine_end; ++p) {
     if (p->feature == pv.feature) {
-      st = p->state;
+      old = &p->state.xi;
       break;
     }
   }
-  const double dt = model_.config().time_step;
-  Eigen::Vector3d xi = RotateXi(st.xi, n);
-  xi += v_t * dt;
-  Eigen::Vector3d f = -kc.k_t * xi - kc.gamma_t * v_t;
-  const double cap = kc.mu * f_n;
-  const double f2 = f.squaredNorm();
-  if (f2 > cap * cap) {
-    f *= cap / std::sqrt(f2);
-    xi = kc.k_t > 0.0 ? Eigen::Vector3d(-(f + kc.gamma_t * v_t) / kc.k_t) : Eigen::Vector3d::Zero();
+  // The old spring rotated into the tangent plane, its length kept (RotateXi), plus v_t dt.
+  double ex = 0.0, ey = 0.0, ez = 0.0;
+  if (old) {
+    const double ox = old->x(), oy = old->y(), oz = old->z();
+    const double len2 = ox * ox + oy * oy + oz * oz;
+    if (len2 != 0.0) {
+      const double on = ox * nx + oy * ny + oz * nz;
+      const double px = ox - on * nx, py = oy - on * ny, pz = oz - on * nz;
+      const double p2 = px * px + py * py + pz * pz;
+      if (p2 != 0.0) {
+        const double scale = std::sqrt(len2 / p2);
+        ex = px * scale, ey = py * scale, ez = pz * scale;
+      }
+    }
   }
-  st.xi = xi;
+  const double dt = model_.config().time_step;
+  ex += vtx * dt, ey += vty * dt, ez += vtz * dt;
+  double fx = -kc.k_t * ex - kc.gamma_t * vtx, fy = -kc.k_t * ey - kc.gamma_t * vty, fz = -kc.k_t * ez - kc.gamma_t * vtz;
+  const double cap = kc.mu * f_n;
+  const double f2 = fx * fx + fy * fy + fz * fz;
+  if (f2 > cap * cap) {
+    const double scale = cap / std::sqrt(f2);
+    fx *= scale, fy *= scale, fz *= scale;
+    if (kc.k_t > 0.0) {
+      ex = -(fx + kc.gamma_t * vtx) / kc.k_t, ey = -(fy + kc.gamma_t * vty) / kc.k_t, ez = -(fz + kc.gamma_t * vtz) / kc.k_t;
+    } else {
+      ex = ey = ez = 0.0;
+    }
+  }
   const uint32_t c = sphere_owner_[s];
-  force[c] += f_n * n + f;
-  torque[c] += -a * n.cross(f);
-  scratch->wall_out.push_back({sphere_key_[s], pv.feature, st});
+  double* fo = force[c].data();
+  double* to = torque[c].data();
+  fo[0] += f_n * nx + fx, fo[1] += f_n * ny + fy, fo[2] += f_n * nz + fz;
+  to[0] += -a * (ny * fz - nz * fy), to[1] += -a * (nz * fx - nx * fz), to[2] += -a * (nx * fy - ny * fx);
+  WallHistory& out = scratch->wall_out.emplace_back();
+  out.sphere_key = sphere_key_[s];
+  out.feature = pv.feature;
+  out.state.xi = Eigen::Vector3d(ex, ey, ez);
   ++scratch->contacts;
   return true;
 }

@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "engine/dem/world/dem_world.h"
 #include "engine/dem/world/vector_lanes.h"
@@ -270,8 +271,20 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
     const V4 fx = f_n * nx + ftx, fy = f_n * ny + fty, fz = f_n * nz + ftz;
     const V4 mx = ny * ftz - nz * fty, my = nz * ftx - nx * ftz, mz = nx * fty - ny * ftx;
     const V4 tix = -ai * mx, tiy = -ai * my, tiz = -ai * mz, tjx = -aj * mx, tjy = -aj * my, tjz = -aj * mz;
+    // Back to one row per pair (x, y, z and a fourth lane of -0.0, which leaves any
+    // value it is added to as it was), so that each sum into a buffer is one four-double
+    // load, add and store; the fourth lane lands on the next clump's x (or the buffer's
+    // padding clump) and changes nothing there. -F is added rather than F subtracted
+    // (the same IEEE result).
+    const V4 pad = {-0.0, -0.0, -0.0, -0.0};
+    V4 f_row[4], nf_row[4], ti_row[4], tj_row[4];
+    lanes::Transpose(fx, fy, fz, pad, f_row);
+    lanes::Transpose(-fx, -fy, -fz, pad, nf_row);
+    lanes::Transpose(tix, tiy, tiz, pad, ti_row);
+    lanes::Transpose(tjx, tjy, tjz, pad, tj_row);
     const int lanes_used = std::min(4, count - q);
-    for (int l = 0; l < lanes_used; ++l) {
+#pragma GCC unroll 4
+    for (int l = 0; l < lanes_used; ++l) {  // (unrolled: the lanes are read from registers)
       const size_t k = K[l];
       if (!overlap[l]) {  // touching by the squared test, not by the exact one
         touching[k] = 0;
@@ -282,12 +295,12 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
       touching[k] = 1;
       double* fi = fo + 3 * size_t{I[l]};
       double* fj = fo + 3 * size_t{J[l]};
-      fi[0] += fx[l], fi[1] += fy[l], fi[2] += fz[l];
-      fj[0] -= fx[l], fj[1] -= fy[l], fj[2] -= fz[l];
+      Store(fi, Load(fi) + f_row[l]);
+      Store(fj, Load(fj) + nf_row[l]);
       double* ti = to + 3 * size_t{I[l]};
       double* tj = to + 3 * size_t{J[l]};
-      ti[0] += tix[l], ti[1] += tiy[l], ti[2] += tiz[l];
-      tj[0] += tjx[l], tj[1] += tjy[l], tj[2] += tjz[l];
+      Store(ti, Load(ti) + ti_row[l]);
+      Store(tj, Load(tj) + tj_row[l]);
       ++n_contacts;
     }
   }
@@ -306,63 +319,66 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
   const double* part_t = Flat(thread_torque_);
   const geometry::Aabb& domain = model_.config().domain;
   const Eigen::Vector3d& weight = shape_weight_[0];
+  const double inf = std::numeric_limits<double>::infinity();
   // Two clumps are 6 coordinates, three lane pairs whose constants repeat: x y | z x | y z.
   V2 lo[3], hi[3], g[3];
   for (int q = 0; q < 6; ++q) {
-    lo[q / 2][q % 2] = bounded ? domain.min[q % 3] : 0.0;
-    hi[q / 2][q % 2] = bounded ? domain.max[q % 3] : 0.0;
+    lo[q / 2][q % 2] = bounded ? domain.min[q % 3] : -inf;
+    hi[q / 2][q % 2] = bounded ? domain.max[q % 3] : inf;
     g[q / 2][q % 2] = weight[q % 3];
   }
-  long long first_bad = static_cast<long long>(clumps);
-  bool outside = false;
+  // The remove stage's checks as running accumulators: the sum of every value times zero
+  // (zero iff all are finite: inf * 0 and NaN * 0 are NaN) and the smallest and largest
+  // coordinate of each lane. Only when they flag something is the range scanned clump by
+  // clump (CheckPoint) for the first bad clump and whether one left the domain.
   const V2 zero = {0.0, 0.0};
+  V2 finite = zero;
+  V2 low[3] = {{inf, inf}, {inf, inf}, {inf, inf}}, high[3] = {{-inf, -inf}, {-inf, -inf}, {-inf, -inf}};
+  const size_t stride = UniformStride();
+  // Lane pair q (coordinates 2q, 2q + 1) of clumps c, c + 1.
+  auto lane_pair = [&](size_t c, int q) __attribute__((always_inline)) {
+    const size_t i = 3 * c + 2 * static_cast<size_t>(q);
+    // The weight and the parts' buffers in part order, then the kick: KickPoint's
+    // expressions. An earlier part's buffer only up to its reach (beyond it, no partner of
+    // the part and the entries not zeroed); the own buffer (the last) covers the own clumps.
+    V2 force = g[q], torque = zero;
+    for (int p = 0; p < buffers; ++p) {
+      if (p + 1 < buffers && c + 2 > part_reach_[p]) continue;
+      force += Load2(part_f + 3 * (static_cast<size_t>(p) * stride) + i);
+      torque += Load2(part_t + 3 * (static_cast<size_t>(p) * stride) + i);
+    }
+    Store2(f + i, force), Store2(t + i, torque);
+    const V2 vel = Load2(v + i) + kv * force, spin = Load2(w + i) + kw * torque;
+    Store2(v + i, vel), Store2(w + i, spin);
+    const V2 pos = Load2(x + i);
+    finite += pos * 0.0 + vel * 0.0 + spin * 0.0;
+    low[q] = __builtin_ia32_minpd(pos, low[q]);
+    high[q] = __builtin_ia32_maxpd(pos, high[q]);
+  };
   size_t c = c0;
   for (; c + 2 <= c1; c += 2) {
-    M2 bad = {0, 0}, out = {0, 0};
-    for (int q = 0; q < 3; ++q) {
-      const size_t i = 3 * c + 2 * static_cast<size_t>(q);
-      // The weight and the parts' buffers in part order, then the kick: KickPoint's expressions.
-      V2 force, torque;
-      if (buffers == 0) {
-        force = Load2(f + i), torque = Load2(t + i);
-      } else {
-        // An earlier part's buffer only up to its reach (beyond it, no partner of the
-        // part and the entries not zeroed); the own buffer (the last) covers the own clumps.
-        force = g[q], torque = zero;
-        for (int p = 0; p < buffers; ++p) {
-          if (p + 1 < buffers && c + 2 > part_reach_[p]) continue;
-          force += Load2(part_f + 3 * (static_cast<size_t>(p) * clumps) + i);
-          torque += Load2(part_t + 3 * (static_cast<size_t>(p) * clumps) + i);
-        }
-        Store2(f + i, force), Store2(t + i, torque);
-      }
-      const V2 vel = Load2(v + i) + kv * force, spin = Load2(w + i) + kw * torque;
-      Store2(v + i, vel), Store2(w + i, spin);
-      // CheckPoint: finite iff every value times zero is zero; inside the domain's box.
-      const V2 pos = Load2(x + i);
-      bad |= (pos * 0.0 + vel * 0.0 + spin * 0.0) != zero;
-      out |= ~((lo[q] <= pos) & (pos <= hi[q]));
-    }
-    if (Any2(bad) || (bounded && Any2(out))) {  // rare: find which clump, as CheckPoint would
-      for (size_t k = c; k < c + 2; ++k) {
-        const int r = CheckPoint(k, bounded);
-        if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(k));
-        if (r == 2) outside = true;
-      }
-    }
+    lane_pair(c, 0), lane_pair(c, 1), lane_pair(c, 2);
   }
+  const size_t tail = c;
   for (; c < c1; ++c) {
-    if (buffers > 0) {
-      state_.force[c] = weight;
-      state_.torque[c] = Eigen::Vector3d::Zero();
-      for (int p = 0; p < buffers; ++p) {
-        if (p + 1 < buffers && c >= part_reach_[p]) continue;
-        state_.force[c] += thread_force_[static_cast<size_t>(p) * clumps + c];
-        state_.torque[c] += thread_torque_[static_cast<size_t>(p) * clumps + c];
-      }
+    state_.force[c] = weight;
+    state_.torque[c] = Eigen::Vector3d::Zero();
+    for (int p = 0; p < buffers; ++p) {
+      if (p + 1 < buffers && c >= part_reach_[p]) continue;
+      state_.force[c] += thread_force_[static_cast<size_t>(p) * stride + c];
+      state_.torque[c] += thread_torque_[static_cast<size_t>(p) * stride + c];
     }
-    const int r = KickPoint(c, bounded);
-    if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(c));
+    state_.velocity[c] += kv * state_.force[c];
+    state_.body_rate[c] += kw * state_.torque[c];
+  }
+  bool flagged = Any2(finite != zero);
+  for (int q = 0; q < 3; ++q) flagged = flagged || Any2(low[q] < lo[q]) || Any2(high[q] > hi[q]);
+  long long first_bad = static_cast<long long>(clumps);
+  bool outside = false;
+  // The lane pairs' clumps when flagged, the odd clump at the end always.
+  for (size_t k = flagged ? c0 : tail; k < c1; ++k) {
+    const int r = CheckPoint(k, bounded);
+    if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(k));
     if (r == 2) outside = true;
   }
   scratch->first_bad = first_bad;
