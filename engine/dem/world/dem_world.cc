@@ -576,6 +576,15 @@ void DemWorld::NeighbourStage() {
 }
 
 void DemWorld::UpdatePlateNear() {
+  UpdatePlateMasks();
+  const bool meshes = !model_.config().walls.meshes.empty();
+  wall_spheres_.clear();
+  for (size_t s = 0; s < plate_near_.size(); ++s) {
+    if (meshes || plate_near_[s] != 0) wall_spheres_.push_back(static_cast<uint32_t>(s));
+  }
+}
+
+void DemWorld::UpdatePlateMasks() {
   const std::vector<Eigen::Vector3d>& reference = neighbours_.reference();  // the centres at the build
   const size_t n = sphere_radius_.size();
   plate_near_.assign(n, 0);

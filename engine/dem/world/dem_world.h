@@ -382,7 +382,11 @@ class DemWorld {
   // build it moves less than skin / 2. Derived from the list (UpdatePlateNear); with more
   // than 32 plates every plate is tested.
   std::vector<uint32_t> plate_near_;
-  void UpdatePlateNear();
+  void UpdatePlateNear();   // plate_near_ (UpdatePlateMasks) and wall_spheres_
+  void UpdatePlateMasks();
+  // The spheres whose wall contacts must be tested (a plate within reach, or every sphere
+  // with a mesh), ascending: the uniform path visits only these.
+  std::vector<uint32_t> wall_spheres_;
 
   // Runaway guard state (GuardStage).
   std::vector<double> shape_reach_;     // m, by shape: farthest sphere surface from the com

@@ -17,17 +17,17 @@
 // step_threads_                  saved (SelectStepThreads recomputes it each step anyway)
 // contact_count_                 saved
 // point_sphere_, shape_*, plate_normal_, wall_speed_, domain_diagonal_, fused_,
-// pair_constants_, shape_kernel_, all_point_, plate_view_, plate_kernel_  from the model
-//                                (constructor)
+// pair_constants_, shape_kernel_, all_point_, uniform_, plate_view_, plate_kernel_  from
+//                                the model (constructor)
 // point_moved_                   set by the next first half kick before any read
-// plate_near_                    derived from the Verlet list: cleared by LoadState, rebuilt
+// plate_near_, wall_spheres_     derived from the Verlet list: cleared by LoadState, rebuilt
 //                                by the next neighbour stage
 // added_speed_, energy_baseline_valid_, energy_baseline_, energy_tolerance_  saved
 // layout_valid_, clump_sphere_, sphere_owner_, sphere_key_, sphere_radius_,
 // sphere_material_               rebuilt from state_ (UpdateSphereLayout)
 // centres_valid_, sphere_centre_ rebuilt from state_ (UpdateSpheres(false))
 // sphere_hot_, sphere_kin_       refreshed by the next neighbour stage (point path: by the
-//                                next first half kick) before any read
+//                                next first half kick; unused on the uniform path) before any read
 // first_bad_, outside_           set by the next second half kick (point path: by the next
 //                                contact stage) before any read
 // neighbours_                    a valid list is rebuilt from the centres it was built
@@ -37,7 +37,8 @@
 //                                xi and rolling as zeros where the pair does not touch)
 // old_pair_*                     scratch of TransferPairHistory
 // wall_history_                  saved; next_wall_history_ scratch
-// partition_valid_, part_begin_  recomputed from the list (PartitionSpheres)
+// partition_valid_, part_begin_, part_reach_  recomputed from the list and its reference
+//                                centres (PartitionSpheres)
 // thread_force_, thread_torque_, scratch_  scratch of the contact stage
 #include <string>
 
@@ -277,6 +278,7 @@ EngineError DemWorld::LoadState(StateReader* r) {
   sphere_hot_.clear();
   sphere_kin_.clear();
   plate_near_.clear();  // derived from the list: rebuilt by the next neighbour stage
+  wall_spheres_.clear();
   neighbours_ = VerletList(NeighborConfig{cfg.skin});
   neighbours_.set_threads(step_threads_);
   const size_t spheres = sphere_owner_.size();
@@ -290,6 +292,7 @@ EngineError DemWorld::LoadState(StateReader* r) {
   }
   partition_valid_ = false;
   part_begin_.clear();
+  part_reach_.clear();
   return r->ok() ? EngineError::Ok() : r->error();
 }
 

@@ -116,7 +116,6 @@ void DemWorld::UniformRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
                             ThreadScratch* scratch) {
   scratch->wall_out.clear();
   scratch->contacts = 0;
-  const WallHistory* last = wall_history_.data() + wall_history_.size();
   const WallHistory* cursor = WallHistoryFrom(begin, end);
   const double* x = Flat(state_.position);
   const SpherePair* pp = neighbours_.pairs().data();
@@ -124,34 +123,36 @@ void DemWorld::UniformRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
   uint8_t* touching = pair_touching_.data();
   const double reach = 2.0 * model_.config().shapes[0].radii[0];
   const double reach2 = reach * reach;
-  const bool meshes = !model_.config().walls.meshes.empty();
-  const bool walls = meshes || !plate_view_.empty();
   CandidatePairs buffer;
   int count = 0;
   size_t contacts = 0;
-  for (size_t a = begin; a < end; ++a) {
-    const double xa = x[3 * a], ya = x[3 * a + 1], za = x[3 * a + 2];
-    const uint32_t k_end = offsets[a + 1];
-    for (uint32_t k = offsets[a]; k < k_end; ++k) {
-      // No branch on the outcome (touching or not is a coin toss in a dense bed): every
-      // entry is written at `count`, which moves on only for a touching one.
-      const uint32_t b = pp[k].j;
-      const double* xb = x + 3 * static_cast<size_t>(b);
-      const double dx = xa - xb[0], dy = ya - xb[1], dz = za - xb[2];
-      const bool in = dx * dx + dy * dy + dz * dz < reach2;
-      // (Four stores per entry: the store port, not the arithmetic, bounds this loop.)
-      buffer.k[count] = k, buffer.dx[count] = dx, buffer.dy[count] = dy, buffer.dz[count] = dz;
-      touching[k] &= static_cast<uint8_t>(in);  // apart: no spring; touching: the batch reads it
-      count += in;
-      if (count == CandidatePairs::kCapacity) {
-        UniformBatches(&buffer, count, force, torque, &contacts);
-        count = 0;
-      }
+  // The part's rows as one run of entries (no loop per row: its exit, after a varying
+  // number of entries, would be mispredicted once per sphere).
+  const uint32_t k_end = offsets[end];
+  for (uint32_t k = offsets[begin]; k < k_end; ++k) {
+    // No branch on the outcome (touching or not is a coin toss in a dense bed): every
+    // entry is written at `count`, which moves on only for a touching one.
+    const SpherePair pair = pp[k];
+    const double* xa = x + 3 * static_cast<size_t>(pair.i);
+    const double* xb = x + 3 * static_cast<size_t>(pair.j);
+    const double dx = xa[0] - xb[0], dy = xa[1] - xb[1], dz = xa[2] - xb[2];
+    const bool in = dx * dx + dy * dy + dz * dz < reach2;
+    // (Four stores per entry: the store port, not the arithmetic, bounds this loop.)
+    buffer.k[count] = k, buffer.dx[count] = dx, buffer.dy[count] = dy, buffer.dz[count] = dz;
+    touching[k] &= static_cast<uint8_t>(in);  // apart: no spring; touching: the batch reads it
+    count += in;
+    if (count == CandidatePairs::kCapacity) {
+      UniformBatches(&buffer, count, force, torque, &contacts);
+      count = 0;
     }
-    // (Skipping a sphere is safe: the history cursor catches up at the next call.)
-    if (walls && (meshes || plate_near_[a] != 0)) WallContacts(a, cursor, last, force, torque, scratch);
   }
   if (count > 0) UniformBatches(&buffer, count, force, torque, &contacts);
+  // The part's spheres with a wall within reach (wall_spheres_, in sphere order).
+  const WallHistory* last = wall_history_.data() + wall_history_.size();
+  const auto first_wall = std::lower_bound(wall_spheres_.begin(), wall_spheres_.end(), static_cast<uint32_t>(begin));
+  for (auto it = first_wall; it != wall_spheres_.end() && *it < end; ++it) {
+    WallContacts(*it, cursor, last, force, torque, scratch);
+  }
   scratch->contacts += contacts;
 }
 
