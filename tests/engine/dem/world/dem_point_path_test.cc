@@ -144,6 +144,18 @@ TEST(DemPointPath, ConstantTorqueRollingMatchesTheClumpKernel) {
   ExpectClose(RunScene(s, Path::kPoint), RunScene(s, Path::kFusedClumpKernel));
 }
 
+TEST(DemPointPath, TwoThreadsMatchTheGeneralLaw) {
+  // The uniform path's two-thread split (per-part buffers cut at each part's farthest
+  // partner, each part kicking its own clumps) against the sub-model calls, also on two
+  // threads: the same forces up to round-off, whatever the split.
+  static_assert(16 * 16 * 16 >= 2 * DemWorld::kSpheresPerThread);
+  Scene s;
+  s.spheres_per_side = 16;
+  s.steps = 150;
+  s.threads = 2;
+  ExpectClose(RunScene(s, Path::kPoint), RunScene(s, Path::kSubModels));
+}
+
 TEST(DemPointPath, SameBitsEveryRunOnOneAndTwoThreads) {
   // 16^3 = 4096 spheres: above 2 kSpheresPerThread, so two threads really split the work.
   static_assert(16 * 16 * 16 >= 2 * DemWorld::kSpheresPerThread);
