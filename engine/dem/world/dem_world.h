@@ -290,13 +290,10 @@ class DemWorld {
                     ThreadScratch* scratch);
   void UniformBatches(CandidatePairs* candidates, int count, Eigen::Vector3d* force, Eigen::Vector3d* torque,
                       size_t* contacts);
-  // Clumps [c0, c1): the force (the weight plus the first `buffers` parts' buffers, in
-  // part order), the second half kick and the remove stage's checks (into
-  // scratch->first_bad, scratch->outside).
+  // Clumps [c0, c1): the force (with buffers > 0: the weight plus the first `buffers`
+  // parts' buffers, in part order; else the state's as it is), the second half kick and
+  // the remove stage's checks (into scratch->first_bad, scratch->outside).
   void KickUniform(size_t c0, size_t c1, int buffers, bool bounded, ThreadScratch* scratch);
-  // Clumps per part buffer on the uniform path: one more than the state, a padding clump
-  // the batch kernel's four-double writes may touch.
-  size_t UniformStride() const { return state_.size() + 1; }
   // What the wall contacts read of sphere s: the contact view, or on the uniform path the state.
   const Eigen::Vector3d& SphereCentre(size_t s) const {
     return uniform_ ? state_.position[s] : sphere_hot_[s].centre;

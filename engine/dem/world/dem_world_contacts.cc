@@ -207,29 +207,25 @@ int DemWorld::KickPoint(size_t c, bool bounded) {
 void DemWorld::ContactStage() {
   const size_t clumps = state_.size();
   const int parts = step_threads_;
-  // Uniform path: every part has a buffer of its own (below), a clump longer than the
-  // state (UniformStride) so that its four-double writes never reach the next part's.
-  const size_t stride = uniform_ ? UniformStride() : clumps;
-  const size_t buffers = static_cast<size_t>(uniform_ ? parts : parts - 1);
-  thread_force_.resize(buffers * stride);
-  thread_torque_.resize(buffers * stride);
+  // Uniform path on several threads: every part has a buffer of its own (below).
+  const size_t buffers = static_cast<size_t>(uniform_ && parts > 1 ? parts : parts - 1);
+  thread_force_.resize(buffers * clumps);
+  thread_torque_.resize(buffers * clumps);
   scratch_.resize(parts);
   // Every part zeroes its own buffer (part 0: the state, with gravity) and sums its
   // contacts into it; after the one barrier the buffers are added in part order.
   auto run_part = [&](int p) {
-    if (uniform_) {
+    if (uniform_ && parts > 1) {
       // Part p's buffer, zeroed from its first sphere to its farthest partner: a half
       // list's partners come after the row's sphere, so the part writes nothing outside.
       // The state's force, velocities and position of a part's clumps are then written by
       // its own thread only (KickUniform sums the buffers into them, IntegrateUniform takes
       // the same split): they stay in that core's cache.
       const size_t first = part_begin_[p];
-      const size_t reach = parts > 1 ? part_reach_[p] : clumps;
-      Eigen::Vector3d* force = &thread_force_[static_cast<size_t>(p) * stride];
-      Eigen::Vector3d* torque = &thread_torque_[static_cast<size_t>(p) * stride];
-      std::fill(force + first, force + reach, Eigen::Vector3d::Zero());
-      std::fill(torque + first, torque + reach, Eigen::Vector3d::Zero());
-      force[clumps] = torque[clumps] = Eigen::Vector3d::Zero();  // the padding clump
+      Eigen::Vector3d* force = &thread_force_[static_cast<size_t>(p) * clumps];
+      Eigen::Vector3d* torque = &thread_torque_[static_cast<size_t>(p) * clumps];
+      std::fill(force + first, force + part_reach_[p], Eigen::Vector3d::Zero());
+      std::fill(torque + first, torque + part_reach_[p], Eigen::Vector3d::Zero());
       UniformRange(first, part_begin_[p + 1], force, torque, &scratch_[p]);
       return;
     }
@@ -244,7 +240,9 @@ void DemWorld::ContactStage() {
       std::fill(force, force + clumps, Eigen::Vector3d::Zero());
       std::fill(torque, torque + clumps, Eigen::Vector3d::Zero());
     }
-    if (fused_ && all_point_ && !shape_kernel_.empty()) {
+    if (uniform_) {
+      UniformRange(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
+    } else if (fused_ && all_point_ && !shape_kernel_.empty()) {
       if (shape_kernel_.size() == 1) {
         PointRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
       } else {
@@ -265,7 +263,7 @@ void DemWorld::ContactStage() {
   if (parts == 1) {
     run_part(0);
     if (uniform_) {
-      KickUniform(0, clumps, 1, bounded, &scratch_[0]);
+      KickUniform(0, clumps, 0, bounded, &scratch_[0]);
       first_bad = scratch_[0].first_bad;
       outside = scratch_[0].outside;
     } else if (kick) {

@@ -185,6 +185,15 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
     c->dx[l] = c->dx[first], c->dy[l] = c->dy[first], c->dz[l] = c->dz[first];
   }
   const V4 zero = {0.0, 0.0, 0.0, 0.0};
+  const size_t last = state_.size() - 1;
+  auto add_row = [last](double* base, size_t clump, V4 row) __attribute__((always_inline)) {
+    double* p = base + 3 * clump;
+    if (clump < last) {
+      Store(p, Load(p) + row);
+    } else {
+      p[0] += row[0], p[1] += row[1], p[2] += row[2];
+    }
+  };
   // Three passes: the normals, the rotated springs, then the forces. Each of the first two
   // is a root and a division per lane group, independent from group to group, so the CPU
   // overlaps them; in one pass each group would wait for its root, division, second
@@ -274,9 +283,9 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
     const V4 tix = -ai * mx, tiy = -ai * my, tiz = -ai * mz, tjx = -aj * mx, tjy = -aj * my, tjz = -aj * mz;
     // Back to one row per pair (x, y, z and a fourth lane of -0.0, which leaves any
     // value it is added to as it was), so that each sum into a buffer is one four-double
-    // load, add and store; the fourth lane lands on the next clump's x (or the buffer's
-    // padding clump) and changes nothing there. -F is added rather than F subtracted
-    // (the same IEEE result).
+    // load, add and store; the fourth lane lands on the next clump's x and changes nothing
+    // there (the last clump, which has no next one, takes three scalar sums). -F is added
+    // rather than F subtracted (the same IEEE result).
     const V4 pad = {-0.0, -0.0, -0.0, -0.0};
     V4 f_row[4], nf_row[4], ti_row[4], tj_row[4];
     lanes::Transpose(fx, fy, fz, pad, f_row);
@@ -294,14 +303,8 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
       double* e = spring + 3 * k;
       e[0] = ex[l], e[1] = ey[l], e[2] = ez[l];
       touching[k] = 1;
-      double* fi = fo + 3 * size_t{I[l]};
-      double* fj = fo + 3 * size_t{J[l]};
-      Store(fi, Load(fi) + f_row[l]);
-      Store(fj, Load(fj) + nf_row[l]);
-      double* ti = to + 3 * size_t{I[l]};
-      double* tj = to + 3 * size_t{J[l]};
-      Store(ti, Load(ti) + ti_row[l]);
-      Store(tj, Load(tj) + tj_row[l]);
+      add_row(fo, I[l], f_row[l]), add_row(fo, J[l], nf_row[l]);
+      add_row(to, I[l], ti_row[l]), add_row(to, J[l], tj_row[l]);
       ++n_contacts;
     }
   }
@@ -335,20 +338,24 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
   const V2 zero = {0.0, 0.0};
   V2 finite = zero;
   V2 low[3] = {{inf, inf}, {inf, inf}, {inf, inf}}, high[3] = {{-inf, -inf}, {-inf, -inf}, {-inf, -inf}};
-  const size_t stride = UniformStride();
   // Lane pair q (coordinates 2q, 2q + 1) of clumps c, c + 1.
   auto lane_pair = [&](size_t c, int q) __attribute__((always_inline)) {
     const size_t i = 3 * c + 2 * static_cast<size_t>(q);
     // The weight and the parts' buffers in part order, then the kick: KickPoint's
     // expressions. An earlier part's buffer only up to its reach (beyond it, no partner of
     // the part and the entries not zeroed); the own buffer (the last) covers the own clumps.
-    V2 force = g[q], torque = zero;
-    for (int p = 0; p < buffers; ++p) {
-      if (p + 1 < buffers && c + 2 > part_reach_[p]) continue;
-      force += Load2(part_f + 3 * (static_cast<size_t>(p) * stride) + i);
-      torque += Load2(part_t + 3 * (static_cast<size_t>(p) * stride) + i);
+    V2 force, torque;
+    if (buffers == 0) {
+      force = Load2(f + i), torque = Load2(t + i);
+    } else {
+      force = g[q], torque = zero;
+      for (int p = 0; p < buffers; ++p) {
+        if (p + 1 < buffers && c + 2 > part_reach_[p]) continue;
+        force += Load2(part_f + 3 * (static_cast<size_t>(p) * clumps) + i);
+        torque += Load2(part_t + 3 * (static_cast<size_t>(p) * clumps) + i);
+      }
+      Store2(f + i, force), Store2(t + i, torque);
     }
-    Store2(f + i, force), Store2(t + i, torque);
     const V2 vel = Load2(v + i) + kv * force, spin = Load2(w + i) + kw * torque;
     Store2(v + i, vel), Store2(w + i, spin);
     const V2 pos = Load2(x + i);
@@ -362,12 +369,14 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
   }
   const size_t tail = c;
   for (; c < c1; ++c) {
-    state_.force[c] = weight;
-    state_.torque[c] = Eigen::Vector3d::Zero();
-    for (int p = 0; p < buffers; ++p) {
-      if (p + 1 < buffers && c >= part_reach_[p]) continue;
-      state_.force[c] += thread_force_[static_cast<size_t>(p) * stride + c];
-      state_.torque[c] += thread_torque_[static_cast<size_t>(p) * stride + c];
+    if (buffers > 0) {
+      state_.force[c] = weight;
+      state_.torque[c] = Eigen::Vector3d::Zero();
+      for (int p = 0; p < buffers; ++p) {
+        if (p + 1 < buffers && c >= part_reach_[p]) continue;
+        state_.force[c] += thread_force_[static_cast<size_t>(p) * clumps + c];
+        state_.torque[c] += thread_torque_[static_cast<size_t>(p) * clumps + c];
+      }
     }
     state_.velocity[c] += kv * state_.force[c];
     state_.body_rate[c] += kw * state_.torque[c];
