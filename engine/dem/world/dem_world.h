@@ -235,6 +235,7 @@ class DemWorld {
     size_t contacts = 0;
     long long first_bad = 0;  // KickUniform's checks of the part's clumps
     bool outside = false;
+    std::vector<size_t> odd_clumps;  // KickUniform's scratch
   };
 
   EngineError InsertStage();
@@ -418,8 +419,11 @@ class DemWorld {
   // Contact-stage work split and scratch, reused between steps.
   bool partition_valid_ = false;
   std::vector<size_t> part_begin_;                 // threads + 1 sphere boundaries
-  std::vector<size_t> part_reach_;  // by part: its buffer's entries from part_begin_ below this are used
-  std::vector<Eigen::Vector3d> thread_force_, thread_torque_;  // (threads - 1) x clumps
+  // By part (uniform path): its buffer's entries from part_begin_ up to this one are
+  // zeroed and used (the farthest partner of its rows, plus two).
+  std::vector<size_t> part_reach_;
+  // (threads - 1) x clumps; on the uniform path with threads > 1, threads x clumps
+  std::vector<Eigen::Vector3d> thread_force_, thread_torque_;
   std::vector<ThreadScratch> scratch_;
 };
 

@@ -363,12 +363,8 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
     low[q] = __builtin_ia32_minpd(pos, low[q]);
     high[q] = __builtin_ia32_maxpd(pos, high[q]);
   };
-  size_t c = c0;
-  for (; c + 2 <= c1; c += 2) {
-    lane_pair(c, 0), lane_pair(c, 1), lane_pair(c, 2);
-  }
-  const size_t tail = c;
-  for (; c < c1; ++c) {
+  // The odd clump at a segment's end, scalar.
+  auto single = [&](size_t c) {
     if (buffers > 0) {
       state_.force[c] = weight;
       state_.torque[c] = Eigen::Vector3d::Zero();
@@ -380,16 +376,54 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
     }
     state_.velocity[c] += kv * state_.force[c];
     state_.body_rate[c] += kw * state_.torque[c];
+  };
+  // With an earlier part's buffer to add (it sits in the other core's cache), the clumps
+  // beyond its reach go first, and while they are kicked the earlier part's buffer lines
+  // of the rest are fetched (one line of each array per pair of clumps), so that those
+  // transfers overlap work instead of stalling the kick. The order of the clumps changes
+  // nothing else (each is kicked and checked on its own).
+  size_t split = c0;
+  const char* fetch_f = nullptr;
+  const char* fetch_t = nullptr;
+  size_t fetch_bytes = 0;
+  if (buffers > 1) {
+    const size_t reach = std::min(c1, part_reach_[buffers - 2]);
+    if (reach > c0) {
+      split = std::min(c1, c0 + ((reach - c0 + 1) & ~size_t{1}));  // an even count of clumps before it
+      const size_t earlier = static_cast<size_t>(buffers - 2) * clumps;
+      fetch_f = reinterpret_cast<const char*>(part_f + 3 * (earlier + c0));
+      fetch_t = reinterpret_cast<const char*>(part_t + 3 * (earlier + c0));
+      fetch_bytes = (split - c0) * 3 * sizeof(double);
+    }
   }
+  std::vector<size_t>& odd = scratch->odd_clumps;
+  odd.clear();
+  size_t fetched = 0;
+  size_t c = split;
+  for (; c + 2 <= c1; c += 2) {
+    if (fetched < fetch_bytes) {
+      __builtin_prefetch(fetch_f + fetched), __builtin_prefetch(fetch_t + fetched);
+      fetched += 64;
+    }
+    lane_pair(c, 0), lane_pair(c, 1), lane_pair(c, 2);
+  }
+  if (c < c1) single(c), odd.push_back(c);
+  for (c = c0; c + 2 <= split; c += 2) lane_pair(c, 0), lane_pair(c, 1), lane_pair(c, 2);
+  if (c < split) single(c), odd.push_back(c);
   bool flagged = Any2(finite != zero);
   for (int q = 0; q < 3; ++q) flagged = flagged || Any2(low[q] < lo[q]) || Any2(high[q] > hi[q]);
   long long first_bad = static_cast<long long>(clumps);
   bool outside = false;
-  // The lane pairs' clumps when flagged, the odd clump at the end always.
-  for (size_t k = flagged ? c0 : tail; k < c1; ++k) {
+  // Every clump when flagged, else the odd ones (not in the accumulators).
+  auto check = [&](size_t k) {
     const int r = CheckPoint(k, bounded);
     if (r == 1) first_bad = std::min(first_bad, static_cast<long long>(k));
     if (r == 2) outside = true;
+  };
+  if (flagged) {
+    for (size_t k = c0; k < c1; ++k) check(k);
+  } else {
+    for (size_t k : odd) check(k);
   }
   scratch->first_bad = first_bad;
   scratch->outside = outside;
