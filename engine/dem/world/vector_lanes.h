@@ -31,12 +31,13 @@ typedef long long M4 __attribute__((vector_size(32)));
 
 // The rows of the 4 x 4 matrix whose columns are a, b, c, d: rows[l] = {a[l], b[l], c[l], d[l]}.
 [[gnu::always_inline]] inline void Transpose(V4 a, V4 b, V4 c, V4 d, V4 rows[4]) {
-  const V4 ab_even = __builtin_shuffle(a, b, M4{0, 4, 2, 6}), ab_odd = __builtin_shuffle(a, b, M4{1, 5, 3, 7});
-  const V4 cd_even = __builtin_shuffle(c, d, M4{0, 4, 2, 6}), cd_odd = __builtin_shuffle(c, d, M4{1, 5, 3, 7});
-  rows[0] = __builtin_shuffle(ab_even, cd_even, M4{0, 1, 4, 5});
-  rows[1] = __builtin_shuffle(ab_odd, cd_odd, M4{0, 1, 4, 5});
-  rows[2] = __builtin_shuffle(ab_even, cd_even, M4{2, 3, 6, 7});
-  rows[3] = __builtin_shuffle(ab_odd, cd_odd, M4{2, 3, 6, 7});
+  // (__builtin_shufflevector: GCC from 12 and clang alike.)
+  const V4 ab_even = __builtin_shufflevector(a, b, 0, 4, 2, 6), ab_odd = __builtin_shufflevector(a, b, 1, 5, 3, 7);
+  const V4 cd_even = __builtin_shufflevector(c, d, 0, 4, 2, 6), cd_odd = __builtin_shufflevector(c, d, 1, 5, 3, 7);
+  rows[0] = __builtin_shufflevector(ab_even, cd_even, 0, 1, 4, 5);
+  rows[1] = __builtin_shufflevector(ab_odd, cd_odd, 0, 1, 4, 5);
+  rows[2] = __builtin_shufflevector(ab_even, cd_even, 2, 3, 6, 7);
+  rows[3] = __builtin_shufflevector(ab_odd, cd_odd, 2, 3, 6, 7);
 }
 
 // |x|, lane by lane (the sign bit cleared).
