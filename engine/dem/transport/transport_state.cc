@@ -2,6 +2,8 @@
 
 #include <type_traits>
 
+#include "engine/dem/transport/config_fingerprint.h"
+
 
 namespace sorter::engine::dem {
 
@@ -9,14 +11,8 @@ static_assert(std::is_trivially_copyable_v<TransportPointSummary>, "points are w
 
 uint64_t TransportConfigFingerprint(const TransportStudyConfig& c) {
   StateWriter w("transport-config");
-  const geometry::SorterSceneGeometryConfig& g = c.geometry;
-  for (double v : {g.belt_length, g.belt_width, g.side_wall_height, g.chute_length, g.chute_angle_deg,
-                   g.chute_lower_edge_x, g.chute_lower_edge_z, g.chute_side_wall_height}) {
-    w.Pod(v);
-  }
-  w.String(g.belt_material);
-  w.String(g.wall_material);
-  w.Bool(g.chute_side_walls);
+  // (The geometry's belt_velocity is overridden by each point's: c.belt_velocities.)
+  WriteSceneGeometryFingerprint(c.geometry, &w);
   w.PodVector(c.belt_velocities);
   w.PodVector(c.mass_flows);
   w.Vector(c.materials, [](StateWriter& o, const TransportMaterial& m) {
@@ -28,10 +24,7 @@ uint64_t TransportConfigFingerprint(const TransportStudyConfig& c) {
       t.PodVector(tpl.radii);
     });
   });
-  for (double v : {c.dem.contact_time, c.dem.time_step, c.dem.min_steps_per_contact, c.dem.skin, c.dem.poisson_ratio,
-                   c.gravity}) {
-    w.Pod(v);
-  }
+  WriteDemSettingsFingerprint(c.dem, c.gravity, &w);
   w.Dense(c.feed_box.min);
   w.Dense(c.feed_box.max);
   for (double v : {c.duration, c.warmup, c.edge_x, c.histogram_max_velocity, c.occupancy_window_length,

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "engine/core/state_stream.h"
+#include "engine/dem/transport/config_fingerprint.h"
 #include "engine/dem/transport/feed_inlet.h"
 #include "engine/dem/world/dem_world.h"
 #include "engine/fluid/analytic_twin_jet_field.h"
@@ -131,14 +132,7 @@ bool LoadAdjustmentRow(StateReader* r, AdjustmentRow* a) {
 // gridded field (imported CFD) is identified by its presence only.
 uint64_t ConfigFingerprint(const SortingRunConfig& c, const SortingShapes& shapes) {
   StateWriter w("sorting-config");
-  const geometry::SorterSceneGeometryConfig& g = c.geometry;
-  for (double v : {g.belt_length, g.belt_width, g.belt_velocity, g.side_wall_height, g.chute_length, g.chute_angle_deg,
-                   g.chute_lower_edge_x, g.chute_lower_edge_z, g.chute_side_wall_height}) {
-    w.Pod(v);
-  }
-  w.String(g.belt_material);
-  w.String(g.wall_material);
-  w.Bool(g.chute_side_walls);
+  dem::WriteSceneGeometryFingerprint(c.geometry, &w);
   w.Vector(c.materials, [](StateWriter& o, const SortingMaterial& m) {
     o.String(m.name);
     o.String(m.pair_code);
@@ -160,10 +154,7 @@ uint64_t ConfigFingerprint(const SortingRunConfig& c, const SortingShapes& shape
     o.Dense(p.position);
     o.Dense(p.velocity);
   });
-  for (double v : {c.dem.contact_time, c.dem.time_step, c.dem.min_steps_per_contact, c.dem.skin, c.dem.poisson_ratio,
-                   c.gravity}) {
-    w.Pod(v);
-  }
+  dem::WriteDemSettingsFingerprint(c.dem, c.gravity, &w);
   w.Dense(c.feed_box.min);
   w.Dense(c.feed_box.max);
   w.Bool(c.field != nullptr);

@@ -152,6 +152,16 @@ TEST(TransportResumeRefusal, AStateOfAnotherConfigOrDamagedIsRefusedBeforeAnythi
   EXPECT_FALSE(e.ok());
   EXPECT_TRUE(refused);
   EXPECT_NE(e.message.find("another configuration"), std::string::npos) << e.message;
+  // Another material pair table (the DEM settings are part of the fingerprint).
+  TransportStudyConfig other_pairs = c;
+  const MaterialPairEntry first = other_pairs.dem.pairs.entries().at(0);
+  other_pairs.dem.pairs.Set(first.a, first.b, {first.values.restitution + 0.05, first.values.sliding_friction,
+                                               first.values.rolling_friction});
+  refused = false;
+  e = ResumeTransportStudy(other_pairs, at.states[0], NullObserver(), &r, &refused);
+  EXPECT_FALSE(e.ok());
+  EXPECT_TRUE(refused);
+  EXPECT_NE(e.message.find("another configuration"), std::string::npos) << e.message;
 
   std::string damaged = at.states[0];
   damaged[damaged.size() / 2] ^= 0x5a;

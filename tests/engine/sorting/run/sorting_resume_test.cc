@@ -375,6 +375,15 @@ TEST(SortingResume, DamagedOrForeignStatesAreRefusedBeforeAnythingRuns) {
   SortingRunConfig shorter = c;
   shorter.duration = 0.65;
   refused(shorter, good, "another configuration");
+  // The DEM settings the fingerprint once left out: the pair table and the contact models.
+  SortingRunConfig other_pairs = c;
+  const MaterialPairEntry first = other_pairs.dem.pairs.entries().at(0);
+  other_pairs.dem.pairs.Set(first.a, first.b, {first.values.restitution, first.values.sliding_friction + 0.1,
+                                               first.values.rolling_friction});
+  refused(other_pairs, good, "another configuration");
+  SortingRunConfig other_rolling = c;
+  other_rolling.dem.contact_models.rolling = "elastic_plastic";
+  refused(other_rolling, good, "another configuration");
 
   SortingStateInfo info;
   ASSERT_TRUE(InspectSortingState(good, &info).ok());
