@@ -432,27 +432,21 @@ void DemWorld::IntegrateFirstHalf() {
   if (uniform_) {
     IntegrateUniform();
   } else if (all_point_) {
-    IntegratePoints(/*drift=*/true);
+    IntegratePoints();
   } else {
     Integrate(/*drift=*/true);
   }
 }
 
-void DemWorld::IntegratePoints(bool drift) {
+void DemWorld::IntegratePoints() {
   const double dt = model_.config().time_step;
   const long long n = static_cast<long long>(state_.size());
-  const geometry::Aabb& domain = model_.config().domain;
-  const bool bounded = !domain.empty();
   // Point spheres: sphere c is clump c (all_point_), so the contact view is written here,
   // in the pass that moves the clumps, and the neighbour stage has nothing left to copy.
-  if (drift) {
-    sphere_hot_.resize(n);
-    sphere_kin_.resize(n);
-  }
-  const bool check_moved = drift && neighbours_.CanCheck(static_cast<size_t>(n));
-  bool moved = drift && !check_moved;
-  long long first_bad = n;
-  bool outside = false;
+  sphere_hot_.resize(n);
+  sphere_kin_.resize(n);
+  const bool check_moved = neighbours_.CanCheck(static_cast<size_t>(n));
+  bool moved = !check_moved;
   Eigen::Vector3d* position = state_.position.data();
   Eigen::Vector3d* velocity = state_.velocity.data();
   Eigen::Vector3d* rate = state_.body_rate.data();
@@ -462,38 +456,26 @@ void DemWorld::IntegratePoints(bool drift) {
   SphereHot* hot = sphere_hot_.data();
   SphereKin* kin = sphere_kin_.data();
   const double* radius = sphere_radius_.data();
-#pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1) reduction(min : first_bad) \
-    reduction(|| : outside) reduction(|| : moved)
+#pragma omp parallel for num_threads(step_threads_) schedule(static) if (step_threads_ > 1) reduction(|| : moved)
   for (long long c = 0; c < n; ++c) {
     const int sh = shape[c];
     // The expressions of Integrate's point-sphere branch (the same bits).
     velocity[c] += shape_kick_v_[sh] * force[c];
     rate[c] += shape_kick_w_[sh] * torque[c];
-    if (drift) {
-      position[c] += dt * velocity[c];
-      const Eigen::Vector3d x = position[c];
-      if (check_moved && !moved) moved = neighbours_.MovedTooFar(static_cast<size_t>(c), x);
-      hot[c].centre = x;
-      hot[c].radius = radius[c];
-      SphereKin& k = kin[c];
-      k.velocity = velocity[c];
-      k.omega = rate[c];
-      k.com = x;
-      k.owner = static_cast<uint32_t>(c);
-      k.shape = static_cast<uint32_t>(sh);
-    } else {
-      const int r = CheckPoint(static_cast<size_t>(c), bounded);
-      if (r == 1) first_bad = std::min(first_bad, c);
-      if (r == 2) outside = true;
-    }
+    position[c] += dt * velocity[c];
+    const Eigen::Vector3d x = position[c];
+    if (check_moved && !moved) moved = neighbours_.MovedTooFar(static_cast<size_t>(c), x);
+    hot[c].centre = x;
+    hot[c].radius = radius[c];
+    SphereKin& k = kin[c];
+    k.velocity = velocity[c];
+    k.omega = rate[c];
+    k.com = x;
+    k.owner = static_cast<uint32_t>(c);
+    k.shape = static_cast<uint32_t>(sh);
   }
-  if (drift) {
-    centres_valid_ = false;
-    point_moved_ = moved;
-  } else {
-    first_bad_ = first_bad;
-    outside_ = outside;
-  }
+  centres_valid_ = false;
+  point_moved_ = moved;
 }
 
 void DemWorld::Integrate(bool drift) {

@@ -299,11 +299,10 @@ class DemWorld {
   const Eigen::Vector3d& SphereCentre(size_t s) const {
     return uniform_ ? state_.position[s] : sphere_hot_[s].centre;
   }
-  // The first half kick of a point-sphere world (drift): also drifts, writes the contact
-  // view (sphere_hot_, sphere_kin_) and does the Verlet displacement check in the same
-  // pass. (drift = false: the second half kick alone; the step does it in the contact
-  // stage instead, KickPoint.)
-  void IntegratePoints(bool drift);
+  // The first half kick and drift of a point-sphere world: also writes the contact view
+  // (sphere_hot_, sphere_kin_) and does the Verlet displacement check in the same pass.
+  // (The second half kick is done by the contact stage: KickPoint.)
+  void IntegratePoints();
   // The second half kick of point clump c, then the remove stage's checks of the state it
   // leaves: 0 fine, 1 non-finite, 2 outside the domain (bounded: the domain is not empty).
   int KickPoint(size_t c, bool bounded);
