@@ -217,6 +217,10 @@ inline std::unique_ptr<Bed> TileBed(const std::vector<engine::dem::NewClump>& ti
   }
   bed->source = std::make_unique<ListSource>(std::move(clumps));
   bed->world->AddSource(bed->source.get());
+  // One step inserts the clumps; then the bed is a closed scene, as a user's explicit one.
+  if (!bed->world->Step().ok()) return nullptr;
+  ++bed->settle_steps;
+  bed->world->RemoveSource(bed->source.get());
   if (!SettleBed(bed.get(), 2000, 4000, verbose)) return nullptr;
   return bed;
 }

@@ -194,6 +194,7 @@ uint32_t DemWorld::Append(const NewClump& clump) {
   added_speed_ = std::max(added_speed_, clump.velocity.norm() + clump.body_rate.norm() * shape_reach_[clump.shape]);
   energy_baseline_valid_ = false;
   state_.id.push_back(new_id);
+  clump_rank_.push_back(new_id);  // above every rank (they stay below next_id_)
   state_.shape.push_back(clump.shape);
   state_.position.push_back(clump.position);
   state_.velocity.push_back(clump.velocity);
@@ -265,10 +266,11 @@ void DemWorld::UpdateSphereLayout() {
     for (size_t k = 0; k < s.offsets.size(); ++k) {
       const size_t sp = clump_sphere_[c] + k;
       sphere_owner_[sp] = static_cast<uint32_t>(c);
-      sphere_key_[sp] = (static_cast<uint64_t>(state_.id[c]) << 5) | k;
+      sphere_key_[sp] = (static_cast<uint64_t>(clump_rank_[c]) << 5) | k;
       sphere_radius_[sp] = s.radii[k];
       sphere_material_[sp] = static_cast<uint16_t>(s.material);
-      // Ids are handed out in order and removal keeps the order: the history merge relies on it.
+      // Ranks grow with the index (Append, Compact and the spatial sort keep it so): the
+      // history merges rely on it.
       assert(sp == 0 || sphere_key_[sp - 1] < sphere_key_[sp]);
     }
   }
@@ -543,6 +545,8 @@ void DemWorld::NeighbourStage() {
     // The contact view and the displacement check came with the first half kick; the
     // centres array the list builds from is needed only for a rebuild.
     const bool moved = point_moved_ || !neighbours_.CanCheck(sphere_owner_.size());
+    // The list is rebuilt anyway: the moment to restore a spatial order of the clumps.
+    if (moved && uniform_) SortClumpsSpatially();
     if (moved) UpdateSpheres(/*sides=*/false);
     const bool rebuilt = neighbours_.Update(sphere_centre_, sphere_radius_, sphere_owner_, moved);
     if (rebuilt) TransferPairHistory();
@@ -622,6 +626,12 @@ EngineError DemWorld::RemoveStage() {
   return EngineError::Ok();
 }
 
+void DemWorld::RemoveSource(ClumpSource* source) {
+  sources_.erase(std::remove(sources_.begin(), sources_.end(), source), sources_.end());
+  neighbours_.Invalidate();
+  energy_baseline_valid_ = false;  // the scene may be closed now: its energy is watched from here
+}
+
 size_t DemWorld::RemoveClumps(const std::vector<uint32_t>& ids) {
   if (ids.empty()) return 0;
   std::vector<uint32_t> sorted = ids;
@@ -639,6 +649,7 @@ void DemWorld::Compact(Keep keep_clump) {
     if (!keep_clump(c)) continue;
     if (keep != c) {
       state_.id[keep] = state_.id[c];
+      clump_rank_[keep] = clump_rank_[c];
       state_.shape[keep] = state_.shape[c];
       state_.position[keep] = state_.position[c];
       state_.velocity[keep] = state_.velocity[c];
@@ -652,6 +663,7 @@ void DemWorld::Compact(Keep keep_clump) {
   if (keep == state_.size()) return;
   for (auto* v : {&state_.position, &state_.velocity, &state_.body_rate, &state_.force, &state_.torque}) v->resize(keep);
   state_.id.resize(keep);
+  clump_rank_.resize(keep);
   state_.shape.resize(keep);
   state_.orientation.resize(keep);
   neighbours_.Invalidate();

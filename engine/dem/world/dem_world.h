@@ -93,6 +93,10 @@ struct StepProfile {
 };
 
 // The mutable part: clumps as per-component arrays (STYLE.md 5).
+//
+// A clump is known by its id. The index of a clump may change from step to step: removal
+// closes the gaps, and on the uniform point path the neighbour stage may reorder the
+// clumps in space (DemWorld::SortClumpsSpatially), so ids need not increase with it.
 struct DemState {
   std::vector<uint32_t> id;                 // stable clump id
   std::vector<int> shape;                   // index into the model's shapes
@@ -157,6 +161,10 @@ class DemWorld {
 
   // Registers a source for the insert stage; not owned, must outlive the world.
   void AddSource(ClumpSource* source) { sources_.push_back(source); }
+  // Unregisters a source (one that has done its work, such as restoring a bed). Without
+  // sources and forcings the world may keep its clumps in spatial order; the next step
+  // rebuilds the neighbour list, which gives it the chance (SortClumpsSpatially).
+  void RemoveSource(ClumpSource* source);
 
   // Registers a forcing for the forcing stage; not owned, must outlive the world.
   void AddForcing(ClumpForcing* forcing) { forcings_.push_back(forcing); }
@@ -221,6 +229,9 @@ class DemWorld {
     double m_eff = 0.0, k_n = 0.0, gamma_n = 0.0, k_t = 0.0, gamma_t = 0.0, mu = 0.0;
     bool rolling = false;
   };
+  // A Verlet pair's history key. Sphere keys grow with the sphere index, so for a pair
+  // i < j this is also list order.
+  static uint64_t PairKey(uint64_t key_i, uint64_t key_j) { return (key_i << 32) | key_j; }
   static PairKernel MakePairKernel(double mass_i, double mass_j, const PairConstants& pc);
   // One sphere-wall contact's history, kept sorted by sphere key.
   struct WallHistory {
@@ -266,6 +277,10 @@ class DemWorld {
   void SelectStepThreads();
   // After a Verlet rebuild: history to the new pairs, work split between threads.
   void TransferPairHistory();
+  // Uniform point path, at a list build: reorders the clumps by cell when their order has
+  // drifted from the cells' (dem_world_order.cc). Returns whether it did.
+  bool SortClumpsSpatially();
+  void RemapHistoryKeys(const std::vector<uint32_t>& new_index_of_old);
   void PartitionSpheres();
   template <bool kFused>
   void ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
@@ -337,7 +352,11 @@ class DemWorld {
   bool centres_valid_ = false;  // centres match the clumps (AddClump's overlap test)
   std::vector<uint32_t> clump_sphere_;    // first sphere of each clump, plus one entry
   std::vector<uint32_t> sphere_owner_;    // clump index
-  std::vector<uint64_t> sphere_key_;      // clump id << 5 | local index: grows with the index
+  std::vector<uint64_t> sphere_key_;      // clump rank << 5 | local index: grows with the index
+  // By clump, the key the contact history knows it by: its id until a spatial sort, then
+  // its index at the sort (saved). Ranks increase with the index (the history merges rely
+  // on it), stay below next_id_, and a clump added later gets its id, above them all.
+  std::vector<uint32_t> clump_rank_;
   std::vector<double> sphere_radius_;
   std::vector<uint16_t> sphere_material_;
   std::vector<Eigen::Vector3d> sphere_centre_;

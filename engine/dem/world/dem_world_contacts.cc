@@ -13,8 +13,6 @@
 namespace sorter::engine::dem {
 namespace {
 
-// Sphere keys grow with the sphere index, so for a pair i < j this is also key order.
-uint64_t PairKey(uint64_t key_i, uint64_t key_j) { return (key_i << 32) | key_j; }
 uint32_t WallFeature(int wall, int triangle) {
   return (static_cast<uint32_t>(wall & 0x3ff) << 20) | (static_cast<uint32_t>(triangle + 1) & 0xfffff);
 }

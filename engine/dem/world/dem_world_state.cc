@@ -9,6 +9,7 @@
 // Member                         treatment
 // model_, threads_               the constructor's (the caller builds the same world)
 // state_ (all arrays, time, step) saved
+// clump_rank_                    saved (after a spatial sort not derivable from the ids)
 // profile_.steps/sphere_steps/contacts  saved (they are results); profile_.seconds: wall
 //                                time, not saved (a resumed run times its own attempt)
 // removed_, next_id_             saved
@@ -40,6 +41,7 @@
 // partition_valid_, part_begin_, part_reach_  recomputed from the list and its reference
 //                                centres (PartitionSpheres)
 // thread_force_, thread_torque_, scratch_  scratch of the contact stage
+#include <algorithm>
 #include <string>
 
 #include "engine/dem/world/dem_world.h"
@@ -48,7 +50,7 @@ namespace sorter::engine::dem {
 namespace {
 
 // Bumped when the layout below changes; a state of another layout is refused.
-constexpr uint32_t kDemWorldStateVersion = 1;
+constexpr uint32_t kDemWorldStateVersion = 2;  // 2: clump ranks
 
 void SaveContactState(StateWriter* w, const ContactState& s) {
   w->Dense(s.xi);
@@ -75,6 +77,7 @@ void DemWorld::SaveState(StateWriter* w) const {
 
   w->Section("dem_world.clumps");
   w->PodVector(state_.id);
+  w->PodVector(clump_rank_);
   w->PodVector(state_.shape);
   w->DenseVector(state_.position);
   w->DenseVector(state_.velocity);
@@ -161,8 +164,9 @@ EngineError DemWorld::LoadState(StateReader* r) {
   }
 
   DemState s;
+  std::vector<uint32_t> rank;
   size_t orientations = 0;
-  if (!r->Section("dem_world.clumps") || !r->PodVector(&s.id) || !r->PodVector(&s.shape) ||
+  if (!r->Section("dem_world.clumps") || !r->PodVector(&s.id) || !r->PodVector(&rank) || !r->PodVector(&s.shape) ||
       !r->DenseVector(&s.position) || !r->DenseVector(&s.velocity) || !r->Size(&orientations, 4 * sizeof(double))) {
     return r->error();
   }
@@ -177,7 +181,7 @@ EngineError DemWorld::LoadState(StateReader* r) {
   }
   s.step = step;
   const size_t n = s.id.size();
-  if (s.shape.size() != n || s.position.size() != n || s.velocity.size() != n || s.orientation.size() != n ||
+  if (rank.size() != n || s.shape.size() != n || s.position.size() != n || s.velocity.size() != n || s.orientation.size() != n ||
       s.body_rate.size() != n || s.force.size() != n || s.torque.size() != n) {
     r->Fail("the clump arrays have different lengths");
     return r->error();
@@ -187,10 +191,16 @@ EngineError DemWorld::LoadState(StateReader* r) {
       r->Fail("clump " + std::to_string(s.id[c]) + " has no shape " + std::to_string(s.shape[c]));
       return r->error();
     }
-    if (c > 0 && !(s.id[c - 1] < s.id[c])) {
-      r->Fail("clump ids are not increasing");
+    if (c > 0 && !(rank[c - 1] < rank[c])) {
+      r->Fail("clump ranks are not increasing");
       return r->error();
     }
+  }
+  std::vector<uint32_t> ids = s.id;
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end()) {
+    r->Fail("two clumps have the same id");
+    return r->error();
   }
 
   int64_t steps = 0, sphere_steps = 0, contacts = 0;
@@ -211,8 +221,8 @@ EngineError DemWorld::LoadState(StateReader* r) {
       !r->Bool(&energy_valid) || !r->Pod(&energy_baseline) || !r->Pod(&energy_tolerance)) {
     return r->error();
   }
-  if (n > 0 && next_id <= s.id.back()) {
-    r->Fail("the next clump id is not above every clump's");
+  if (n > 0 && (next_id <= ids.back() || next_id <= rank.back())) {
+    r->Fail("the next clump id is not above every clump's id and rank");
     return r->error();
   }
   if (step_threads < 1 || step_threads > threads_) {
@@ -247,6 +257,7 @@ EngineError DemWorld::LoadState(StateReader* r) {
 
   // Everything read: take it over.
   state_ = std::move(s);
+  clump_rank_ = std::move(rank);
   profile_ = StepProfile{};
   profile_.steps = steps;
   profile_.sphere_steps = sphere_steps;

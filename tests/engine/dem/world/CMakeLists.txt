@@ -10,3 +10,7 @@ gtest_discover_tests(dem_point_path_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS
 add_executable(dem_world_state_tests dem_world_state_test.cc)
 target_link_libraries(dem_world_state_tests PRIVATE sorter_dem_world GTest::gtest_main)
 gtest_discover_tests(dem_world_state_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 300)
+# The spatial reorder of the uniform point path (dem_world_order.cc): same physics, checkpoints across it.
+add_executable(dem_spatial_order_tests dem_spatial_order_test.cc)
+target_link_libraries(dem_spatial_order_tests PRIVATE sorter_dem_world GTest::gtest_main)
+gtest_discover_tests(dem_spatial_order_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 300)

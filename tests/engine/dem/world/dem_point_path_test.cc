@@ -14,6 +14,7 @@
 
 #include "engine/dem/world/dem_world.h"
 #include "engine/geometry/plate.h"
+#include "tests/engine/dem/world/box_plates.h"
 
 namespace sorter::engine::dem {
 namespace {
@@ -21,22 +22,7 @@ namespace {
 constexpr double kRadius = 2.25e-3;  // m
 constexpr double kDensity = 2500.0;  // kg/m^3
 
-std::vector<geometry::Plate> Box(double half) {
-  std::vector<geometry::Plate> plates;
-  auto add = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
-    geometry::WallProperties props;
-    props.id = geometry::WallId{static_cast<int>(plates.size())};
-    props.name = std::string("box") + std::to_string(plates.size());
-    props.material = std::string("W");
-    plates.push_back(geometry::MakePlate(centre, u, v, half, half, geometry::PlateSides::kOneSided, props));
-  };
-  add({0, 0, 0}, {1, 0, 0}, {0, 1, 0});          // floor, normal +z
-  add({-half, 0, half}, {0, 1, 0}, {0, 0, 1});   // normal +x
-  add({half, 0, half}, {0, 0, 1}, {0, 1, 0});    // normal -x
-  add({0, -half, half}, {0, 0, 1}, {1, 0, 0});   // normal +y
-  add({0, half, half}, {1, 0, 0}, {0, 0, 1});    // normal -y
-  return plates;
-}
+using test_scenes::Box;
 
 enum class Path { kPoint, kFusedClumpKernel, kSubModels };
 

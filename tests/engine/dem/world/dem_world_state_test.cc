@@ -12,6 +12,7 @@
 #include "engine/core/state_stream.h"
 #include "engine/dem/world/dem_world.h"
 #include "engine/geometry/plate.h"
+#include "tests/engine/dem/world/box_plates.h"
 
 namespace sorter::engine::dem {
 namespace {
@@ -21,22 +22,7 @@ constexpr double kDensity = 2500.0;  // kg/m^3
 
 enum class Path { kPoint, kClumps, kSubModels };
 
-std::vector<geometry::Plate> Box(double half) {
-  std::vector<geometry::Plate> plates;
-  auto add = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
-    geometry::WallProperties props;
-    props.id = geometry::WallId{static_cast<int>(plates.size())};
-    props.name = std::string("box") + std::to_string(plates.size());
-    props.material = std::string("W");
-    plates.push_back(geometry::MakePlate(centre, u, v, half, half, geometry::PlateSides::kOneSided, props));
-  };
-  add({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
-  add({-half, 0, half}, {0, 1, 0}, {0, 0, 1});
-  add({half, 0, half}, {0, 0, 1}, {0, 1, 0});
-  add({0, -half, half}, {0, 0, 1}, {1, 0, 0});
-  add({0, half, half}, {1, 0, 0}, {0, 0, 1});
-  return plates;
-}
+using test_scenes::Box;
 
 DemModel Model(Path path, int side) {
   DemModelConfig c;

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "engine/geometry/plate.h"
+#include "tests/engine/dem/world/box_plates.h"
 
 namespace sorter::engine::dem {
 namespace {
@@ -137,23 +138,7 @@ TEST(DemWorld, RollingResistanceBringsItToBeltSpeed) {
   EXPECT_NEAR(SpeedOnBelt(1.5, 0.05, 400000) / 1.5, 1.0, 0.01);
 }
 
-// A box of five plates (floor and four walls) around the origin.
-std::vector<geometry::Plate> Box(double half) {
-  std::vector<geometry::Plate> plates;
-  auto add = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
-    geometry::WallProperties props;
-    props.id = geometry::WallId{static_cast<int>(plates.size())};
-    props.name = "box" + std::to_string(plates.size());
-    props.material = "W";
-    plates.push_back(geometry::MakePlate(centre, u, v, half, half, geometry::PlateSides::kOneSided, props));
-  };
-  add({0, 0, 0}, {1, 0, 0}, {0, 1, 0});          // floor, normal +z
-  add({-half, 0, half}, {0, 1, 0}, {0, 0, 1});   // normal +x
-  add({half, 0, half}, {0, 0, 1}, {0, 1, 0});    // normal -x
-  add({0, -half, half}, {0, 0, 1}, {1, 0, 0});   // normal +y
-  add({0, half, half}, {1, 0, 0}, {0, 0, 1});    // normal -y
-  return plates;
-}
+using test_scenes::Box;
 
 struct BedRun {
   std::vector<double> kinetic;  // after settling, every 100 steps
