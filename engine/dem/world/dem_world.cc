@@ -347,9 +347,16 @@ EngineError DemWorld::Step() {
     if (!layout_valid_) UpdateSphereLayout();
     SelectStepThreads();
   }
-  { StageTimer t(&profile_, Stage::kIntegrate1); IntegrateFirstHalf(); }
-  { StageTimer t(&profile_, Stage::kNeighbours); NeighbourStage(); }
-  { StageTimer t(&profile_, Stage::kContacts); ContactStage(); }
+  if (UniformStepReady()) {
+    // The uniform path on several threads: the first half kick, the contacts and the second
+    // half kick in one parallel region, timed as the contact stage.
+    StageTimer t(&profile_, Stage::kContacts);
+    UniformStep();
+  } else {
+    { StageTimer t(&profile_, Stage::kIntegrate1); IntegrateFirstHalf(); }
+    { StageTimer t(&profile_, Stage::kNeighbours); NeighbourStage(); }
+    { StageTimer t(&profile_, Stage::kContacts); ContactStage(); }
+  }
   { StageTimer t(&profile_, Stage::kIntegrate2); IntegrateSecondHalf(); }
   if (!forcings_.empty()) {
     StageTimer t(&profile_, Stage::kForcing);

@@ -255,6 +255,9 @@ class DemWorld {
   void IntegrateFirstHalf();
   void NeighbourStage();
   void ContactStage();
+  void PrepareContactStage();  // buffers and scratch by part
+  void UniformPart(int p);     // part p's contacts into its buffer (uniform path, threads > 1)
+  void FinishContactStage(long long first_bad, bool outside);  // checks, wall history, counts
   void IntegrateSecondHalf();
   // Half kick of every clump with its current force and torque, then (first half) drift.
   void Integrate(bool drift);
@@ -302,6 +305,13 @@ class DemWorld {
   bool uniform_ = false;
   struct CandidatePairs;
   void IntegrateUniform();
+  // The first half kick and drift of clumps [c0, c1); true when the Verlet filter fires.
+  bool DriftUniform(size_t c0, size_t c1, const double* ref, double limit);
+  double DriftLimit() const;
+  void FinishDrift(bool check, bool far);  // the exact Verlet test when the filter fired
+  bool UniformStepReady() const;
+  void UniformStep();  // first half kick, drift, contacts and second half kick: one region
+  std::vector<uint8_t> far_by_part_;  // UniformStep's scratch
   void UniformRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
                     ThreadScratch* scratch);
   void UniformBatches(CandidatePairs* candidates, int count, Eigen::Vector3d* force, Eigen::Vector3d* torque,

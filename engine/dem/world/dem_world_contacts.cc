@@ -202,29 +202,41 @@ int DemWorld::KickPoint(size_t c, bool bounded) {
   return CheckPoint(c, bounded);
 }
 
-void DemWorld::ContactStage() {
+void DemWorld::PrepareContactStage() {
   const size_t clumps = state_.size();
   const int parts = step_threads_;
-  // Uniform path on several threads: every part has a buffer of its own (below).
+  // Uniform path on several threads: every part has a buffer of its own (UniformPart).
   const size_t buffers = static_cast<size_t>(uniform_ && parts > 1 ? parts : parts - 1);
   thread_force_.resize(buffers * clumps);
   thread_torque_.resize(buffers * clumps);
   scratch_.resize(parts);
+  for (ThreadScratch& sc : scratch_) sc.first_bad = static_cast<long long>(clumps), sc.outside = false;
+}
+
+void DemWorld::UniformPart(int p) {
+  // Part p's buffer, zeroed from its first sphere to its farthest partner: a half list's
+  // partners come after the row's sphere, so the part writes nothing outside. The state's
+  // force, velocities and position of a part's clumps are then written by its own thread
+  // only (KickUniform sums the buffers into them, the drift takes the same split): they
+  // stay in that core's cache.
+  const size_t clumps = state_.size();
+  const size_t first = part_begin_[p];
+  Eigen::Vector3d* force = &thread_force_[static_cast<size_t>(p) * clumps];
+  Eigen::Vector3d* torque = &thread_torque_[static_cast<size_t>(p) * clumps];
+  std::fill(force + first, force + part_reach_[p], Eigen::Vector3d::Zero());
+  std::fill(torque + first, torque + part_reach_[p], Eigen::Vector3d::Zero());
+  UniformRange(first, part_begin_[p + 1], force, torque, &scratch_[p]);
+}
+
+void DemWorld::ContactStage() {
+  PrepareContactStage();
+  const size_t clumps = state_.size();
+  const int parts = step_threads_;
   // Every part zeroes its own buffer (part 0: the state, with gravity) and sums its
   // contacts into it; after the one barrier the buffers are added in part order.
   auto run_part = [&](int p) {
     if (uniform_ && parts > 1) {
-      // Part p's buffer, zeroed from its first sphere to its farthest partner: a half
-      // list's partners come after the row's sphere, so the part writes nothing outside.
-      // The state's force, velocities and position of a part's clumps are then written by
-      // its own thread only (KickUniform sums the buffers into them, IntegrateUniform takes
-      // the same split): they stay in that core's cache.
-      const size_t first = part_begin_[p];
-      Eigen::Vector3d* force = &thread_force_[static_cast<size_t>(p) * clumps];
-      Eigen::Vector3d* torque = &thread_torque_[static_cast<size_t>(p) * clumps];
-      std::fill(force + first, force + part_reach_[p], Eigen::Vector3d::Zero());
-      std::fill(torque + first, torque + part_reach_[p], Eigen::Vector3d::Zero());
-      UniformRange(first, part_begin_[p + 1], force, torque, &scratch_[p]);
+      UniformPart(p);
       return;
     }
     Eigen::Vector3d* force = p == 0 ? state_.force.data() : &thread_force_[(p - 1) * clumps];
@@ -262,8 +274,6 @@ void DemWorld::ContactStage() {
     run_part(0);
     if (uniform_) {
       KickUniform(0, clumps, 0, bounded, &scratch_[0]);
-      first_bad = scratch_[0].first_bad;
-      outside = scratch_[0].outside;
     } else if (kick) {
       for (size_t c = 0; c < clumps; ++c) {
         const int r = KickPoint(c, bounded);
@@ -272,7 +282,6 @@ void DemWorld::ContactStage() {
       }
     }
   } else {
-    for (ThreadScratch& sc : scratch_) sc.first_bad = static_cast<long long>(clumps), sc.outside = false;
 #pragma omp parallel num_threads(parts)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -296,14 +305,18 @@ void DemWorld::ContactStage() {
         }
       }
     }
-    if (uniform_) {
-      for (const ThreadScratch& sc : scratch_) {
-        first_bad = std::min(first_bad, sc.first_bad);
-        outside = outside || sc.outside;
-      }
+  }
+  FinishContactStage(first_bad, outside);
+}
+
+void DemWorld::FinishContactStage(long long first_bad, bool outside) {
+  if (uniform_) {  // KickUniform's findings, by part
+    for (const ThreadScratch& sc : scratch_) {
+      first_bad = std::min(first_bad, sc.first_bad);
+      outside = outside || sc.outside;
     }
   }
-  if (kick) {
+  if (all_point_) {
     first_bad_ = first_bad;
     outside_ = outside;
   }

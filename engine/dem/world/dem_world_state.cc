@@ -40,7 +40,7 @@
 // wall_history_                  saved; next_wall_history_ scratch
 // partition_valid_, part_begin_, part_reach_  recomputed from the list and its reference
 //                                centres (PartitionSpheres)
-// thread_force_, thread_torque_, scratch_  scratch of the contact stage
+// thread_force_, thread_torque_, scratch_, far_by_part_  scratch of the contact stage
 #include <algorithm>
 #include <string>
 

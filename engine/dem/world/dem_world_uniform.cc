@@ -58,8 +58,14 @@ const double* Flat(const std::vector<Eigen::Vector3d>& v) { return v.empty() ? n
 
 }  // namespace
 
-void DemWorld::IntegrateUniform() {
-  const size_t n = state_.size();
+double DemWorld::DriftLimit() const {
+  // A sphere can have moved more than skin/2 only if one of its coordinates moved more than
+  // skin / (2 sqrt 3); the 0.999 covers the rounding of the exact test's squared norm. So
+  // the exact test (the same decision as before) runs only when this filter fires.
+  return 0.999 * neighbours_.skin() / (2.0 * std::sqrt(3.0));
+}
+
+bool DemWorld::DriftUniform(size_t c0, size_t c1, const double* ref, double limit) {
   const double dt = model_.config().time_step;
   const double kv = shape_kick_v_[0], kw = shape_kick_w_[0];
   double* x = Flat(state_.position);
@@ -67,12 +73,44 @@ void DemWorld::IntegrateUniform() {
   double* w = Flat(state_.body_rate);
   const double* f = Flat(state_.force);
   const double* t = Flat(state_.torque);
+  const size_t end = 3 * c1;
+  size_t i = 3 * c0;
+  // The expressions of IntegratePoints (v += h F / m, w += h T / J, x += dt v): the same
+  // bits. Two coordinates at a time (the baseline's vector width).
+  V2 largest = {0.0, 0.0};
+  for (; i + 2 <= end; i += 2) {
+    const V2 vel = Load2(v + i) + kv * Load2(f + i);
+    const V2 rate = Load2(w + i) + kw * Load2(t + i);
+    const V2 pos = Load2(x + i) + dt * vel;
+    Store2(v + i, vel), Store2(w + i, rate), Store2(x + i, pos);
+    if (ref) {
+      const V2 d = lanes::Abs2(pos - Load2(ref + i));
+      largest = Select2(d > largest, d, largest);
+    }
+  }
+  double tail = 0.0;
+  for (; i < end; ++i) {
+    v[i] += kv * f[i];
+    w[i] += kw * t[i];
+    x[i] += dt * v[i];
+    if (ref) tail = std::max(tail, std::abs(x[i] - ref[i]));
+  }
+  return std::max({largest[0], largest[1], tail}) > limit;
+}
+
+void DemWorld::FinishDrift(bool check, bool far) {
+  bool moved = !check;
+  const size_t n = state_.size();
+  for (size_t s = 0; check && far && !moved && s < n; ++s) moved = neighbours_.MovedTooFar(s, state_.position[s]);
+  centres_valid_ = false;
+  point_moved_ = moved;
+}
+
+void DemWorld::IntegrateUniform() {
+  const size_t n = state_.size();
   const bool check = neighbours_.CanCheck(n);
   const double* ref = check ? Flat(neighbours_.reference()) : nullptr;
-  // A sphere can have moved more than skin/2 only if one of its coordinates moved more than
-  // skin / (2 sqrt 3); the 0.999 covers the rounding of the exact test's squared norm. So
-  // the exact test (the same decision as before) runs only when this filter fires.
-  const double limit = 0.999 * neighbours_.skin() / (2.0 * std::sqrt(3.0));
+  const double limit = DriftLimit();
   bool far = false;
   const int parts = step_threads_;
   const bool split = part_begin_.size() == static_cast<size_t>(parts) + 1 && part_begin_.back() == n;
@@ -82,34 +120,56 @@ void DemWorld::IntegrateUniform() {
     // The contact stage's split when it fits (each thread moves the clumps it kicks: they
     // stay in its core's cache), else an even one; the bits do not depend on it.
     const bool own = split && nt == static_cast<size_t>(parts);
-    const size_t end = 3 * (own ? part_begin_[th + 1] : n * (th + 1) / nt);
-    size_t i = 3 * (own ? part_begin_[th] : n * th / nt);
-    // The expressions of IntegratePoints (v += h F / m, w += h T / J, x += dt v): the same
-    // bits. Two coordinates at a time (the baseline's vector width).
-    V2 largest = {0.0, 0.0};
-    for (; i + 2 <= end; i += 2) {
-      const V2 vel = Load2(v + i) + kv * Load2(f + i);
-      const V2 rate = Load2(w + i) + kw * Load2(t + i);
-      const V2 pos = Load2(x + i) + dt * vel;
-      Store2(v + i, vel), Store2(w + i, rate), Store2(x + i, pos);
-      if (ref) {
-        const V2 d = lanes::Abs2(pos - Load2(ref + i));
-        largest = Select2(d > largest, d, largest);
-      }
-    }
-    double tail = 0.0;
-    for (; i < end; ++i) {
-      v[i] += kv * f[i];
-      w[i] += kw * t[i];
-      x[i] += dt * v[i];
-      if (ref) tail = std::max(tail, std::abs(x[i] - ref[i]));
-    }
-    far = std::max({largest[0], largest[1], tail}) > limit;
+    far = DriftUniform(own ? part_begin_[th] : n * th / nt, own ? part_begin_[th + 1] : n * (th + 1) / nt, ref, limit);
   }
-  bool moved = !check;
-  for (size_t s = 0; check && far && !moved && s < n; ++s) moved = neighbours_.MovedTooFar(s, state_.position[s]);
-  centres_valid_ = false;
-  point_moved_ = moved;
+  FinishDrift(check, far);
+}
+
+bool DemWorld::UniformStepReady() const {
+  // The list and the split stay as they are unless the drift moves a sphere too far: then
+  // the step can run as one parallel region (UniformStep).
+  const size_t n = state_.size();
+  const int parts = step_threads_;
+  return uniform_ && parts > 1 && partition_valid_ && part_begin_.size() == static_cast<size_t>(parts) + 1 &&
+         part_begin_.back() == n && plate_near_.size() == n && neighbours_.CanCheck(n);
+}
+
+void DemWorld::UniformStep() {
+  // The drift, the contacts and the second half kick in one parallel region (one fork and
+  // join a step less than IntegrateUniform and ContactStage apart: on the 5k bed a few of
+  // the ~150 us a step takes on two threads). The same work and split as those two, so the
+  // same bits. When the drift's filter fires, the region ends after it and the neighbour
+  // and contact stages run as usual.
+  const size_t n = state_.size();
+  const int parts = step_threads_;
+  const double* ref = Flat(neighbours_.reference());
+  const double limit = DriftLimit();
+  const bool bounded = !model_.config().domain.empty();
+  PrepareContactStage();
+  std::vector<uint8_t>& far_by_part = far_by_part_;
+  far_by_part.assign(parts, 0);
+  bool far = false;
+#pragma omp parallel num_threads(parts)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    for (int p = t; p < parts; p += nt) far_by_part[p] = DriftUniform(part_begin_[p], part_begin_[p + 1], ref, limit);
+#pragma omp barrier
+    const bool any = std::find(far_by_part.begin(), far_by_part.end(), 1) != far_by_part.end();
+    if (!any) {  // every thread takes the same branch
+      for (int p = t; p < parts; p += nt) UniformPart(p);
+#pragma omp barrier
+      for (int p = t; p < parts; p += nt) KickUniform(part_begin_[p], part_begin_[p + 1], p + 1, bounded, &scratch_[p]);
+    }
+#pragma omp single nowait
+    far = any;
+  }
+  FinishDrift(/*check=*/true, far);
+  if (far) {
+    NeighbourStage();
+    ContactStage();
+    return;
+  }
+  FinishContactStage(static_cast<long long>(n), false);
 }
 
 void DemWorld::UniformRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
