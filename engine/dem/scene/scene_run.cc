@@ -213,6 +213,9 @@ EngineError RunScene(const SceneRunConfig& config, RunObserver& observer, SceneR
     s.orientation = (st.orientation[c] * p->body_to_given[s.shape].conjugate()).normalized();
     r.particles.push_back(s);
   }
+  // By id: the world may have reordered its clumps in space (DemWorld::SortClumpsSpatially).
+  std::sort(r.particles.begin(), r.particles.end(),
+            [](const SceneParticleState& a, const SceneParticleState& b) { return a.id < b.id; });
   r.removed = world.removed();
   r.steps = steps;
   r.simulated_time = st.time;

@@ -71,8 +71,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "engine/core/state_stream.h"
@@ -242,6 +244,9 @@ class DemWorld {
   // What one thread produced in the contact stage.
   struct ThreadScratch {
     std::vector<WallHistory> wall_out;
+    // UniformStep: the wall history of the part's spheres from the last step (its wall_out
+    // then), while walls_by_part_ holds.
+    std::vector<WallHistory> wall_in;
     std::vector<geometry::WallContact> mesh_contacts;
     size_t contacts = 0;
     long long first_bad = 0;  // KickUniform's checks of the part's clumps
@@ -256,7 +261,9 @@ class DemWorld {
   void NeighbourStage();
   void ContactStage();
   void PrepareContactStage();  // buffers and scratch by part
-  void UniformPart(int p);     // part p's contacts into its buffer (uniform path, threads > 1)
+  // Part p's contacts into its buffer (uniform path, threads > 1), its spheres' wall
+  // history from walls.
+  void UniformPart(int p, const std::vector<WallHistory>& walls);
   void FinishContactStage(long long first_bad, bool outside);  // checks, wall history, counts
   void IntegrateSecondHalf();
   // Half kick of every clump with its current force and torque, then (first half) drift.
@@ -290,6 +297,14 @@ class DemWorld {
                     ThreadScratch* scratch);
   // The first wall-contact history entry of spheres [begin, end) (the end when empty).
   const WallHistory* WallHistoryFrom(size_t begin, size_t end) const;
+  const WallHistory* WallHistoryFrom(size_t begin, size_t end, const std::vector<WallHistory>& history) const;
+  // The wall history either whole in wall_history_ or, on UniformStep's steps, split by
+  // part (walls_by_part_: scratch_[p].wall_in, in part order; their concatenation is
+  // wall_history_). Gather before anything reads or changes wall_history_.
+  void GatherWallHistory();
+  void ScatterWallHistory();
+  std::vector<WallHistory> WholeWallHistory() const;
+  bool walls_by_part_ = false;
   void WallContacts(size_t s, const WallHistory*& cursor, const WallHistory* last, Eigen::Vector3d* force,
                     Eigen::Vector3d* torque, ThreadScratch* scratch) const;
   // Sphere-sphere contacts of row a of the Verlet list with the fused kernel.
@@ -312,14 +327,26 @@ class DemWorld {
   bool UniformStepReady() const;
   void UniformStep();  // first half kick, drift, contacts and second half kick: one region
   std::vector<uint8_t> far_by_part_;  // UniformStep's scratch
-  void UniformRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
-                    ThreadScratch* scratch);
+  void UniformRange(size_t begin, size_t end, const std::vector<WallHistory>& walls, Eigen::Vector3d* force,
+                    Eigen::Vector3d* torque, ThreadScratch* scratch);
   void UniformBatches(CandidatePairs* candidates, int count, Eigen::Vector3d* force, Eigen::Vector3d* torque,
                       size_t* contacts);
   // Clumps [c0, c1): the force (with buffers > 0: the weight plus the first `buffers`
   // parts' buffers, in part order; else the state's as it is), the second half kick and
   // the remove stage's checks (into scratch->first_bad, scratch->outside).
-  void KickUniform(size_t c0, size_t c1, int buffers, bool bounded, ThreadScratch* scratch);
+  // The second half kick of clumps [c0, c1) with the buffers of parts 0 .. buffers - 1.
+  // With a wait_tag (UniformStep), the clumps within an earlier part's reach are kicked
+  // only once every earlier part has flagged its contacts done with that tag.
+  void KickUniform(size_t c0, size_t c1, int buffers, bool bounded, ThreadScratch* scratch, uint64_t wait_tag = 0);
+  // UniformStep: each part flags the step's tag when its contacts are in its buffer, so a
+  // part waits for the earlier ones only where their partners reach into it, and not at a
+  // barrier (one a step less).
+  struct alignas(64) PartFlag {
+    std::atomic<uint64_t> done{0};
+  };
+  std::unique_ptr<PartFlag[]> part_done_;
+  size_t part_done_size_ = 0;
+  uint64_t step_tag_ = 0;
   // What the wall contacts read of sphere s: the contact view, or on the uniform path the state.
   const Eigen::Vector3d& SphereCentre(size_t s) const {
     return uniform_ ? state_.position[s] : sphere_hot_[s].centre;

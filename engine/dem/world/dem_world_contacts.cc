@@ -213,7 +213,7 @@ void DemWorld::PrepareContactStage() {
   for (ThreadScratch& sc : scratch_) sc.first_bad = static_cast<long long>(clumps), sc.outside = false;
 }
 
-void DemWorld::UniformPart(int p) {
+void DemWorld::UniformPart(int p, const std::vector<WallHistory>& walls) {
   // Part p's buffer, zeroed from its first sphere to its farthest partner: a half list's
   // partners come after the row's sphere, so the part writes nothing outside. The state's
   // force, velocities and position of a part's clumps are then written by its own thread
@@ -225,10 +225,11 @@ void DemWorld::UniformPart(int p) {
   Eigen::Vector3d* torque = &thread_torque_[static_cast<size_t>(p) * clumps];
   std::fill(force + first, force + part_reach_[p], Eigen::Vector3d::Zero());
   std::fill(torque + first, torque + part_reach_[p], Eigen::Vector3d::Zero());
-  UniformRange(first, part_begin_[p + 1], force, torque, &scratch_[p]);
+  UniformRange(first, part_begin_[p + 1], walls, force, torque, &scratch_[p]);
 }
 
 void DemWorld::ContactStage() {
+  GatherWallHistory();
   PrepareContactStage();
   const size_t clumps = state_.size();
   const int parts = step_threads_;
@@ -236,7 +237,7 @@ void DemWorld::ContactStage() {
   // contacts into it; after the one barrier the buffers are added in part order.
   auto run_part = [&](int p) {
     if (uniform_ && parts > 1) {
-      UniformPart(p);
+      UniformPart(p, wall_history_);
       return;
     }
     Eigen::Vector3d* force = p == 0 ? state_.force.data() : &thread_force_[(p - 1) * clumps];
@@ -251,7 +252,7 @@ void DemWorld::ContactStage() {
       std::fill(torque, torque + clumps, Eigen::Vector3d::Zero());
     }
     if (uniform_) {
-      UniformRange(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
+      UniformRange(part_begin_[p], part_begin_[p + 1], wall_history_, force, torque, &scratch_[p]);
     } else if (fused_ && all_point_ && !shape_kernel_.empty()) {
       if (shape_kernel_.size() == 1) {
         PointRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
@@ -321,13 +322,43 @@ void DemWorld::FinishContactStage(long long first_bad, bool outside) {
     outside_ = outside;
   }
   // The parts' wall contacts, in part order, are in sphere order: key-sorted.
-  next_wall_history_.clear();
   contact_count_ = 0;
+  for (const ThreadScratch& s : scratch_) contact_count_ += s.contacts;
+  if (scratch_.size() == 1) {
+    wall_history_.swap(scratch_[0].wall_out);  // one part: no copy
+    return;
+  }
+  next_wall_history_.clear();
   for (const ThreadScratch& s : scratch_) {
     next_wall_history_.insert(next_wall_history_.end(), s.wall_out.begin(), s.wall_out.end());
-    contact_count_ += s.contacts;
   }
   wall_history_.swap(next_wall_history_);
+}
+
+void DemWorld::GatherWallHistory() {
+  if (!walls_by_part_) return;
+  wall_history_ = WholeWallHistory();
+  for (ThreadScratch& s : scratch_) s.wall_in.clear();
+  walls_by_part_ = false;
+}
+
+std::vector<DemWorld::WallHistory> DemWorld::WholeWallHistory() const {
+  if (!walls_by_part_) return wall_history_;
+  std::vector<WallHistory> whole;
+  for (const ThreadScratch& s : scratch_) whole.insert(whole.end(), s.wall_in.begin(), s.wall_in.end());
+  return whole;
+}
+
+void DemWorld::ScatterWallHistory() {
+  // Part p's spheres have the keys from sphere_key_[part_begin_[p]] on (keys grow with the
+  // index), so its entries are one run of the key-sorted history.
+  const size_t parts = part_begin_.size() - 1, n = sphere_key_.size();
+  auto start_of = [&](size_t s) { return s < n ? WallHistoryFrom(s, n) : wall_history_.data() + wall_history_.size(); };
+  for (size_t p = 0; p < parts; ++p) {
+    scratch_[p].wall_in.assign(start_of(part_begin_[p]), start_of(part_begin_[p + 1]));
+  }
+  wall_history_.clear();
+  walls_by_part_ = true;
 }
 
 template <bool kFused>
@@ -387,9 +418,14 @@ void DemWorld::ContactRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
 }
 
 const DemWorld::WallHistory* DemWorld::WallHistoryFrom(size_t begin, size_t end) const {
-  const WallHistory* last = wall_history_.data() + wall_history_.size();
+  return WallHistoryFrom(begin, end, wall_history_);
+}
+
+const DemWorld::WallHistory* DemWorld::WallHistoryFrom(size_t begin, size_t end,
+                                                       const std::vector<WallHistory>& history) const {
+  const WallHistory* last = history.data() + history.size();
   if (begin >= end) return last;
-  return std::lower_bound(wall_history_.data(), last, sphere_key_[begin],
+  return std::lower_bound(history.data(), last, sphere_key_[begin],
                           [](const WallHistory& h, uint64_t key) { return h.sphere_key < key; });
 }
 

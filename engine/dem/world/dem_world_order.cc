@@ -117,6 +117,7 @@ bool DemWorld::SortClumpsSpatially() {
 }
 
 void DemWorld::RemapHistoryKeys(const std::vector<uint32_t>& new_index_of_old) {
+  GatherWallHistory();
   // A sphere key (rank << 5 | local sphere) under the new ranks; false for a clump no
   // longer here (history left from before a removal, which no new pair would match).
   auto remap = [&](uint64_t sphere_key, uint64_t* out) {
@@ -133,7 +134,7 @@ void DemWorld::RemapHistoryKeys(const std::vector<uint32_t>& new_index_of_old) {
     Eigen::Vector3d xi;
   };
   std::vector<Carried> carried;
-  for (size_t k = 0; k < pair_key_.size() && k < pair_touching_.size(); ++k) {
+  for (size_t k = 0; k < pair_key_.size() && k < pair_touching_.size() && k < pair_xi_.size(); ++k) {
     if (!pair_touching_[k]) continue;
     uint64_t a = 0, b = 0;
     if (!remap(pair_key_[k] >> 32, &a) || !remap(pair_key_[k] & 0xffffffffu, &b)) continue;

@@ -37,7 +37,10 @@
 // pair_key_, pair_touching_, pair_xi_, pair_rolling_  saved (one slot per Verlet pair;
 //                                xi and rolling as zeros where the pair does not touch)
 // old_pair_*                     scratch of TransferPairHistory
-// wall_history_                  saved; next_wall_history_ scratch
+// wall_history_                  saved; next_wall_history_ scratch. On UniformStep's steps
+//                                the history is split by part (walls_by_part_,
+//                                scratch_[p].wall_in) and saved as their concatenation,
+//                                which is what wall_history_ would hold
 // partition_valid_, part_begin_, part_reach_  recomputed from the list and its reference
 //                                centres (PartitionSpheres)
 // thread_force_, thread_torque_, scratch_, far_by_part_  scratch of the contact stage
@@ -127,7 +130,7 @@ void DemWorld::SaveState(StateWriter* w) const {
     w->Dense(touching(k) ? pair_rolling_[k].torque : zero);
     w->Pod(touching(k) ? pair_rolling_[k].angle : 0.0);
   }
-  w->Vector(wall_history_, [](StateWriter& o, const WallHistory& h) {
+  w->Vector(WholeWallHistory(), [](StateWriter& o, const WallHistory& h) {
     o.Pod(h.sphere_key);
     o.Pod(h.feature);
     SaveContactState(&o, h.state);
@@ -275,6 +278,8 @@ EngineError DemWorld::LoadState(StateReader* r) {
   pair_xi_ = std::move(pair_xi);
   pair_rolling_ = std::move(pair_rolling);
   wall_history_ = std::move(wall_history);
+  walls_by_part_ = false;
+  for (ThreadScratch& s : scratch_) s.wall_in.clear();
   old_pair_key_.clear();
   old_pair_touching_.clear();
   old_pair_xi_.clear();

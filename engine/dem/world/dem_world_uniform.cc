@@ -146,6 +146,12 @@ void DemWorld::UniformStep() {
   const double limit = DriftLimit();
   const bool bounded = !model_.config().domain.empty();
   PrepareContactStage();
+  if (!walls_by_part_) ScatterWallHistory();
+  if (part_done_size_ < static_cast<size_t>(parts)) {
+    part_done_ = std::make_unique<PartFlag[]>(parts);
+    part_done_size_ = static_cast<size_t>(parts);
+  }
+  const uint64_t tag = ++step_tag_;
   std::vector<uint8_t>& far_by_part = far_by_part_;
   far_by_part.assign(parts, 0);
   bool far = false;
@@ -156,9 +162,16 @@ void DemWorld::UniformStep() {
 #pragma omp barrier
     const bool any = std::find(far_by_part.begin(), far_by_part.end(), 1) != far_by_part.end();
     if (!any) {  // every thread takes the same branch
-      for (int p = t; p < parts; p += nt) UniformPart(p);
-#pragma omp barrier
-      for (int p = t; p < parts; p += nt) KickUniform(part_begin_[p], part_begin_[p + 1], p + 1, bounded, &scratch_[p]);
+      for (int p = t; p < parts; p += nt) {
+        UniformPart(p, scratch_[p].wall_in);
+        part_done_[p].done.store(tag, std::memory_order_release);
+      }
+      // No barrier: a part reads no clump a later part kicks, and a part kicks the clumps
+      // an earlier part reaches only after that part's flag (KickUniform).
+      for (int p = t; p < parts; p += nt) {
+        KickUniform(part_begin_[p], part_begin_[p + 1], p + 1, bounded, &scratch_[p], tag);
+        scratch_[p].wall_in.swap(scratch_[p].wall_out);  // the part's history for the next step
+      }
     }
 #pragma omp single nowait
     far = any;
@@ -169,14 +182,25 @@ void DemWorld::UniformStep() {
     ContactStage();
     return;
   }
-  FinishContactStage(static_cast<long long>(n), false);
+  // FinishContactStage but for the wall history, which stays split by part (no serial
+  // copy of it every step: ~4 us of the ~170 a step takes on the 5k bed).
+  long long first_bad = static_cast<long long>(n);
+  bool outside = false;
+  contact_count_ = 0;
+  for (const ThreadScratch& sc : scratch_) {
+    first_bad = std::min(first_bad, sc.first_bad);
+    outside = outside || sc.outside;
+    contact_count_ += sc.contacts;
+  }
+  first_bad_ = first_bad;
+  outside_ = outside;
 }
 
-void DemWorld::UniformRange(size_t begin, size_t end, Eigen::Vector3d* force, Eigen::Vector3d* torque,
-                            ThreadScratch* scratch) {
+void DemWorld::UniformRange(size_t begin, size_t end, const std::vector<WallHistory>& walls, Eigen::Vector3d* force,
+                            Eigen::Vector3d* torque, ThreadScratch* scratch) {
   scratch->wall_out.clear();
   scratch->contacts = 0;
-  const WallHistory* cursor = WallHistoryFrom(begin, end);
+  const WallHistory* cursor = WallHistoryFrom(begin, end, walls);
   const double* x = Flat(state_.position);
   const SpherePair* pp = neighbours_.pairs().data();
   const uint32_t* offsets = neighbours_.offsets().data();
@@ -208,7 +232,7 @@ void DemWorld::UniformRange(size_t begin, size_t end, Eigen::Vector3d* force, Ei
   }
   if (count > 0) UniformBatches(&buffer, count, force, torque, &contacts);
   // The part's spheres with a wall within reach (wall_spheres_, in sphere order).
-  const WallHistory* last = wall_history_.data() + wall_history_.size();
+  const WallHistory* last = walls.data() + walls.size();
   const auto first_wall = std::lower_bound(wall_spheres_.begin(), wall_spheres_.end(), static_cast<uint32_t>(begin));
   for (auto it = first_wall; it != wall_spheres_.end() && *it < end; ++it) {
     WallContacts(*it, cursor, last, force, torque, scratch);
@@ -371,7 +395,7 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
   *contacts += n_contacts;
 }
 
-void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, ThreadScratch* scratch) {
+void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, ThreadScratch* scratch, uint64_t wait_tag) {
   const size_t clumps = state_.size();
   const double kv = shape_kick_v_[0], kw = shape_kick_w_[0];
   double* f = Flat(state_.force);
@@ -446,14 +470,24 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
   const char* fetch_f = nullptr;
   const char* fetch_t = nullptr;
   size_t fetch_bytes = 0;
+  // Earlier parts are all done (no waiting, or every flag already up).
+  auto earlier_done = [&] {
+    for (int q = 0; wait_tag != 0 && q + 1 < buffers; ++q) {
+      if (part_done_[q].done.load(std::memory_order_acquire) != wait_tag) return false;
+    }
+    return true;
+  };
   if (buffers > 1) {
-    const size_t reach = std::min(c1, part_reach_[buffers - 2]);
+    size_t reach = 0;  // the farthest any earlier part's partners reach
+    for (int q = 0; q + 1 < buffers; ++q) reach = std::max(reach, part_reach_[q]);
+    reach = std::min(c1, reach);
     if (reach > c0) {
       split = std::min(c1, c0 + ((reach - c0 + 1) & ~size_t{1}));  // an even count of clumps before it
       const size_t earlier = static_cast<size_t>(buffers - 2) * clumps;
       fetch_f = reinterpret_cast<const char*>(part_f + 3 * (earlier + c0));
       fetch_t = reinterpret_cast<const char*>(part_t + 3 * (earlier + c0));
-      fetch_bytes = (split - c0) * 3 * sizeof(double);
+      // (Lines still being written by the earlier part are not worth fetching yet.)
+      fetch_bytes = earlier_done() ? (split - c0) * 3 * sizeof(double) : 0;
     }
   }
   std::vector<size_t>& odd = scratch->odd_clumps;
@@ -468,6 +502,7 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
     lane_pair(c, 0), lane_pair(c, 1), lane_pair(c, 2);
   }
   if (c < c1) single(c), odd.push_back(c);
+  while (split > c0 && !earlier_done()) __builtin_ia32_pause();
   for (c = c0; c + 2 <= split; c += 2) lane_pair(c, 0), lane_pair(c, 1), lane_pair(c, 2);
   if (c < split) single(c), odd.push_back(c);
   bool flagged = Any2(finite != zero);
