@@ -171,6 +171,23 @@ void DemWorld::PartitionSpheres() {
     while (t < parts && before >= total * t / parts) part_begin_[t++] = s;
     before += cost[s];
   }
+  if (uniform_ && parts == 2 && n > 2) {
+    // The uniform path on two threads: the upper part also pays for its clumps within the
+    // lower part's reach. Their centres and velocities were read by the other core, and
+    // their forces come partly from its buffer, so the upper part's drift and kick wait
+    // for those lines (5k bed, measured: ~8.5 us a step more for ~300 such clumps, ~28 ns
+    // each, where a cost unit is ~3 ns). The cut minimises the larger of the two parts.
+    constexpr double kBoundary = 9.0;
+    double lower = 0.0, best = total;
+    size_t reach = 0;  // one past the farthest partner of the rows before the cut
+    for (size_t cut = 1; cut < n; ++cut) {
+      lower += cost[cut - 1];
+      for (uint32_t k = offsets[cut - 1]; k < offsets[cut]; ++k) reach = std::max<size_t>(reach, pairs[k].j + 1);
+      const double upper = total - lower + kBoundary * static_cast<double>(reach > cut ? reach - cut : 0);
+      const double larger = std::max(lower, upper);
+      if (larger < best) best = larger, part_begin_[1] = cut;
+    }
+  }
   // How far each part's partners reach (the uniform path's buffers: KickUniform), two
   // clumps beyond the last partner so that a pair of clumps is wholly inside or outside.
   part_reach_.assign(parts, n);
