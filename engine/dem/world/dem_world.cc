@@ -194,6 +194,7 @@ uint32_t DemWorld::Append(const NewClump& clump) {
   added_speed_ = std::max(added_speed_, clump.velocity.norm() + clump.body_rate.norm() * shape_reach_[clump.shape]);
   energy_baseline_valid_ = false;
   state_.id.push_back(new_id);
+  ahead_valid_ = false;
   clump_rank_.push_back(new_id);  // above every rank (they stay below next_id_)
   state_.shape.push_back(clump.shape);
   state_.position.push_back(clump.position);
@@ -651,6 +652,7 @@ size_t DemWorld::RemoveClumps(const std::vector<uint32_t>& ids) {
 
 template <typename Keep>
 void DemWorld::Compact(Keep keep_clump) {
+  ahead_valid_ = false;
   size_t keep = 0;
   for (size_t c = 0; c < state_.size(); ++c) {
     if (!keep_clump(c)) continue;

@@ -250,6 +250,7 @@ class DemWorld {
     std::vector<geometry::WallContact> mesh_contacts;
     size_t contacts = 0;
     long long first_bad = 0;  // KickUniform's checks of the part's clumps
+    bool ahead_far = false;   // KickUniform's drift ahead: the Verlet filter fired
     bool outside = false;
     std::vector<size_t> odd_clumps;  // KickUniform's scratch
   };
@@ -345,6 +346,18 @@ class DemWorld {
     std::atomic<uint64_t> done{0};
   };
   std::unique_ptr<PartFlag[]> part_done_;
+  // The next step's first half kick and drift, done ahead by KickUniform while the forces
+  // are at hand, when nothing can change the state between the steps (a closed scene: no
+  // sources, no forcings): the velocities, spins and positions IntegrateUniform would
+  // compute, the same expressions and bits. The next first half kick swaps them in. Any
+  // change to the clumps (added, removed, reordered, loaded) drops them (ahead_valid_).
+  std::vector<Eigen::Vector3d> ahead_velocity_, ahead_rate_, ahead_position_;
+  bool ahead_valid_ = false;
+  bool ahead_far_ = false;  // the Verlet filter fired on the positions ahead
+  bool DriftAhead() const;  // whether this step's kick drifts ahead
+  bool TakeAhead();         // swaps the drift done ahead in; false if there is none
+  void PrepareAhead();      // sizes the arrays ahead (before the kick)
+  void FinishAhead();       // after the kick: the arrays ahead are valid, the filter's verdict
   size_t part_done_size_ = 0;
   uint64_t step_tag_ = 0;
   // What the wall contacts read of sphere s: the contact view, or on the uniform path the state.

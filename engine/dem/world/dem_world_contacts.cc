@@ -227,7 +227,8 @@ void DemWorld::PrepareContactStage() {
   thread_force_.resize(buffers * clumps);
   thread_torque_.resize(buffers * clumps);
   scratch_.resize(parts);
-  for (ThreadScratch& sc : scratch_) sc.first_bad = static_cast<long long>(clumps), sc.outside = false;
+  for (ThreadScratch& sc : scratch_) sc.first_bad = static_cast<long long>(clumps), sc.outside = false, sc.ahead_far = false;
+  PrepareAhead();
 }
 
 void DemWorld::UniformPart(int p, const std::vector<WallHistory>& walls) {
@@ -338,6 +339,7 @@ void DemWorld::FinishContactStage(long long first_bad, bool outside) {
     first_bad_ = first_bad;
     outside_ = outside;
   }
+  if (uniform_) FinishAhead();
   // The parts' wall contacts, in part order, are in sphere order: key-sorted.
   contact_count_ = 0;
   for (const ThreadScratch& s : scratch_) contact_count_ += s.contacts;

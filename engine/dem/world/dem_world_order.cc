@@ -106,6 +106,7 @@ bool DemWorld::SortClumpsSpatially() {
   Permute(old_at, &state_.force);
   Permute(old_at, &state_.torque);
   std::iota(clump_rank_.begin(), clump_rank_.end(), 0u);
+  ahead_valid_ = false;
   // Derived from the order: rebuilt by the neighbour stage that called this.
   layout_valid_ = false;
   centres_valid_ = false;

@@ -44,6 +44,10 @@
 // partition_valid_, part_begin_, part_reach_  recomputed from the list and its reference
 //                                centres (PartitionSpheres)
 // thread_force_, thread_torque_, scratch_, far_by_part_  scratch of the contact stage
+// ahead_velocity_, ahead_rate_, ahead_position_, ahead_valid_, ahead_far_  the next drift
+//                                done ahead by the kick: dropped by LoadState (the next
+//                                step drifts as usual, the same bits)
+// part_done_, part_done_size_, step_tag_  UniformStep's flags (any tag works)
 #include <algorithm>
 #include <string>
 
@@ -261,6 +265,7 @@ EngineError DemWorld::LoadState(StateReader* r) {
   // Everything read: take it over.
   state_ = std::move(s);
   clump_rank_ = std::move(rank);
+  ahead_valid_ = false;
   profile_ = StepProfile{};
   profile_.steps = steps;
   profile_.sphere_steps = sphere_steps;

@@ -9,7 +9,10 @@
 //   UniformRange      the list rows scanned without branches into a buffer of touching
 //                     candidates, then UniformBatches (four pairs per vector lane group);
 //                     wall contacts only for spheres that have a plate within reach
-//   KickUniform       per-thread force buffers added, second half kick, NaN/domain checks
+//   KickUniform       per-thread force buffers added, second half kick, NaN/domain checks;
+//                     in a closed scene also the next step's first half kick and drift
+//                     (ahead_*), which IntegrateUniform then only swaps in
+//   UniformStep       on several threads, all of it in one parallel region
 //
 // Same model, same stage order, the same per-pair expressions as PointRow; the sums into a
 // sphere's force come in another (fixed) order, so the last bits differ from the other
@@ -106,7 +109,23 @@ void DemWorld::FinishDrift(bool check, bool far) {
   point_moved_ = moved;
 }
 
+bool DemWorld::DriftAhead() const {
+  return uniform_ && sources_.empty() && forcings_.empty() && neighbours_.CanCheck(state_.size());
+}
+
+bool DemWorld::TakeAhead() {
+  const size_t n = state_.size();
+  if (!ahead_valid_ || ahead_position_.size() != n) return false;
+  ahead_valid_ = false;
+  state_.velocity.swap(ahead_velocity_);
+  state_.body_rate.swap(ahead_rate_);
+  state_.position.swap(ahead_position_);
+  FinishDrift(neighbours_.CanCheck(n), ahead_far_);
+  return true;
+}
+
 void DemWorld::IntegrateUniform() {
+  if (TakeAhead()) return;
   const size_t n = state_.size();
   const bool check = neighbours_.CanCheck(n);
   const double* ref = check ? Flat(neighbours_.reference()) : nullptr;
@@ -145,6 +164,13 @@ void DemWorld::UniformStep() {
   const double* ref = Flat(neighbours_.reference());
   const double limit = DriftLimit();
   const bool bounded = !model_.config().domain.empty();
+  // With the drift done ahead by the last step's kick, the region starts at the contacts.
+  const bool took_ahead = TakeAhead();
+  if (took_ahead && point_moved_) {
+    NeighbourStage();
+    ContactStage();
+    return;
+  }
   PrepareContactStage();
   if (!walls_by_part_) ScatterWallHistory();
   if (part_done_size_ < static_cast<size_t>(parts)) {
@@ -158,8 +184,10 @@ void DemWorld::UniformStep() {
 #pragma omp parallel num_threads(parts)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    for (int p = t; p < parts; p += nt) far_by_part[p] = DriftUniform(part_begin_[p], part_begin_[p + 1], ref, limit);
+    if (!took_ahead) {
+      for (int p = t; p < parts; p += nt) far_by_part[p] = DriftUniform(part_begin_[p], part_begin_[p + 1], ref, limit);
 #pragma omp barrier
+    }
     const bool any = std::find(far_by_part.begin(), far_by_part.end(), 1) != far_by_part.end();
     if (!any) {  // every thread takes the same branch
       for (int p = t; p < parts; p += nt) {
@@ -176,7 +204,7 @@ void DemWorld::UniformStep() {
 #pragma omp single nowait
     far = any;
   }
-  FinishDrift(/*check=*/true, far);
+  if (!took_ahead) FinishDrift(/*check=*/true, far);
   if (far) {
     NeighbourStage();
     ContactStage();
@@ -194,6 +222,7 @@ void DemWorld::UniformStep() {
   }
   first_bad_ = first_bad;
   outside_ = outside;
+  FinishAhead();
 }
 
 void DemWorld::UniformRange(size_t begin, size_t end, const std::vector<WallHistory>& walls, Eigen::Vector3d* force,
@@ -408,6 +437,15 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
   const geometry::Aabb& domain = model_.config().domain;
   const Eigen::Vector3d& weight = shape_weight_[0];
   const double inf = std::numeric_limits<double>::infinity();
+  // The next step's first half kick and drift (DriftUniform's expressions), ahead.
+  const bool ahead = ahead_position_.size() == clumps && DriftAhead();
+  const double dt = model_.config().time_step;
+  double* av = ahead ? Flat(ahead_velocity_) : nullptr;
+  double* aw = ahead ? Flat(ahead_rate_) : nullptr;
+  double* ax = ahead ? Flat(ahead_position_) : nullptr;
+  const double* ref = ahead ? Flat(neighbours_.reference()) : nullptr;
+  const double limit = DriftLimit();
+  V2 largest = {0.0, 0.0};
   // Two clumps are 6 coordinates, three lane pairs whose constants repeat: x y | z x | y z.
   V2 lo[3], hi[3], g[3];
   for (int q = 0; q < 6; ++q) {
@@ -443,6 +481,13 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
     const V2 vel = Load2(v + i) + kv * force, spin = Load2(w + i) + kw * torque;
     Store2(v + i, vel), Store2(w + i, spin);
     const V2 pos = Load2(x + i);
+    if (ahead) {
+      const V2 vel_ahead = vel + kv * force, spin_ahead = spin + kw * torque;
+      const V2 pos_ahead = pos + dt * vel_ahead;
+      Store2(av + i, vel_ahead), Store2(aw + i, spin_ahead), Store2(ax + i, pos_ahead);
+      const V2 d = lanes::Abs2(pos_ahead - Load2(ref + i));
+      largest = Select2(d > largest, d, largest);
+    }
     finite += pos * 0.0 + vel * 0.0 + spin * 0.0;
     low[q] = __builtin_ia32_minpd(pos, low[q]);
     high[q] = __builtin_ia32_maxpd(pos, high[q]);
@@ -460,6 +505,13 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
     }
     state_.velocity[c] += kv * state_.force[c];
     state_.body_rate[c] += kw * state_.torque[c];
+    for (int q = 0; ahead && q < 3; ++q) {
+      const size_t i = 3 * c + static_cast<size_t>(q);
+      av[i] = v[i] + kv * f[i];
+      aw[i] = w[i] + kw * t[i];
+      ax[i] = x[i] + dt * av[i];
+      largest[0] = std::max(largest[0], std::abs(ax[i] - ref[i]));
+    }
   };
   // With an earlier part's buffer to add (it sits in the other core's cache), the clumps
   // beyond its reach go first, and while they are kicked the earlier part's buffer lines
@@ -522,6 +574,21 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
   }
   scratch->first_bad = first_bad;
   scratch->outside = outside;
+  scratch->ahead_far = ahead && std::max(largest[0], largest[1]) > limit;
+}
+
+void DemWorld::PrepareAhead() {
+  const size_t n = state_.size();
+  if (!DriftAhead()) return;
+  ahead_velocity_.resize(n);
+  ahead_rate_.resize(n);
+  ahead_position_.resize(n);
+}
+
+void DemWorld::FinishAhead() {
+  ahead_valid_ = DriftAhead() && ahead_position_.size() == state_.size();
+  ahead_far_ = false;
+  for (const ThreadScratch& sc : scratch_) ahead_far_ = ahead_far_ || sc.ahead_far;
 }
 
 }  // namespace sorter::engine::dem

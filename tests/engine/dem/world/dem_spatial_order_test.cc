@@ -6,6 +6,9 @@
 // neighbours along x and the floor are in contact: their springs must be carried through
 // it, and those along x, whose spheres swap order, with their sign turned.
 // And a run checkpointed before or after the sort resumes bit for bit.
+//
+// Also the other closed-scene shortcut of the uniform path: the next step's first half
+// kick and drift done ahead by the kick (DemWorld::ahead_*) give the bits of the drift.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -157,6 +160,48 @@ TEST(DemSpatialOrder, CheckpointsBeforeAndAfterTheSortResumeBitForBit) {
     EXPECT_TRUE(SameBits(original.state().velocity, resumed.state().velocity)) << "saved at step " << at;
     EXPECT_TRUE(Save(original) == Save(resumed)) << "saved at step " << at;
   }
+}
+
+// In cell order already (x slowest, z fastest): nothing to sort, so the two worlds below
+// keep one order and can be compared bit for bit.
+void Stack(int side, int layers, DemWorld* world) {
+  for (int i = 0; i < side; ++i) {
+    for (int j = 0; j < side; ++j) {
+      for (int k = 0; k < layers; ++k) {
+        const double sign = ((i + j + k) % 2 == 0) ? 1.0 : -1.0;
+        const Eigen::Vector3d p(-0.5 * side * kPitch + (i + 0.5) * kPitch, -0.5 * side * kPitch + (j + 0.5) * kPitch,
+                                kRadius * 1.002 + k * kPitch);
+        ASSERT_TRUE(world->AddClump(0, p, 0.1 * sign * Eigen::Vector3d(1.0, 0.5, -0.25), Eigen::Quaterniond::Identity(),
+                                    20.0 * sign * Eigen::Vector3d(0.3, -1.0, 0.5))
+                        .ok());
+      }
+    }
+  }
+}
+
+void ExpectDriftAheadGivesTheDriftsBits(int side, int threads) {
+  const DemModel model = Model(side);
+  HoldSource hold;  // a source: the kick may not drift ahead (the insert stage comes between)
+  DemWorld ahead(model, threads), plain(model, threads);
+  ASSERT_NO_FATAL_FAILURE(Stack(side, 4, &ahead));
+  ASSERT_NO_FATAL_FAILURE(Stack(side, 4, &plain));
+  plain.AddSource(&hold);
+  for (int s = 0; s < 300; ++s) {
+    const EngineError e = ahead.Step(), f = plain.Step();
+    ASSERT_TRUE(e.ok() && f.ok()) << e.message << f.message;
+  }
+  ASSERT_GT(ahead.contact_count(), 0u) << "the bed must collide";
+  ASSERT_TRUE(IdsIncrease(ahead.state())) << "sorted: the comparison below needs one order";
+  EXPECT_TRUE(SameBits(ahead.state().position, plain.state().position));
+  EXPECT_TRUE(SameBits(ahead.state().velocity, plain.state().velocity));
+  EXPECT_TRUE(SameBits(ahead.state().body_rate, plain.state().body_rate));
+  EXPECT_TRUE(SameBits(ahead.state().force, plain.state().force));
+}
+
+TEST(DemDriftAhead, OneThreadGivesTheDriftsBits) { ExpectDriftAheadGivesTheDriftsBits(12, 1); }
+TEST(DemDriftAhead, TwoThreadsGiveTheDriftsBits) {
+  static_assert(32 * 32 * 4 >= 2 * DemWorld::kSpheresPerThread);
+  ExpectDriftAheadGivesTheDriftsBits(32, 2);
 }
 
 }  // namespace
