@@ -25,6 +25,7 @@
 #define CALLGRIND_STOP_INSTRUMENTATION
 #endif
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -32,6 +33,7 @@
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "bench/dem_bed.h"
 #include "engine/dem/contact/tangential_coulomb.h"
@@ -157,16 +159,25 @@ int main(int argc, char** argv) {
     // Under `valgrind --tool=callgrind --instr-atstart=no` only the timed steps are counted
     // (instructions per sphere-step); outside valgrind these are no-ops.
     CALLGRIND_START_INSTRUMENTATION;
+    // Each step's wall time too: on a shared machine the mean rate mixes the engine's
+    // steady step with the steps another tenant interrupted (a synchronised two-thread
+    // step waits whenever either core is taken); the median shows the steady one.
+    std::vector<double> step_us(static_cast<size_t>(steps));
     for (int k = 0; k < steps; ++k) {
+      const auto s0 = std::chrono::steady_clock::now();
       if (!bed->world->Step().ok()) return 1;
+      step_us[static_cast<size_t>(k)] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - s0).count();
     }
     CALLGRIND_STOP_INSTRUMENTATION;
+    std::sort(step_us.begin(), step_us.end());
+    auto quantile = [&](double q) { return step_us[static_cast<size_t>(q * static_cast<double>(steps - 1))]; };
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-    std::printf("RESULT threads=%d steps=%d seconds=%.4f cpu_percent=%.1f sphere_steps_per_s=%.6g contacts_per_sphere=%.3f\n",
-                threads, steps, seconds, 100.0 * cpu / seconds / threads,
-                static_cast<double>(spec.spheres()) * steps / seconds,
-                static_cast<double>(bed->world->contact_count()) / spec.spheres());
+    std::printf(
+        "RESULT threads=%d steps=%d seconds=%.4f cpu_percent=%.1f sphere_steps_per_s=%.6g contacts_per_sphere=%.3f "
+        "median_step_us=%.1f p90_step_us=%.1f\n",
+        threads, steps, seconds, 100.0 * cpu / seconds / threads, static_cast<double>(spec.spheres()) * steps / seconds,
+        static_cast<double>(bed->world->contact_count()) / spec.spheres(), quantile(0.5), quantile(0.9));
     // Where the time went, per stage (us per step): on stderr, the script reads stdout.
     const sorter::engine::dem::StepProfile& after = bed->world->profile();
     std::fprintf(stderr, "STAGES threads=%d", threads);

@@ -102,6 +102,7 @@ run_ours() {  # n threads steps
   rate=$(sed -n 's/.*sphere_steps_per_s=\([^ ]*\).*/\1/p' <<<"$line")
   cpu=$(sed -n 's/.*cpu_percent=\([^ ]*\).*/\1/p' <<<"$line")
   echo "ours $n $t $rate $cpu" >>"$RESULTS"
+  sed -n 's/.*median_step_us=\([^ ]*\) p90_step_us=\([^ ]*\).*/ours_step '"$n $t"' \1 \2/p' <<<"$line" >>"$RESULTS"
   printf '   ours   N=%-6s threads=%s  %6.2f M sphere-steps/s  (cpu %s%%)\n' "$n" "$t" \
     "$(awk -v r="$rate" 'BEGIN { print r / 1e6 }')" "$cpu"
 }
@@ -148,10 +149,13 @@ for n in "${!TO[@]}"; do echo quit >&"${TO[$n]}"; done
 echo "== medians over $ROUNDS rounds, M sphere-steps/s (per core = total / threads)"
 /usr/bin/python3 - "$RESULTS" <<'EOF'
 import statistics, sys
-runs = {}
+runs, steps = {}, {}
 for line in open(sys.argv[1]):
-    code, n, t, rate, cpu = line.split()
-    runs.setdefault((code, int(n), int(t)), []).append(float(rate) / 1e6)
+    code, n, t, a, b = line.split()
+    if code == "ours_step":  # our median and 90th-percentile step time, us
+        steps.setdefault((int(n), int(t)), []).append((float(a), float(b)))
+        continue
+    runs.setdefault((code, int(n), int(t)), []).append(float(a) / 1e6)
 med = {k: statistics.median(v) for k, v in runs.items()}
 print(f"{'N':>6} {'thr':>3} | {'ours':>7} {'LAMMPS':>7} | {'ours/core':>9} {'LAMMPS/core':>11} | {'ours/LAMMPS':>11}")
 for n in sorted({k[1] for k in med}):
@@ -168,5 +172,18 @@ for n in sorted({k[1] for k in med}):
     if None in (o1, o2, l1, l2):
         continue
     print(f"{n:>6} | {o2 / o1:16.2f}x {l2 / l1:16.2f}x")
+if steps:
+    # The rates above are what counts. This separates our steady step from the steps the
+    # machine interrupted (and the few list rebuilds): on a shared VM a synchronised
+    # two-thread step waits whenever either core is taken, so its mean suffers more.
+    print()
+    print("ours, step time (us; medians over the rounds of each run's median and 90th percentile)")
+    print(f"{'N':>6} | {'1 thr p50':>9} {'p90':>6} | {'2 thr p50':>9} {'p90':>6} | {'1->2 by p50':>11}")
+    for n in sorted({k[0] for k in steps}):
+        if (n, 1) not in steps or (n, 2) not in steps:
+            continue
+        p = {t: (statistics.median(x for x, _ in steps[(n, t)]), statistics.median(y for _, y in steps[(n, t)]))
+             for t in (1, 2)}
+        print(f"{n:>6} | {p[1][0]:9.1f} {p[1][1]:6.1f} | {p[2][0]:9.1f} {p[2][1]:6.1f} | {p[1][0] / p[2][0]:10.2f}x")
 EOF
 echo "(targets, DESIGN.md §5: ours/LAMMPS >= 2 per core; ours 1->2 threads >= 1.8; raw runs in $RESULTS)"

@@ -250,7 +250,8 @@ class DemWorld {
     std::vector<geometry::WallContact> mesh_contacts;
     size_t contacts = 0;
     long long first_bad = 0;  // KickUniform's checks of the part's clumps
-    bool ahead_far = false;   // KickUniform's drift ahead: the Verlet filter fired
+    bool ahead_far = false;   // KickUniform's drift ahead: some clump is a candidate
+    std::vector<size_t> ahead_candidates;  // for the exact Verlet test (TakeAhead)
     bool outside = false;
     std::vector<size_t> odd_clumps;  // KickUniform's scratch
   };
@@ -353,7 +354,7 @@ class DemWorld {
   // change to the clumps (added, removed, reordered, loaded) drops them (ahead_valid_).
   std::vector<Eigen::Vector3d> ahead_velocity_, ahead_rate_, ahead_position_;
   bool ahead_valid_ = false;
-  bool ahead_far_ = false;  // the Verlet filter fired on the positions ahead
+  bool ahead_far_ = false;  // some part has candidates for the exact Verlet test
   bool DriftAhead() const;  // whether this step's kick drifts ahead
   bool TakeAhead();         // swaps the drift done ahead in; false if there is none
   void PrepareAhead();      // sizes the arrays ahead (before the kick)

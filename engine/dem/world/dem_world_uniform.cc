@@ -120,7 +120,13 @@ bool DemWorld::TakeAhead() {
   state_.velocity.swap(ahead_velocity_);
   state_.body_rate.swap(ahead_rate_);
   state_.position.swap(ahead_position_);
-  FinishDrift(neighbours_.CanCheck(n), ahead_far_);
+  // The exact test (MovedTooFar) for the kick's candidates only: the others are below it.
+  bool moved = !neighbours_.CanCheck(n);
+  for (size_t p = 0; ahead_far_ && !moved && p < scratch_.size(); ++p) {
+    for (size_t c : scratch_[p].ahead_candidates) moved = moved || neighbours_.MovedTooFar(c, state_.position[c]);
+  }
+  centres_valid_ = false;
+  point_moved_ = moved;
   return true;
 }
 
@@ -444,8 +450,15 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
   double* aw = ahead ? Flat(ahead_rate_) : nullptr;
   double* ax = ahead ? Flat(ahead_position_) : nullptr;
   const double* ref = ahead ? Flat(neighbours_.reference()) : nullptr;
-  const double limit = DriftLimit();
-  V2 largest = {0.0, 0.0};
+  // The Verlet test on the positions ahead, per clump: a clump whose squared displacement
+  // is within 0.1 % of the limit (which covers the rounding of another summation order)
+  // is a candidate, and only candidates get the exact test (TakeAhead). Unlike the drift's
+  // per-coordinate filter, which fires on a third of the 5k bed's steps, this one leaves
+  // the serial exact scan to the steps that really rebuild.
+  const double near2 = 0.999 * 0.25 * neighbours_.skin() * neighbours_.skin();
+  std::vector<size_t>& candidates = scratch->ahead_candidates;
+  candidates.clear();
+  V2 disp[3];
   // Two clumps are 6 coordinates, three lane pairs whose constants repeat: x y | z x | y z.
   V2 lo[3], hi[3], g[3];
   for (int q = 0; q < 6; ++q) {
@@ -485,8 +498,7 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
       const V2 vel_ahead = vel + kv * force, spin_ahead = spin + kw * torque;
       const V2 pos_ahead = pos + dt * vel_ahead;
       Store2(av + i, vel_ahead), Store2(aw + i, spin_ahead), Store2(ax + i, pos_ahead);
-      const V2 d = lanes::Abs2(pos_ahead - Load2(ref + i));
-      largest = Select2(d > largest, d, largest);
+      disp[q] = pos_ahead - Load2(ref + i);
     }
     finite += pos * 0.0 + vel * 0.0 + spin * 0.0;
     low[q] = __builtin_ia32_minpd(pos, low[q]);
@@ -505,13 +517,22 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
     }
     state_.velocity[c] += kv * state_.force[c];
     state_.body_rate[c] += kw * state_.torque[c];
+    double moved2 = 0.0;
     for (int q = 0; ahead && q < 3; ++q) {
       const size_t i = 3 * c + static_cast<size_t>(q);
       av[i] = v[i] + kv * f[i];
       aw[i] = w[i] + kw * t[i];
       ax[i] = x[i] + dt * av[i];
-      largest[0] = std::max(largest[0], std::abs(ax[i] - ref[i]));
+      moved2 += (ax[i] - ref[i]) * (ax[i] - ref[i]);
     }
+    if (ahead && moved2 > near2) candidates.push_back(c);
+  };
+  // After the three lane pairs of clumps c, c + 1 (x y | z x | y z): their candidacy.
+  auto check_ahead = [&](size_t c) __attribute__((always_inline)) {
+    if (!ahead) return;
+    const V2 s0 = disp[0] * disp[0], s1 = disp[1] * disp[1], s2 = disp[2] * disp[2];
+    if (s0[0] + s0[1] + s1[0] > near2) candidates.push_back(c);
+    if (s1[1] + s2[0] + s2[1] > near2) candidates.push_back(c + 1);
   };
   // With an earlier part's buffer to add (it sits in the other core's cache), the clumps
   // beyond its reach go first, and while they are kicked the earlier part's buffer lines
@@ -552,10 +573,11 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
       fetched += 64;
     }
     lane_pair(c, 0), lane_pair(c, 1), lane_pair(c, 2);
+    check_ahead(c);
   }
   if (c < c1) single(c), odd.push_back(c);
   while (split > c0 && !earlier_done()) __builtin_ia32_pause();
-  for (c = c0; c + 2 <= split; c += 2) lane_pair(c, 0), lane_pair(c, 1), lane_pair(c, 2);
+  for (c = c0; c + 2 <= split; c += 2) lane_pair(c, 0), lane_pair(c, 1), lane_pair(c, 2), check_ahead(c);
   if (c < split) single(c), odd.push_back(c);
   bool flagged = Any2(finite != zero);
   for (int q = 0; q < 3; ++q) flagged = flagged || Any2(low[q] < lo[q]) || Any2(high[q] > hi[q]);
@@ -574,7 +596,7 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
   }
   scratch->first_bad = first_bad;
   scratch->outside = outside;
-  scratch->ahead_far = ahead && std::max(largest[0], largest[1]) > limit;
+  scratch->ahead_far = ahead && !candidates.empty();
 }
 
 void DemWorld::PrepareAhead() {
