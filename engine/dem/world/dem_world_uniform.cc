@@ -161,10 +161,11 @@ bool DemWorld::UniformStepReady() const {
 
 void DemWorld::UniformStep() {
   // The drift, the contacts and the second half kick in one parallel region (one fork and
-  // join a step less than IntegrateUniform and ContactStage apart: on the 5k bed a few of
-  // the ~150 us a step takes on two threads). The same work and split as those two, so the
-  // same bits. When the drift's filter fires, the region ends after it and the neighbour
-  // and contact stages run as usual.
+  // join a step less than IntegrateUniform and ContactStage apart). The same work and split
+  // as those two, so the same bits. With the drift done ahead by the last kick (a closed
+  // scene) the region is the contacts and the kick only, with no barrier. When the list
+  // must be rebuilt (or the drift's filter fires), the neighbour and contact stages run as
+  // usual instead.
   const size_t n = state_.size();
   const int parts = step_threads_;
   const double* ref = Flat(neighbours_.reference());
