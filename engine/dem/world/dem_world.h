@@ -250,8 +250,9 @@ class DemWorld {
     std::vector<geometry::WallContact> mesh_contacts;
     size_t contacts = 0;
     long long first_bad = 0;  // KickUniform's checks of the part's clumps
-    bool ahead_far = false;   // KickUniform's drift ahead: some clump is a candidate
-    std::vector<size_t> ahead_candidates;  // for the exact Verlet test (TakeAhead)
+    // KickUniform's drift ahead: the clumps near the Verlet limit, for the exact test
+    // (TakeAhead); empty when the kick did not drift ahead.
+    std::vector<size_t> ahead_candidates;
     bool outside = false;
     std::vector<size_t> odd_clumps;  // KickUniform's scratch
   };
@@ -354,11 +355,10 @@ class DemWorld {
   // change to the clumps (added, removed, reordered, loaded) drops them (ahead_valid_).
   std::vector<Eigen::Vector3d> ahead_velocity_, ahead_rate_, ahead_position_;
   bool ahead_valid_ = false;
-  bool ahead_far_ = false;  // some part has candidates for the exact Verlet test
   bool DriftAhead() const;  // whether this step's kick drifts ahead
   bool TakeAhead();         // swaps the drift done ahead in; false if there is none
   void PrepareAhead();      // sizes the arrays ahead (before the kick)
-  void FinishAhead();       // after the kick: the arrays ahead are valid, the filter's verdict
+  void FinishAhead();       // after the kick: whether the arrays ahead are valid
   size_t part_done_size_ = 0;
   uint64_t step_tag_ = 0;
   // What the wall contacts read of sphere s: the contact view, or on the uniform path the state.

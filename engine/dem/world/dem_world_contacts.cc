@@ -227,7 +227,7 @@ void DemWorld::PrepareContactStage() {
   thread_force_.resize(buffers * clumps);
   thread_torque_.resize(buffers * clumps);
   scratch_.resize(parts);
-  for (ThreadScratch& sc : scratch_) sc.first_bad = static_cast<long long>(clumps), sc.outside = false, sc.ahead_far = false;
+  for (ThreadScratch& sc : scratch_) sc.first_bad = static_cast<long long>(clumps), sc.outside = false;
   PrepareAhead();
 }
 
@@ -340,9 +340,12 @@ void DemWorld::FinishContactStage(long long first_bad, bool outside) {
     outside_ = outside;
   }
   if (uniform_) FinishAhead();
-  // The parts' wall contacts, in part order, are in sphere order: key-sorted.
   contact_count_ = 0;
   for (const ThreadScratch& s : scratch_) contact_count_ += s.contacts;
+  // UniformStep leaves each part's wall history with the part (its wall_in) for the next
+  // such step: no serial copy every step (~4 us of the ~150 a 5k step takes).
+  if (walls_by_part_) return;
+  // The parts' wall contacts, in part order, are in sphere order: key-sorted.
   if (scratch_.size() == 1) {
     wall_history_.swap(scratch_[0].wall_out);  // one part: no copy
     return;

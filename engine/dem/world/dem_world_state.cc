@@ -44,7 +44,7 @@
 // partition_valid_, part_begin_, part_reach_  recomputed from the list and its reference
 //                                centres (PartitionSpheres)
 // thread_force_, thread_torque_, scratch_, far_by_part_  scratch of the contact stage
-// ahead_velocity_, ahead_rate_, ahead_position_, ahead_valid_, ahead_far_  the next drift
+// ahead_velocity_, ahead_rate_, ahead_position_, ahead_valid_  the next drift
 //                                done ahead by the kick: dropped by LoadState (the next
 //                                step drifts as usual, the same bits)
 // part_done_, part_done_size_, step_tag_  UniformStep's flags (any tag works)

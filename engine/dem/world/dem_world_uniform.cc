@@ -122,7 +122,7 @@ bool DemWorld::TakeAhead() {
   state_.position.swap(ahead_position_);
   // The exact test (MovedTooFar) for the kick's candidates only: the others are below it.
   bool moved = !neighbours_.CanCheck(n);
-  for (size_t p = 0; ahead_far_ && !moved && p < scratch_.size(); ++p) {
+  for (size_t p = 0; !moved && p < scratch_.size(); ++p) {
     for (size_t c : scratch_[p].ahead_candidates) moved = moved || neighbours_.MovedTooFar(c, state_.position[c]);
   }
   centres_valid_ = false;
@@ -217,19 +217,7 @@ void DemWorld::UniformStep() {
     ContactStage();
     return;
   }
-  // FinishContactStage but for the wall history, which stays split by part (no serial
-  // copy of it every step: ~4 us of the ~170 a step takes on the 5k bed).
-  long long first_bad = static_cast<long long>(n);
-  bool outside = false;
-  contact_count_ = 0;
-  for (const ThreadScratch& sc : scratch_) {
-    first_bad = std::min(first_bad, sc.first_bad);
-    outside = outside || sc.outside;
-    contact_count_ += sc.contacts;
-  }
-  first_bad_ = first_bad;
-  outside_ = outside;
-  FinishAhead();
+  FinishContactStage(static_cast<long long>(n), false);  // the wall history stays by part
 }
 
 void DemWorld::UniformRange(size_t begin, size_t end, const std::vector<WallHistory>& walls, Eigen::Vector3d* force,
@@ -597,7 +585,6 @@ void DemWorld::KickUniform(size_t c0, size_t c1, int buffers, bool bounded, Thre
   }
   scratch->first_bad = first_bad;
   scratch->outside = outside;
-  scratch->ahead_far = ahead && !candidates.empty();
 }
 
 void DemWorld::PrepareAhead() {
@@ -610,8 +597,6 @@ void DemWorld::PrepareAhead() {
 
 void DemWorld::FinishAhead() {
   ahead_valid_ = DriftAhead() && ahead_position_.size() == state_.size();
-  ahead_far_ = false;
-  for (const ThreadScratch& sc : scratch_) ahead_far_ = ahead_far_ || sc.ahead_far;
 }
 
 }  // namespace sorter::engine::dem
