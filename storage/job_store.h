@@ -259,6 +259,10 @@ class JobStore {
                                     JobRecord* out, bool* created) = 0;
   // The children of `parent_id` in point order (no tenant check: server bookkeeping).
   virtual Status ListChildren(const std::string& parent_id, std::vector<JobRecord>* out) = 0;
+  // How many children of `parent_id` are not terminal (QUEUED or RUNNING): answered from
+  // the (parent_id, state) index without reading any child's row, so that the server can
+  // ask it whenever a point ends, at a cost independent of the sweep's size.
+  virtual Status CountOpenChildren(const std::string& parent_id, int64_t* open) = 0;
   // Moves a parent to the terminal `state` with its error and result file, only while the
   // parent is not terminal and every child is. *finished says whether this call did it
   // (false: already terminal, or a child is still QUEUED/RUNNING); repeating it is harmless.
@@ -274,8 +278,23 @@ class JobStore {
   virtual Status CountByState(std::map<JobState, int64_t>* out) = 0;
 };
 
+// How OpenSqliteJobStore opens its file. The defaults are what the server uses.
+struct SqliteStoreOptions {
+  // The SQLite VFS to open the file through (a name registered with sqlite3_vfs_register);
+  // empty = SQLite's default. The crash tests pass a fault-injecting one
+  // (tests/storage/power_cut_vfs.h).
+  std::string vfs_name;
+  // TEST ONLY, never in the server: PRAGMA synchronous=OFF, so a commit returns before
+  // anything is on disk and the durability contract above does NOT hold. It exists for the
+  // negative control of the crash tests (CrashConsistency.WithoutFsyncAcknowledgedJobsAreLost),
+  // which shows that they detect a store that does not fsync.
+  bool unsafe_no_fsync = false;
+};
+
 // Opens (creating if needed) the SQLite store at `path` and migrates its schema to the
 // current version. ":memory:" gives a private in-memory database (tests).
 Status OpenSqliteJobStore(const std::string& path, std::unique_ptr<JobStore>* out);
+Status OpenSqliteJobStore(const std::string& path, const SqliteStoreOptions& options,
+                          std::unique_ptr<JobStore>* out);
 
 }  // namespace sorter::storage

@@ -2,16 +2,18 @@
 // shared by the server's request threads and its lease reaper, and SQLite serialises
 // writers anyway, so a connection pool would buy nothing but lock contention.
 #include <sqlite3.h>
+#include <sys/random.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <mutex>
-#include <random>
 #include <string_view>
 #include <unordered_map>
 
@@ -251,12 +253,15 @@ constexpr const char* kLease =
     "progress_fraction = 0, progress_detail = '', progress_eta_seconds = -1, "
     "progress_step_index = 0, progress_step_count = 0 "
     "WHERE id = ?1 AND state = 1";
-// After a wall-time stop the lease runs out instead of being extended: a worker that
-// keeps heartbeating but never stops still ends within one lease.
+// After a wall-time stop or a client's cancel the lease runs out instead of being
+// extended: a worker that keeps heartbeating but never stops (stuck in I/O, say) still ends
+// within one lease, its grace, and ExpireLeases then ends the job CANCELLED (or FAILED for
+// a wall-time stop).
 constexpr const char* kHeartbeat =
     "UPDATE jobs SET stage = ?3, progress_fraction = ?4, progress_detail = ?5, "
     "progress_eta_seconds = ?6, progress_step_index = ?7, progress_step_count = ?8, "
-    "lease_expire_us = CASE WHEN stop_reason = 1 THEN lease_expire_us ELSE ?9 END, update_time_us = ?10 "
+    "lease_expire_us = CASE WHEN stop_reason = 1 OR cancel_requested = 1 THEN lease_expire_us ELSE ?9 END, "
+    "update_time_us = ?10 "
     "WHERE id = ?1 AND lease_token = ?2 AND state = 2 "
     "RETURNING cancel_requested";
 // Terminal transitions drop the token (so it can never match again) but keep worker_id as
@@ -287,6 +292,8 @@ constexpr const char* kAckCancel =
     "error_message = CASE WHEN stop_reason = 1 THEN error_message ELSE '' END, "
     "end_time_us = ?3, update_time_us = ?3, lease_token = '', "
     "lease_expire_us = 0 WHERE id = ?1 AND lease_token = ?2 AND state = 2";
+// Served by the jobs_parent index (parent_id, state) alone.
+constexpr const char* kCountOpenChildren = "SELECT COUNT(*) FROM jobs WHERE parent_id = ?1 AND state IN (1, 2)";
 // A RUNNING parent holds no lease (lease_expire_us = 0): it must not look expired.
 constexpr const char* kSelectExpired =
     "SELECT id, lost_worker_attempts, cancel_requested, stop_reason, error_message, kind, parent_id, "
@@ -504,24 +511,47 @@ class Stmt {
   sqlite3_stmt* st_;
 };
 
+// `bytes` bytes from the kernel's CSPRNG (getrandom(2)) as 2*bytes lowercase hex digits.
+// Job ids and lease tokens come from here: a lease token is a fencing token and a job id
+// the handle of a job, so neither may be guessable from others seen before, which the
+// outputs of a seeded PRNG (mt19937_64: 312 of them) would be.
+Status RandomHex(size_t bytes, std::string* out) {
+  unsigned char buf[64];
+  if (bytes > sizeof buf) return Status::Internal("RandomHex: at most 64 bytes at a time");
+  size_t filled = 0;
+  while (filled < bytes) {
+    // Blocks only until the kernel's pool is initialised at boot; short reads and EINTR
+    // (a signal while blocked there) are retried.
+    const ssize_t n = getrandom(buf + filled, bytes - filled, 0);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return Status::Internal(std::string("getrandom: ") + std::strerror(errno));
+    }
+    filled += static_cast<size_t>(n);
+  }
+  static constexpr char kDigits[] = "0123456789abcdef";
+  out->clear();
+  out->reserve(2 * bytes);
+  for (size_t i = 0; i < bytes; ++i) {
+    out->push_back(kDigits[buf[i] >> 4]);
+    out->push_back(kDigits[buf[i] & 0xf]);
+  }
+  return Status::Ok();
+}
+
 class SqliteJobStore final : public JobStore {
  public:
-  SqliteJobStore() {
-    std::random_device rd;
-    std::seed_seq seq{rd(), rd(), rd(), rd(), rd(), rd(), rd(), rd()};
-    rng_.seed(seq);
-  }
-
   ~SqliteJobStore() override {
     for (auto& [sql, st] : cache_) sqlite3_finalize(st);
     // close_v2 so that a leaked statement cannot keep the handle (and the file) open.
     if (db_ != nullptr) sqlite3_close_v2(db_);
   }
 
-  Status Open(const std::string& path) {
+  Status Open(const std::string& path, const SqliteStoreOptions& options) {
     const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
     path_ = path;
-    int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+    int rc = sqlite3_open_v2(path.c_str(), &db_, flags,
+                             options.vfs_name.empty() ? nullptr : options.vfs_name.c_str());
     if (rc != SQLITE_OK) return Err(rc, "open");
     sqlite3_extended_result_codes(db_, 1);
     // Before anything else touches the file, so that even the journal-mode switch waits
@@ -534,7 +564,8 @@ class SqliteJobStore final : public JobStore {
       return Status::IoError("sqlite: " + path + ": cannot enable WAL journal (got '" + mode +
                              "')");
     }
-    for (const char* pragma : {"PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON"}) {
+    const char* synchronous = options.unsafe_no_fsync ? "PRAGMA synchronous=OFF" : "PRAGMA synchronous=FULL";
+    for (const char* pragma : {synchronous, "PRAGMA foreign_keys=ON"}) {
       if (Status s = ExecScript(pragma); !s.ok()) return s;
     }
     return Migrate();
@@ -656,6 +687,17 @@ class SqliteJobStore final : public JobStore {
     int rc;
     while ((rc = st.Step()) == SQLITE_ROW) ReadRecord(st.get(), &out->emplace_back());
     if (rc != SQLITE_DONE) return Err(rc, "list children");
+    return Status::Ok();
+  }
+
+  Status CountOpenChildren(const std::string& parent_id, int64_t* open) override {
+    if (parent_id.empty()) return Status::InvalidArgument("parent id is required");
+    std::lock_guard lock(mu_);
+    if (Status s = Prepare(kCountOpenChildren); !s.ok()) return s;
+    Stmt st(Cached(kCountOpenChildren));
+    st.Bind(1, parent_id);
+    if (const int rc = st.Step(); rc != SQLITE_ROW) return Err(rc, "count open children");
+    *open = sqlite3_column_int64(st.get(), 0);
     return Status::Ok();
   }
 
@@ -848,7 +890,8 @@ class SqliteJobStore final : public JobStore {
       id = ColumnText(st.get(), 0);
       parent_id = ColumnText(st.get(), 1);
     }
-    const std::string token = RandomHex(2);
+    std::string token;
+    if (Status s = RandomHex(16, &token); !s.ok()) return s;
     int changes = 0;
     Status s = Exec(kLease,
                     {Arg(id), Arg(worker_id), Arg(token), Arg(now_us + lease_duration_us),
@@ -1106,8 +1149,6 @@ class SqliteJobStore final : public JobStore {
     bool is_text = false;
   };
 
-  // BEGIN IMMEDIATE takes the write lock up front: a deferred transaction that reads and
-  // then writes can fail with SQLITE_BUSY at the write, past the busy handler's help.
   // One CreateJob waiting for its group commit (Create above).
   struct PendingCreate {
     const NewJob* job;
@@ -1171,6 +1212,8 @@ class SqliteJobStore final : public JobStore {
     return Status::Ok();
   }
 
+  // BEGIN IMMEDIATE takes the write lock up front: a deferred transaction that reads and
+  // then writes can fail with SQLITE_BUSY at the write, past the busy handler's help.
   class Txn {
    public:
     explicit Txn(SqliteJobStore* store) : store_(store) {}
@@ -1266,7 +1309,9 @@ class SqliteJobStore final : public JobStore {
     if (Status s = Prepare(kInsert); !s.ok()) return s;
     // A 64-bit id collision is astronomically unlikely but cheap to survive.
     for (int attempt = 0;; ++attempt) {
-      const std::string id = "j" + RandomHex(1);
+      std::string hex;
+      if (Status s = RandomHex(8, &hex); !s.ok()) return s;
+      const std::string id = "j" + hex;
       Stmt st(Cached(kInsert));
       st.Bind(1, id);
       st.Bind(2, job.tenant);
@@ -1433,17 +1478,6 @@ class SqliteJobStore final : public JobStore {
     return txn.Commit();
   }
 
-  // `words` 64-bit words as 16*words lowercase hex digits.
-  std::string RandomHex(int words) {
-    std::string out;
-    char buf[17];
-    for (int i = 0; i < words; ++i) {
-      std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(rng_()));
-      out += buf;
-    }
-    return out;
-  }
-
   std::mutex mu_;
   // Group commit of creates (Create): guards the waiting list; never held with mu_ waited on.
   std::mutex batch_mu_;
@@ -1454,14 +1488,18 @@ class SqliteJobStore final : public JobStore {
   sqlite3* db_ = nullptr;
   // Keyed by the address of the SQL constant; every SQL string used is a literal.
   std::unordered_map<const char*, sqlite3_stmt*> cache_;
-  std::mt19937_64 rng_;
 };
 
 }  // namespace
 
 Status OpenSqliteJobStore(const std::string& path, std::unique_ptr<JobStore>* out) {
+  return OpenSqliteJobStore(path, SqliteStoreOptions{}, out);
+}
+
+Status OpenSqliteJobStore(const std::string& path, const SqliteStoreOptions& options,
+                          std::unique_ptr<JobStore>* out) {
   auto store = std::make_unique<SqliteJobStore>();
-  if (Status s = store->Open(path); !s.ok()) return s;
+  if (Status s = store->Open(path, options); !s.ok()) return s;
   *out = std::move(store);
   return Status::Ok();
 }

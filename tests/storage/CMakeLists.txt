@@ -43,3 +43,9 @@ gtest_discover_tests(job_lifecycle_store_tests DISCOVERY_TIMEOUT 30)
 add_executable(checkpoint_file_tests checkpoint_file_test.cc)
 target_link_libraries(checkpoint_file_tests PRIVATE sorter_checkpoint_file hdf5::hdf5 GTest::gtest_main Threads::Threads)
 gtest_discover_tests(checkpoint_file_tests DISCOVERY_TIMEOUT 30)
+
+# Crash consistency of the job store: simulated power cuts by a test-only SQLite VFS that
+# drops writes not yet synced (power_cut_vfs.h), with a negative control without fsync.
+add_executable(crash_consistency_tests crash_consistency_test.cc power_cut_vfs.cc)
+target_link_libraries(crash_consistency_tests PRIVATE sorter_storage SQLite::SQLite3 GTest::gtest_main Threads::Threads)
+gtest_discover_tests(crash_consistency_tests DISCOVERY_TIMEOUT 30)

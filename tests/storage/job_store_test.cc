@@ -553,6 +553,25 @@ TEST_F(JobStoreTest, ExpiredLeaseOfCancelRequestedJobCancels) {
   EXPECT_EQ(done.end_time_us, leased.lease_expire_us + 1);
 }
 
+// A worker stuck in I/O that keeps heartbeating after a client's cancel: its heartbeats no
+// longer extend the lease, so within one lease (the grace) the job ends CANCELLED.
+TEST_F(JobStoreTest, HeartbeatsAfterACancelDoNotExtendTheLease) {
+  const JobRecord job = MustCreate(MakeJob("acme", "r"));
+  const JobRecord leased = MustLease("w1", kT0);
+  JobRecord r;
+  ASSERT_OK(store_->RequestCancel("acme", job.id, kT0 + 1, &r));
+  bool cancel = false;
+  for (int64_t t = kT0 + 2; t < leased.lease_expire_us; t += kLease / 4) {
+    ASSERT_OK(store_->Heartbeat(job.id, leased.lease_token, 3, JobProgress{}, kLease, t, &cancel));
+    EXPECT_TRUE(cancel);
+  }
+  EXPECT_EQ(MustGet(job.id).lease_expire_us, leased.lease_expire_us);
+  std::vector<std::string> expired;
+  ASSERT_OK(store_->ExpireLeases(leased.lease_expire_us + 1, &expired));
+  EXPECT_EQ(expired, std::vector<std::string>{job.id});
+  EXPECT_EQ(MustGet(job.id).state, JobState::kCancelled);
+}
+
 TEST_F(JobStoreTest, EverythingSurvivesReopen) {
   std::vector<JobRecord> jobs;
   for (int i = 0; i < 5; ++i) jobs.push_back(MustCreate(MakeJob("acme", "r" + std::to_string(i))));
@@ -652,6 +671,36 @@ TEST(JobStoreOpenTest, InMemoryStoreWorks) {
   bool created = false;
   ASSERT_OK(s->Create(MakeJob("acme", "x"), kT0, &r, &created));
   EXPECT_TRUE(created);
+}
+
+// Ids and lease tokens come from getrandom(2) (RandomHex in sqlite_job_store.cc) and keep
+// the formats they had with the seeded PRNG: "j" + 16 and 32 lowercase hex digits. Every
+// digit showing up at every position catches an encoder that loses a nibble; with 10,000
+// uniform draws a digit is missing from a position with probability ~16 * (15/16)^10000.
+TEST(JobStoreOpenTest, TenThousandIdsAndLeaseTokensAreUniqueAndKeepTheirFormat) {
+  constexpr int kJobs = 10'000;
+  std::unique_ptr<JobStore> s;
+  ASSERT_OK(OpenSqliteJobStore(":memory:", &s));
+  std::set<std::string> ids, tokens;
+  std::vector<std::set<char>> digits_at(16);
+  for (int i = 0; i < kJobs; ++i) {
+    JobRecord r;
+    bool created = false;
+    ASSERT_OK(s->Create(MakeJob("acme"), kT0, &r, &created));
+    ASSERT_TRUE(r.id.starts_with("j") && IsLowerHex(r.id, 1, 16)) << r.id;
+    ids.insert(r.id);
+    for (size_t p = 0; p < 16; ++p) digits_at[p].insert(r.id[1 + p]);
+  }
+  EXPECT_EQ(ids.size(), static_cast<size_t>(kJobs));
+  for (size_t p = 0; p < 16; ++p) EXPECT_EQ(digits_at[p].size(), 16u) << "position " << p;
+  for (int i = 0; i < kJobs; ++i) {
+    std::optional<JobRecord> leased;
+    ASSERT_OK(s->LeaseNext("w", kLease, kT0, &leased));
+    ASSERT_TRUE(leased.has_value());
+    ASSERT_TRUE(IsLowerHex(leased->lease_token, 0, 32)) << leased->lease_token;
+    tokens.insert(leased->lease_token);
+  }
+  EXPECT_EQ(tokens.size(), static_cast<size_t>(kJobs));
 }
 
 TEST_F(JobStoreTest, ConcurrentCreatesAllSucceedWithDistinctIds) {

@@ -133,6 +133,27 @@ TEST_F(SweepStoreTest, CreatesParentAndChildrenTogether) {
   EXPECT_EQ(CountAll(), 4);
 }
 
+// The open-children count the server asks at every point's end: QUEUED and RUNNING count,
+// every terminal state does not, and another sweep's points never do.
+TEST_F(SweepStoreTest, CountOpenChildrenCountsQueuedAndRunningOnly) {
+  const JobRecord parent = MustCreateSweep(3);
+  const JobRecord other = MustCreateSweep(2);
+  int64_t open = -1;
+  ASSERT_OK(store_->CountOpenChildren(parent.id, &open));
+  EXPECT_EQ(open, 3);
+  std::optional<JobRecord> a = MustLease(kT0 + 1);  // RUNNING still counts
+  ASSERT_TRUE(a.has_value());
+  ASSERT_EQ(a->parent_id, parent.id);
+  ASSERT_OK(store_->CountOpenChildren(parent.id, &open));
+  EXPECT_EQ(open, 3);
+  ASSERT_OK(store_->Complete(a->id, a->lease_token, "a.h5", kT0 + 2));
+  ASSERT_OK(store_->CountOpenChildren(parent.id, &open));
+  EXPECT_EQ(open, 2);
+  ASSERT_OK(store_->CountOpenChildren(other.id, &open));
+  EXPECT_EQ(open, 2);
+  EXPECT_EQ(store_->CountOpenChildren("", &open).code(), Status::Code::kInvalidArgument);
+}
+
 TEST_F(SweepStoreTest, AFailedChildInsertLeavesNothing) {
   MustCreateSweep(2);  // an existing sweep must survive the failed one untouched
   // Fault injection from outside the store: the third child's insert fails.
