@@ -1,9 +1,9 @@
-#include "worker/calibration_convert.h"
+#include "scenario/calibration_convert.h"
 
 #include "engine/dem/transport/builtin_clump_libraries.h"
-#include "worker/dem_settings_convert.h"
+#include "scenario/dem_settings_convert.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 namespace {
 
 namespace dem = engine::dem;
@@ -352,4 +352,4 @@ v1::Scenario FromCalibrationJobConfig(const CalibrationJobConfig& c, const v1::S
   return s;
 }
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

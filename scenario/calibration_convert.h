@@ -13,7 +13,7 @@
 #include "engine/dem/calibration/calibration_run.h"
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 
 bool ToStaticReposeConfig(const v1::Scenario& scenario, engine::dem::StaticReposeConfig* out, std::string* error);
 bool ToRotatingDrumConfig(const v1::Scenario& scenario, engine::dem::RotatingDrumConfig* out, std::string* error);
@@ -37,4 +37,4 @@ v1::Scenario FromRotatingDrumConfig(const engine::dem::RotatingDrumConfig& confi
 v1::Scenario FromPlateImpactConfig(const engine::dem::PlateImpactConfig& config, const v1::Scenario& original);
 v1::Scenario FromCalibrationJobConfig(const CalibrationJobConfig& config, const v1::Scenario& original);
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

@@ -1,4 +1,4 @@
-#include "server/calibration_validation.h"
+#include "scenario/calibration_validation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,11 +9,19 @@
 
 #include "engine/dem/calibration/calibration_run.h"
 #include "engine/dem/calibration/rotating_drum.h"
-#include "server/dem_settings_validation.h"
-#include "server/transport_validation.h"
+#include "scenario/dem_settings_validation.h"
+#include "scenario/transport_validation.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 namespace {
+
+// Physical lower bounds of the experiments' speeds (each also bounds the run's length).
+constexpr double kMinLiftSpeed = 1e-3;  // m/s, static_repose.setup.lift_speed
+// A drum of R = 5 cm at 0.5 rpm is deep in the slumping regime (Froude number 1.4e-5);
+// slower changes no measurable angle and a quarter turn of spin-up would take 30 s or more.
+constexpr double kMinDrumRpm = 0.5;
+// Spin-up (spin_up_revolutions at the slowest speed) longer than this is refused.
+constexpr double kMaxSpinUpSeconds = 300;
 
 namespace dem = engine::dem;
 
@@ -31,7 +39,10 @@ const dem::PlateImpactConfig& PlateDefaults() {
   return d;
 }
 
-constexpr double kDefaultTimeStep = 1e-5;  // s, dem.proto
+double DefaultTimeStep() {  // s, the engine's default
+  static const double v = engine::dem::DemSettings{}.time_step;
+  return v;
+}
 
 // The given value when present and in range (a bad one is reported by its own check),
 // else the default: what dependent checks compare against.
@@ -42,7 +53,7 @@ double Effective(bool has, double value, const Interval& range, double fallback)
 double Gravity(const v1::Scenario& s) { return Effective(s.has_gravity(), s.gravity(), OC(0, 100), 9.81); }
 
 double TimeStep(const v1::DemSettings& d) {
-  return Effective(d.has_time_step(), d.time_step(), CC(1e-8, 1e-3), kDefaultTimeStep);
+  return Effective(d.has_time_step(), d.time_step(), CC(1e-8, 1e-3), DefaultTimeStep());
 }
 
 bool IsBuiltinLibrary(const std::string& name) {
@@ -136,7 +147,9 @@ std::vector<std::pair<std::string, std::string>> CheckStaticSetup(Checker& c, co
   }
   if (s.has_fill_mass()) c.Real(Field(p, "fill_mass"), s.fill_mass(), OC(0, 100), "kg");
   if (s.has_settle_time()) c.Real(Field(p, "settle_time"), s.settle_time(), CC(0, 100), "s");
-  if (s.has_lift_speed()) c.Real(Field(p, "lift_speed"), s.lift_speed(), OC(0, 1), "m/s");
+  // At least 1 mm/s: the seed lifts "slowly" (5 cm/s by default); a pile is quasi-static
+  // well above 1 mm/s already, and slower only costs time (a 10 cm lift takes 100 s).
+  if (s.has_lift_speed()) c.Real(Field(p, "lift_speed"), s.lift_speed(), CC(kMinLiftSpeed, 1), "m/s");
   if (s.has_rest_time()) c.Real(Field(p, "rest_time"), s.rest_time(), OC(0, 100), "s");
   if (s.has_floor_half_size() || s.has_cylinder_radius()) {
     Interval iv = OC(2 * radius, 10);
@@ -173,11 +186,11 @@ std::vector<std::pair<std::string, std::string>> CheckDrumSetup(Checker& c, cons
   if (c.MaxSize(sp, s.speeds_rpm_size(), kMaxDrumSpeeds, "speeds")) {
     for (int i = 0; i < s.speeds_rpm_size(); ++i) {
       const double rpm = s.speeds_rpm(i);
-      if (!(rpm > 0)) {
-        c.Real(Index(sp, i), rpm, OO(0, critical), "rpm");
+      if (!(rpm >= kMinDrumRpm)) {
+        c.Real(Index(sp, i), rpm, CO(kMinDrumRpm, critical), "rpm");
       } else if (!(rpm < critical)) {
         const std::string nc = Num(std::round(critical * 100) / 100);  // to 0.01 rpm, no rounding noise
-        c.Fail(Index(sp, i), "must be in (0, n_c) rpm, got " + Num(rpm) +
+        c.Fail(Index(sp, i), "must be in [" + Num(kMinDrumRpm) + ", n_c) rpm, got " + Num(rpm) +
                                  " rpm: at or past centrifuging; the critical speed n_c = 60/(2 pi) sqrt(g/R) is " +
                                  nc + " rpm for R = " + Num(radius) + " m and g = " + Num(gravity) + " m/s^2");
       }
@@ -185,8 +198,18 @@ std::vector<std::pair<std::string, std::string>> CheckDrumSetup(Checker& c, cons
   }
   *speeds = s.speeds_rpm_size() > 0 ? static_cast<size_t>(s.speeds_rpm_size()) : d.speeds_rpm.size();
   if (s.has_settle_time()) c.Real(Field(p, "settle_time"), s.settle_time(), CC(0, 100), "s");
-  if (s.has_spin_up_revolutions()) {
-    c.Real(Field(p, "spin_up_revolutions"), s.spin_up_revolutions(), CC(0, 100), "turns");
+  if (s.has_spin_up_revolutions() &&
+      c.Real(Field(p, "spin_up_revolutions"), s.spin_up_revolutions(), CC(0, 100), "turns")) {
+    // The spin-up at the slowest speed is simulated time too: bounded.
+    double slowest = 0;
+    for (double rpm : s.speeds_rpm()) slowest = slowest == 0 ? rpm : std::min(slowest, rpm);
+    if (s.speeds_rpm_size() == 0) slowest = *std::min_element(d.speeds_rpm.begin(), d.speeds_rpm.end());
+    const double spin_up = s.spin_up_revolutions() * 60.0 / slowest;
+    if (slowest >= kMinDrumRpm && !(spin_up <= kMaxSpinUpSeconds)) {
+      c.Fail(Field(p, "spin_up_revolutions"), "at most " + Num(kMaxSpinUpSeconds) +
+                                                  " s of spin-up at the slowest speed (" + Num(slowest) + " rpm), got " +
+                                                  Num(spin_up) + " s");
+    }
   }
   if (s.has_measure_time()) c.Real(Field(p, "measure_time"), s.measure_time(), OC(0, 100), "s");
   const double measure = Effective(s.has_measure_time(), s.measure_time(), OC(0, 100), d.measure_time);
@@ -395,4 +418,4 @@ void CheckCalibrationRun(Checker& c, const std::string& p, const v1::Calibration
   if (run.has_search()) CheckSearch(c, Field(p, "search"), run.search(), max_fits);
 }
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

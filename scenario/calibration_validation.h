@@ -6,10 +6,10 @@
 
 #include <string>
 
-#include "server/validation_checker.h"
+#include "scenario/validation_checker.h"
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 
 inline constexpr int kMaxCalibrationSeeds = 100;
 inline constexpr int kMaxDrumSpeeds = 50;
@@ -29,4 +29,4 @@ void CheckPlateImpactRun(Checker& c, const std::string& path, const v1::PlateImp
 void CheckCalibrationRun(Checker& c, const std::string& path, const v1::CalibrationRun& run,
                          const v1::Scenario& scenario);
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

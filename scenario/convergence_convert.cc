@@ -1,10 +1,10 @@
-#include "worker/convergence_convert.h"
+#include "scenario/convergence_convert.h"
 
-#include "worker/dem_settings_convert.h"
-#include "worker/scenario_convert.h"
-#include "worker/sorting_convert.h"
+#include "scenario/dem_settings_convert.h"
+#include "scenario/scenario_convert.h"
+#include "scenario/sorting_convert.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 namespace {
 
 namespace cv = engine::convergence;
@@ -178,4 +178,4 @@ v1::Scenario FromConvergenceConfig(const cv::ConvergenceConfig& c, const v1::Sce
   return s;
 }
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

@@ -12,7 +12,7 @@
 #include "engine/runs/convergence/convergence_config.h"
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 
 // threads = 0 in a sorting base stays 0 (the caller picks the worker's cores).
 bool ToConvergenceConfig(const v1::Scenario& scenario, engine::convergence::ConvergenceConfig* out,
@@ -22,4 +22,4 @@ bool ToConvergenceConfig(const v1::Scenario& scenario, engine::convergence::Conv
 // base's every field), for the result file.
 v1::Scenario FromConvergenceConfig(const engine::convergence::ConvergenceConfig& config, const v1::Scenario& original);
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

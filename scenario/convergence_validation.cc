@@ -1,13 +1,13 @@
-#include "server/convergence_validation.h"
+#include "scenario/convergence_validation.h"
 
 #include <cmath>
 #include <set>
 
 #include "engine/adjust/integrators.h"
-#include "server/dem_settings_validation.h"
-#include "server/sorting_validation.h"
+#include "scenario/dem_settings_validation.h"
+#include "scenario/sorting_validation.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 namespace {
 
 // The ladder rule: size, each rung in range, strictly monotone (decreasing = steps).
@@ -136,4 +136,4 @@ void CheckConvergence(Checker& c, const std::string& p, const v1::ConvergenceRun
   }
 }
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

@@ -9,10 +9,10 @@
 
 #include <string>
 
-#include "server/validation_checker.h"
+#include "scenario/validation_checker.h"
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 
 inline constexpr int kMinLadderRungs = 3;   // two successive orders at least
 inline constexpr int kMaxLadderRungs = 12;  // 2^11 from coarsest to finest at halving: plenty
@@ -21,4 +21,4 @@ inline constexpr int kMaxTimingRepeats = 20;
 // `path` is the path of the ConvergenceRun, "<scenario path>.convergence".
 void CheckConvergence(Checker& c, const std::string& path, const v1::ConvergenceRun& run, const v1::Scenario& scenario);
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

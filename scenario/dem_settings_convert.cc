@@ -1,6 +1,6 @@
-#include "worker/dem_settings_convert.h"
+#include "scenario/dem_settings_convert.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 
 #define SORTER_OR(msg, field, fallback) ((msg).has_##field() ? (msg).field() : (fallback))
 
@@ -51,4 +51,4 @@ v1::DemSettings FromDemSettings(const engine::dem::DemSettings& d) {
   return out;
 }
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

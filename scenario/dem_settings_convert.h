@@ -6,7 +6,7 @@
 #include "engine/dem/transport/dem_settings.h"
 #include "sorter/v1/dem.pb.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 
 // Absent fields take the engine defaults; given pairs are added to (or replace entries of)
 // the seed's Tab. 1. False with a message naming the field for what the engine refuses.
@@ -15,4 +15,4 @@ bool ToDemSettings(const v1::DemSettings& in, engine::dem::DemSettings* out, std
 // The effective settings as a message: every default spelled out, the whole pair table.
 v1::DemSettings FromDemSettings(const engine::dem::DemSettings& settings);
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

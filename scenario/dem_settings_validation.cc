@@ -1,18 +1,29 @@
-#include "server/dem_settings_validation.h"
+#include "scenario/dem_settings_validation.h"
 
 #include <cmath>
 #include <set>
 #include <utility>
 
+#include "engine/dem/transport/dem_settings.h"
 #include "engine/dem/contact/contact_model_registry.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 namespace {
 
 constexpr int kMaxPairs = 256;
-constexpr double kDefaultContactTime = 5e-4;   // s, dem.proto
-constexpr double kDefaultTimeStep = 1e-5;      // s
-constexpr double kDefaultMinStepsPerContact = 20.0;
+// The defaults of dem.proto are the engine's (engine/dem/transport/dem_settings.h).
+double DefaultContactTime() {  // s, the engine's default
+  static const double v = engine::dem::DemSettings{}.contact_time;
+  return v;
+}
+double DefaultTimeStep() {  // s, the engine's default
+  static const double v = engine::dem::DemSettings{}.time_step;
+  return v;
+}
+double DefaultMinStepsPerContact() {  // the engine's default
+  static const double v = engine::dem::DemSettings{}.min_steps_per_contact;
+  return v;
+}
 
 std::string Join(const std::vector<std::string>& names) {
   std::string s;
@@ -70,9 +81,9 @@ void CheckDemSettings(Checker& c, const std::string& p, const v1::DemSettings& d
   if (d.has_skin()) c.Real(Field(p, "skin"), d.skin(), OC(0, 0.01), "m");
   if (d.has_poisson_ratio()) c.Real(Field(p, "poisson_ratio"), d.poisson_ratio(), CO(0, 0.5), "");
   if (steps_ok) {
-    const double tc = d.has_contact_time() ? d.contact_time() : kDefaultContactTime;
-    const double dt = d.has_time_step() ? d.time_step() : kDefaultTimeStep;
-    const double n = d.has_min_steps_per_contact() ? d.min_steps_per_contact() : kDefaultMinStepsPerContact;
+    const double tc = d.has_contact_time() ? d.contact_time() : DefaultContactTime();
+    const double dt = d.has_time_step() ? d.time_step() : DefaultTimeStep();
+    const double n = d.has_min_steps_per_contact() ? d.min_steps_per_contact() : DefaultMinStepsPerContact();
     if (tc / dt < n) {
       c.Fail(Field(p, "time_step"), "too large for the contact time " + Num(tc) + " s: must be at most " +
                                         Num(tc / n) + " s (min_steps_per_contact " + Num(n) + "), got " + Num(dt));
@@ -94,4 +105,4 @@ void CheckBox(Checker& c, const std::string& p, const v1::Box& box) {
   }
 }
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

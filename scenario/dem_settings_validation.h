@@ -3,10 +3,10 @@
 
 #include <string>
 
-#include "server/validation_checker.h"
+#include "scenario/validation_checker.h"
 #include "sorter/v1/dem.pb.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 
 // Ranges of every field, model names against the engine's registry, unique pairs, and
 // the step against the contact time: contact_time / time_step >= min_steps_per_contact,
@@ -16,4 +16,4 @@ void CheckDemSettings(Checker& c, const std::string& path, const v1::DemSettings
 // A Vector3 with finite components; a Box with min < max on every axis.
 void CheckBox(Checker& c, const std::string& path, const v1::Box& box);
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

@@ -1,6 +1,6 @@
-#include "worker/scenario_convert.h"
+#include "scenario/scenario_convert.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 namespace {
 
 engine::Range RangeOr(const v1::Range& r, bool has, engine::Range fallback) {
@@ -33,21 +33,6 @@ void SetRange(v1::Range* r, engine::Range v) {
 }
 
 }  // namespace
-
-std::string RunKindOf(const v1::Scenario& s) {
-  switch (s.run_case()) {
-    case v1::Scenario::kAdjustment: return "adjustment";
-    case v1::Scenario::kTransport: return "transport";
-    case v1::Scenario::kScene: return "scene";
-    case v1::Scenario::kSortingRun: return "sorting";
-    case v1::Scenario::kStaticRepose: return "static_repose";
-    case v1::Scenario::kRotatingDrum: return "rotating_drum";
-    case v1::Scenario::kPlateImpact: return "plate_impact";
-    case v1::Scenario::kCalibration: return "calibration";
-    case v1::Scenario::kConvergence: return "convergence";
-    default: return "";
-  }
-}
 
 #define SORTER_OR(msg, field, fallback) ((msg).has_##field() ? (msg).field() : (fallback))
 
@@ -263,4 +248,4 @@ v1::Scenario FromAdjustmentStudyConfig(const engine::AdjustmentStudyConfig& c, c
   return s;
 }
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

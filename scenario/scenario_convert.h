@@ -13,7 +13,7 @@
 #include "engine/adjust/adjustment_study.h"
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 
 // Returns false with *error set when the scenario's run kind is not an adjustment run.
 bool ToAdjustmentStudyConfig(const v1::Scenario& scenario, engine::AdjustmentStudyConfig* out, std::string* error);
@@ -24,7 +24,5 @@ void SetAnalyticTwinJet(const engine::TwinJetConfig& jet, v1::AnalyticTwinJet* o
 
 v1::Scenario FromAdjustmentStudyConfig(const engine::AdjustmentStudyConfig& config, const v1::Scenario& original);
 
-// "adjustment", or "" when no run kind is set.
-std::string RunKindOf(const v1::Scenario& scenario);
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

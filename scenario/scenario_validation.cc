@@ -1,12 +1,15 @@
-#include "server/scenario_validation.h"
+#include "scenario/scenario_validation.h"
 
-#include "server/calibration_validation.h"
-#include "server/convergence_validation.h"
-#include "server/scene_validation.h"
-#include "server/sorting_validation.h"
-#include "server/sweep_validation.h"
-#include "server/transport_validation.h"
-#include "server/validation_checker.h"
+#include "engine/adjust/sorter_geometry_2d.h"
+#include "engine/adjust/genetic_algorithm.h"
+#include "scenario/calibration_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/convergence_validation.h"
+#include "scenario/scene_validation.h"
+#include "scenario/sorting_validation.h"
+#include "scenario/sweep_validation.h"
+#include "scenario/transport_validation.h"
+#include "scenario/validation_checker.h"
 
 #include <google/protobuf/descriptor.h>
 
@@ -17,14 +20,21 @@
 #include <string>
 #include <vector>
 
-namespace sorter::server {
+namespace sorter::scenario {
 namespace {
 
 namespace pb = google::protobuf;
 
 // Defaults that other fields' ranges depend on (scenario.proto).
-constexpr double kDefaultOpeningLength = 0.0586;  // RejectContainer.opening_length, m
-constexpr uint32_t kDefaultMinGenerations = 30;   // GeneticAlgorithm.min_generations
+// The engine's defaults (RejectContainer.opening_length, m; GeneticAlgorithm.min_generations).
+double DefaultOpeningLength() {  // m, the engine's RejectContainer.opening_length
+  static const double v = engine::RejectContainerPlacement{}.opening_length;
+  return v;
+}
+uint32_t DefaultMinGenerations() {  // the engine's GeneticAlgorithm.min_generations
+  static const uint32_t v = static_cast<uint32_t>(engine::GaConfig{}.min_generations);
+  return v;
+}
 
 constexpr int kMaxRepresentatives = 100;
 constexpr int kMaxVelocityPoints = 100;
@@ -78,6 +88,8 @@ void CheckJet(Checker& c, const std::string& p, const v1::JetField& jet, const v
       c.Fail(Field(p, "grid_file"), "only sorting runs (and sweeps of them) use a grid field");
     } else if (jet.grid_file().size() > 4096) {
       c.Fail(Field(p, "grid_file"), "at most 4096 characters");
+    } else {
+      c.AssetPath(Field(p, "grid_file"), jet.grid_file());
     }
   }
   if (!jet.has_analytic_twin_jet()) return;  // no source: the default analytic jet
@@ -202,7 +214,7 @@ void CheckAdjustment(Checker& c, const std::string& p, const v1::AdjustmentRun& 
     bool min_ok = true;
     if (ga.has_min_generations()) min_ok = c.Int(Field(gp, "min_generations"), ga.min_generations(), 1, 10000);
     if (ga.has_max_generations()) {
-      const uint32_t lo = min_ok && ga.has_min_generations() ? ga.min_generations() : kDefaultMinGenerations;
+      const uint32_t lo = min_ok && ga.has_min_generations() ? ga.min_generations() : DefaultMinGenerations();
       c.Int(Field(gp, "max_generations"), ga.max_generations(), lo, 10000, "min_generations");
     }
     if (ga.has_stall_generations()) c.Int(Field(gp, "stall_generations"), ga.stall_generations(), 1, 10000);
@@ -225,7 +237,7 @@ void CheckAdjustment(Checker& c, const std::string& p, const v1::AdjustmentRun& 
   if (a.has_opening_margin()) {
     // [0, l_c/2): the margin is taken off both ends of the reject opening.
     const v1::RejectContainer& rc = scenario.sorter().reject_container();
-    double lc = kDefaultOpeningLength;
+    double lc = DefaultOpeningLength();
     if (rc.has_opening_length() && OC(0, 1).Contains(rc.opening_length())) lc = rc.opening_length();
     Interval iv = CO(0, lc / 2);
     c.Real(Field(p, "opening_margin"), a.opening_margin(), iv, "m (below reject_container.opening_length / 2)");
@@ -312,8 +324,7 @@ void CheckScenario(Checker& c, const std::string& p, const v1::Scenario& s) {
     case v1::Scenario::kCalibration: CheckCalibrationRun(c, Field(p, "calibration"), s.calibration(), s); break;
     case v1::Scenario::kConvergence: CheckConvergence(c, Field(p, "convergence"), s.convergence(), s); break;
     case v1::Scenario::RUN_NOT_SET:
-      c.Fail(Field(p, "run"), "required; supported kinds: adjustment, transport, scene, sorting, sweep, static_repose, "
-                              "rotating_drum, plate_impact, calibration, convergence");
+      c.Fail(Field(p, "run"), "required; supported kinds: " + RunKindNames());
       break;
   }
 }
@@ -330,31 +341,14 @@ void CheckSpec(Checker& c, const v1::JobSpec& spec) {
 
 }  // namespace
 
-std::string RunKindOf(const v1::Scenario& scenario) {
-  switch (scenario.run_case()) {
-    case v1::Scenario::kAdjustment: return "adjustment";
-    case v1::Scenario::kTransport: return "transport";
-    case v1::Scenario::kScene: return "scene";
-    case v1::Scenario::kSortingRun: return "sorting";
-    case v1::Scenario::kSweep: return "sweep";
-    case v1::Scenario::kStaticRepose: return "static_repose";
-    case v1::Scenario::kRotatingDrum: return "rotating_drum";
-    case v1::Scenario::kPlateImpact: return "plate_impact";
-    case v1::Scenario::kCalibration: return "calibration";
-    case v1::Scenario::kConvergence: return "convergence";
-    case v1::Scenario::RUN_NOT_SET: return "";
-  }
-  return "";
-}
-
-Status ValidateJobSpec(const v1::JobSpec& spec) {
-  Checker c;
+Status ValidateJobSpec(const v1::JobSpec& spec, const AssetPolicy& assets) {
+  Checker c(assets);
   CheckSpec(c, spec);
   return c.Result();
 }
 
-Status ValidateCreateJobRequest(const v1::CreateJobRequest& request) {
-  Checker c;
+Status ValidateCreateJobRequest(const v1::CreateJobRequest& request, const AssetPolicy& assets) {
+  Checker c(assets);
   if (!request.has_spec()) {
     c.Fail("spec", "required");
   } else {
@@ -364,4 +358,4 @@ Status ValidateCreateJobRequest(const v1::CreateJobRequest& request) {
   return c.Result();
 }
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

@@ -23,9 +23,10 @@
 
 #include "sorter/v1/scenario.pb.h"
 #include "sorter/v1/sorter_service.pb.h"
+#include "scenario/asset_policy.h"
 #include "storage/status.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 
 // Limits shared with GetCapabilities.
 inline constexpr int kMaxMaterials = 16;
@@ -33,21 +34,11 @@ inline constexpr int kMaxBeltVelocities = 200;
 inline constexpr int kMaxPopulation = 10000;
 inline constexpr int kMaxReportedViolations = 20;
 
-// The run kinds this server accepts, in Capabilities order.
-inline constexpr const char* kSupportedRunKinds[] = {"adjustment",    "transport",     "scene",
-                                                     "sorting",       "sweep",         "static_repose",
-                                                     "rotating_drum", "plate_impact",  "calibration",
-                                                     "convergence"};
-
-// The run kind named by the scenario's `run` oneof ("adjustment", "transport", "scene",
-// "sorting" for `sorting_run`, "sweep", "static_repose", "rotating_drum", "plate_impact",
-// "calibration", "convergence"), or "" when unset.
-std::string RunKindOf(const v1::Scenario& scenario);
-
-// Checks a job spec; field paths start with "spec.".
-Status ValidateJobSpec(const v1::JobSpec& spec);
+// Checks a job spec; field paths start with "spec.". Server paths the scenario names
+// (meshes, fields) must pass `assets` (asset_policy.h; the default refuses every path).
+Status ValidateJobSpec(const v1::JobSpec& spec, const AssetPolicy& assets = AssetPolicy{});
 
 // ValidateJobSpec plus the request's own fields (request_id).
-Status ValidateCreateJobRequest(const v1::CreateJobRequest& request);
+Status ValidateCreateJobRequest(const v1::CreateJobRequest& request, const AssetPolicy& assets = AssetPolicy{});
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

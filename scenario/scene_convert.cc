@@ -1,4 +1,4 @@
-#include "worker/scene_convert.h"
+#include "scenario/scene_convert.h"
 
 #include <cmath>
 #include <map>
@@ -6,9 +6,9 @@
 
 #include "engine/dem/scene/scene_shapes.h"
 #include "engine/geometry/stl_reader.h"
-#include "worker/dem_settings_convert.h"
+#include "scenario/dem_settings_convert.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 namespace {
 
 namespace dem = engine::dem;
@@ -104,7 +104,8 @@ bool ToShape(const v1::SceneShape& in, const std::string& path, dem::SceneShapeC
   return true;
 }
 
-bool ToMesh(const v1::SceneMesh& in, const std::string& path, geo::TriangleMesh* out, std::string* error) {
+bool ToMesh(const v1::SceneMesh& in, const std::string& path, const AssetPolicy& assets, geo::TriangleMesh* out,
+            std::string* error) {
   geo::StlReadOptions options = geo::DefaultStlReadOptions();
   if (in.has_scale()) options.scale = in.scale();
   if (!(options.scale > 0.0) || !std::isfinite(options.scale)) {
@@ -117,10 +118,14 @@ bool ToMesh(const v1::SceneMesh& in, const std::string& path, geo::TriangleMesh*
   geo::Status s;
   std::string field;
   switch (in.source_case()) {
-    case v1::SceneMesh::kStlPath:
+    case v1::SceneMesh::kStlPath: {
       field = ".stl_path";
-      s = geo::ReadStlFile(in.stl_path(), options, wall, out);
+      std::string file;
+      if (!ResolveAssetPath(assets, path + field, in.stl_path(), &file, error)) return false;
+      if (!assets.load) return true;  // checked, not read (the server's cost estimate)
+      s = geo::ReadStlFile(file, options, wall, out);
       break;
+    }
     case v1::SceneMesh::kStlText:
       field = ".stl_text";
       s = geo::ParseStl(in.stl_text(), path + field, options, wall, out);
@@ -139,7 +144,8 @@ bool ToMesh(const v1::SceneMesh& in, const std::string& path, geo::TriangleMesh*
 
 }  // namespace
 
-bool ToSceneRunConfig(const v1::Scenario& scenario, dem::SceneRunConfig* out, std::string* error) {
+bool ToSceneRunConfig(const v1::Scenario& scenario, dem::SceneRunConfig* out, std::string* error,
+                      const AssetPolicy& assets) {
   if (scenario.run_case() != v1::Scenario::kScene) {
     *error = "scenario.run: not a scene run";
     return false;
@@ -221,7 +227,7 @@ bool ToSceneRunConfig(const v1::Scenario& scenario, dem::SceneRunConfig* out, st
   }
   for (int i = 0; i < in.meshes_size(); ++i) {
     geo::TriangleMesh mesh;
-    if (!ToMesh(in.meshes(i), At(p + ".meshes", i), &mesh, error)) return false;
+    if (!ToMesh(in.meshes(i), At(p + ".meshes", i), assets, &mesh, error)) return false;
     c.meshes.push_back(std::move(mesh));
   }
   const v1::SceneOutputs& o = in.outputs();
@@ -249,4 +255,4 @@ v1::Scenario FromSceneRunConfig(const dem::SceneRunConfig& c, const v1::Scenario
   return out;
 }
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

@@ -1,18 +1,22 @@
-#include "server/scene_validation.h"
+#include "scenario/scene_validation.h"
 
 #include <cmath>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "engine/dem/transport/dem_settings.h"
 #include "engine/dem/contact/material_pairs.h"
-#include "server/dem_settings_validation.h"
-#include "server/transport_validation.h"
+#include "scenario/dem_settings_validation.h"
+#include "scenario/transport_validation.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 namespace {
 
-constexpr double kDefaultTimeStep = 1e-5;  // s, dem.proto
+double DefaultTimeStep() {  // s, the engine's default
+  static const double v = engine::dem::DemSettings{}.time_step;
+  return v;
+}
 
 bool IsShapeName(const std::string& s) {
   if (s.empty() || s.size() > 64) return false;
@@ -108,7 +112,11 @@ void CheckMesh(Checker& c, const std::string& p, const v1::SceneMesh& m, std::se
   CheckWall(c, Field(p, "wall"), m.wall(), walls);
   switch (m.source_case()) {
     case v1::SceneMesh::kStlPath:
-      if (m.stl_path().empty() || m.stl_path().size() > 4096) c.Fail(Field(p, "stl_path"), "must be 1..4096 characters");
+      if (m.stl_path().empty() || m.stl_path().size() > 4096) {
+        c.Fail(Field(p, "stl_path"), "must be 1..4096 characters");
+      } else {
+        c.AssetPath(Field(p, "stl_path"), m.stl_path());
+      }
       break;
     case v1::SceneMesh::kStlText:
       if (m.stl_text().size() > kMaxStlTextBytes) {
@@ -149,7 +157,7 @@ void CheckPairs(Checker& c, const std::string& p, const v1::DemSettings& dem, co
 void CheckScene(Checker& c, const std::string& p, const v1::SceneRun& s, const v1::Scenario& /*scenario*/) {
   CheckDemSettings(c, Field(p, "dem"), s.dem());
   if (s.has_gravity()) CheckVector(c, Field(p, "gravity"), s.gravity(), 100, "m/s^2");
-  const double dt = s.dem().has_time_step() ? s.dem().time_step() : kDefaultTimeStep;
+  const double dt = s.dem().has_time_step() ? s.dem().time_step() : DefaultTimeStep();
   bool duration_ok = false;
   if (!s.has_duration()) {
     c.Fail(Field(p, "duration"), "required");
@@ -223,7 +231,7 @@ void CheckScene(Checker& c, const std::string& p, const v1::SceneRun& s, const v
   if (duration_ok) {
     const v1::SceneOutputs& o = s.outputs();
     const std::string op = Field(p, "outputs");
-    const double lo = std::isfinite(dt) && dt > 0 ? dt : kDefaultTimeStep;
+    const double lo = std::isfinite(dt) && dt > 0 ? dt : DefaultTimeStep();
     if (o.has_sample_interval() &&
         c.Real(Field(op, "sample_interval"), o.sample_interval(), {lo, true, s.duration(), true, "dem.time_step"}, "s") &&
         s.duration() / o.sample_interval() > kMaxSceneRows) {
@@ -239,4 +247,4 @@ void CheckScene(Checker& c, const std::string& p, const v1::SceneRun& s, const v
   }
 }
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

@@ -11,10 +11,10 @@
 
 #include <string>
 
-#include "server/validation_checker.h"
+#include "scenario/validation_checker.h"
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 
 inline constexpr int kMaxSceneShapes = 256;
 inline constexpr int kMaxSceneParticles = 20000;  // placement checks overlaps pairwise
@@ -26,4 +26,4 @@ inline constexpr size_t kMaxStlTextBytes = 4u << 20;
 
 void CheckScene(Checker& c, const std::string& path, const v1::SceneRun& run, const v1::Scenario& scenario);
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

@@ -1,4 +1,4 @@
-#include "worker/sorting_convert.h"
+#include "scenario/sorting_convert.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,16 +7,19 @@
 #include "engine/fluid/grid_field.h"
 #include "engine/sorting/run/sorting_setup.h"
 #include "storage/grid_field_file.h"
-#include "worker/dem_settings_convert.h"
-#include "worker/scenario_convert.h"
-#include "worker/transport_convert.h"
+#include "scenario/dem_settings_convert.h"
+#include "scenario/scenario_convert.h"
+#include "scenario/transport_convert.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 namespace {
 
 // The grid field of Scenario.jet.grid_file, read on this (the worker's) host.
-bool LoadGridField(const std::string& path, std::shared_ptr<const engine::fluid::SingleNozzleField>* out,
-                   std::string* error) {
+bool LoadGridField(const std::string& given, const AssetPolicy& assets,
+                   std::shared_ptr<const engine::fluid::SingleNozzleField>* out, std::string* error) {
+  std::string path;
+  if (!ResolveAssetPath(assets, "jet.grid_file", given, &path, error)) return false;
+  if (!assets.load) return true;  // checked, not read (the server's cost estimate)
   storage::GridFieldRecord record;
   if (Status st = storage::ReadGridFieldFile(path, &record); !st.ok()) {
     *error = "jet.grid_file: " + st.ToString();
@@ -25,7 +28,7 @@ bool LoadGridField(const std::string& path, std::shared_ptr<const engine::fluid:
   engine::fluid::GridFieldData data{std::move(record.x), std::move(record.y), std::move(record.z), std::move(record.u)};
   std::shared_ptr<const engine::fluid::GridField> field;
   if (engine::EngineError e = engine::fluid::GridField::Create(std::move(data), &field); !e.ok()) {
-    *error = "jet.grid_file (" + path + "): " + e.message;
+    *error = "jet.grid_file (" + given + "): " + e.message;
     return false;
   }
   *out = std::move(field);
@@ -100,7 +103,8 @@ double BallisticAcceptX(double belt_velocity, double accept_z, double gravity) {
   return belt_velocity * std::sqrt(2.0 * std::fabs(accept_z) / gravity);
 }
 
-bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::string* error) {
+bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::string* error,
+                        const AssetPolicy& assets) {
   if (s.run_case() != v1::Scenario::kSortingRun) {
     *error = "scenario.run: not a `sorting` scenario (sorting_run)";
     return false;
@@ -218,7 +222,7 @@ bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::s
   c.recheck_sample = static_cast<int>(SORTER_OR(r, recheck_sample, static_cast<uint32_t>(c.recheck_sample)));
   // A run that can never fire a valve never reads its air field (PHYSICS.md §7), so a
   // large imported grid costs it nothing.
-  if (!s.jet().grid_file().empty() && es::SortingRunCanFire(c) && !LoadGridField(s.jet().grid_file(), &c.field, error))
+  if (!s.jet().grid_file().empty() && es::SortingRunCanFire(c) && !LoadGridField(s.jet().grid_file(), assets, &c.field, error))
     return false;
   *out = std::move(c);
   return true;
@@ -327,4 +331,4 @@ v1::Scenario FromSortingRunConfig(const es::SortingRunConfig& c, const v1::Scena
   return s;
 }
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

@@ -23,12 +23,14 @@
 // refused again with a message naming the field when it cannot be mapped at all.
 #pragma once
 
+#include "scenario/asset_policy.h"
+
 #include <string>
 
 #include "engine/sorting/run/sorting_config.h"
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 
 inline constexpr double kWarmupActivationX = 0.03;         // m (the engine tests' initial x_A)
 inline constexpr double kWarmupActivationDuration = 5e-3;  // s (about the seed's optimised 4.4 ms)
@@ -37,10 +39,13 @@ inline constexpr double kWarmupActivationDuration = 5e-3;  // s (about the seed'
 double BallisticAcceptX(double belt_velocity, double accept_z, double gravity);
 
 // threads = 0 stays 0 (the caller picks the worker's cores).
-bool ToSortingRunConfig(const v1::Scenario& scenario, engine::sorting::SortingRunConfig* out, std::string* error);
+// The grid field (jet.grid_file) is resolved and read under `assets` (asset_policy.h: the
+// default refuses every path; sorter-sim passes LocalFiles()).
+bool ToSortingRunConfig(const v1::Scenario& scenario, engine::sorting::SortingRunConfig* out, std::string* error,
+                        const AssetPolicy& assets = AssetPolicy{});
 
 // The scenario that describes `config` completely. `original` supplies what the config
 // does not carry (name, description, material records, the feeds' clump library names).
 v1::Scenario FromSortingRunConfig(const engine::sorting::SortingRunConfig& config, const v1::Scenario& original);
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

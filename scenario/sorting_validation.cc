@@ -1,4 +1,4 @@
-#include "server/sorting_validation.h"
+#include "scenario/sorting_validation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 
 #include "engine/adjust/sorter_geometry_2d.h"
 #include "engine/sorting/run/sorting_config.h"
-#include "server/transport_validation.h"
+#include "scenario/transport_validation.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 namespace {
 
 // The engine's config is the single source of defaults (header-only use).
@@ -413,4 +413,4 @@ void CheckSortingRun(Checker& c, const std::string& p, const v1::SortingRun& run
   CheckNozzleBar(c, sp, g, a, reject_ok ? &reject : nullptr);
 }
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

@@ -15,10 +15,10 @@
 
 #include <string>
 
-#include "server/validation_checker.h"
+#include "scenario/validation_checker.h"
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 
 inline constexpr int kMaxSortingParticles = 10000;
 // m: the belt as a solid for the geometry rules, x in [-belt length, 0], z in [-0.01, 0]
@@ -40,4 +40,4 @@ int BuiltinClumpTemplateCountForValidation(const std::string& library);
 // fields (sorter, sorting, materials) are named under what precedes its last '.'.
 void CheckSortingRun(Checker& c, const std::string& path, const v1::SortingRun& run, const v1::Scenario& scenario);
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

@@ -1,10 +1,10 @@
-#include "server/sweep_expansion.h"
+#include "scenario/sweep_expansion.h"
 
 #include <cctype>
 #include <cstdio>
 #include <limits>
 
-namespace sorter::server {
+namespace sorter::scenario {
 namespace {
 
 constexpr uint64_t kGoldenGamma = 0x9E3779B97F4A7C15ull;
@@ -140,4 +140,4 @@ std::string DescribeSweepPoint(const SweepPoint& point) {
   return s + SortingModelRowName(point.model) + ", " + ValveModeRowName(point.valve_mode);
 }
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

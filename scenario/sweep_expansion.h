@@ -27,7 +27,7 @@
 
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 
 // Defaults of SortingRun (sorting.proto) and of the engine's sorting settings, as the
 // points report them when an axis is empty and the base leaves the field unset.
@@ -80,4 +80,4 @@ std::string ValveModeRowName(v1::ValveMode mode);
 // mixture is left out when the axis is empty.
 std::string DescribeSweepPoint(const SweepPoint& point);
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

@@ -1,10 +1,10 @@
-#include "server/sweep_validation.h"
+#include "scenario/sweep_validation.h"
 
 #include <set>
 
-#include "server/scenario_validation.h"
+#include "scenario/scenario_validation.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 namespace {
 
 constexpr size_t kMaxMixtureLabelChars = 64;
@@ -122,4 +122,4 @@ Status ExpandSweepJob(const v1::JobSpec& spec, int max_points, std::vector<Sweep
   return Status::Ok();
 }
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

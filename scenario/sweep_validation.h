@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "server/sweep_expansion.h"
-#include "server/validation_checker.h"
+#include "scenario/sweep_expansion.h"
+#include "scenario/validation_checker.h"
 #include "sorter/v1/job.pb.h"
 #include "sorter/v1/scenario.pb.h"
 #include "storage/status.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 
 inline constexpr int kMaxSweepAxisValues = 1000;   // per axis
 inline constexpr int kDefaultMaxSweepPoints = 500;  // sorterd --max-sweep-points
@@ -43,4 +43,4 @@ struct SweepChild {
 // many points fail).
 Status ExpandSweepJob(const v1::JobSpec& spec, int max_points, std::vector<SweepChild>* children);
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

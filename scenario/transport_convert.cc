@@ -1,9 +1,9 @@
-#include "worker/transport_convert.h"
+#include "scenario/transport_convert.h"
 
 #include "engine/dem/transport/builtin_clump_libraries.h"
-#include "worker/dem_settings_convert.h"
+#include "scenario/dem_settings_convert.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 namespace {
 
 #define SORTER_OR(msg, field, fallback) ((msg).has_##field() ? (msg).field() : (fallback))
@@ -162,4 +162,4 @@ v1::Scenario FromTransportStudyConfig(const engine::dem::TransportStudyConfig& c
   return s;
 }
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

@@ -13,7 +13,7 @@
 #include "engine/dem/transport/transport_study.h"
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::worker {
+namespace sorter::scenario {
 
 // Feed defaults (transport.proto): no feed entries = every scenario material in equal
 // mass shares; clump_library = the material's name; pair_code by library ("B" for brick,
@@ -55,4 +55,4 @@ bool ToTransportStudyConfig(const v1::Scenario& scenario, engine::dem::Transport
 // does not carry (name, description, the other sorter parts, the material records).
 v1::Scenario FromTransportStudyConfig(const engine::dem::TransportStudyConfig& config, const v1::Scenario& original);
 
-}  // namespace sorter::worker
+}  // namespace sorter::scenario

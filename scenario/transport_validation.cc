@@ -1,4 +1,4 @@
-#include "server/transport_validation.h"
+#include "scenario/transport_validation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@
 
 #include "engine/dem/contact/material_pairs.h"
 #include "engine/dem/transport/transport_study.h"
-#include "server/dem_settings_validation.h"
+#include "scenario/dem_settings_validation.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 namespace {
 
 // The engine's structs are the single source of defaults (header-only use: the server
@@ -295,4 +295,4 @@ void CheckTransport(Checker& c, const std::string& p, const v1::TransportRun& ru
   }
 }
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

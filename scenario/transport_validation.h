@@ -4,10 +4,10 @@
 #include <string>
 #include <vector>
 
-#include "server/validation_checker.h"
+#include "scenario/validation_checker.h"
 #include "sorter/v1/scenario.pb.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 
 // Limits of a transport study (also the sizes in transport.proto).
 inline constexpr int kMaxTransportBeltVelocities = 50;
@@ -31,4 +31,4 @@ void CheckChute(Checker& c, const std::string& sorter_path, const v1::Sorter& so
 // `path` is the path of the TransportRun, "<scenario path>.transport".
 void CheckTransport(Checker& c, const std::string& path, const v1::TransportRun& run, const v1::Scenario& scenario);
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

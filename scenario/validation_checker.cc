@@ -1,11 +1,11 @@
-#include "server/validation_checker.h"
+#include "scenario/validation_checker.h"
 
 #include <charconv>
 #include <cmath>
 
-#include "server/scenario_validation.h"
+#include "scenario/scenario_validation.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 namespace {
 
 // UTF-8 code points (proto3 strings are valid UTF-8 once parsed): "characters" in the
@@ -109,4 +109,14 @@ bool IsMaterialName(const std::string& s) {
   return true;
 }
 
-}  // namespace sorter::server
+void Checker::AssetPath(const std::string& path, const std::string& given) {
+  std::string resolved, error;
+  if (ResolveAssetPath(assets_, path, given, &resolved, &error)) return;
+  if (static_cast<int>(errors_.size()) < kMaxReportedViolations) {
+    errors_.push_back(error);  // already "path: rule"
+  } else {
+    ++dropped_;
+  }
+}
+
+}  // namespace sorter::scenario

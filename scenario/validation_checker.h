@@ -9,9 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "scenario/asset_policy.h"
 #include "storage/status.h"
 
-namespace sorter::server {
+namespace sorter::scenario {
 
 // Shortest round-trip text of a double, in the notation a person would write:
 // "0.0293", "2000000", "1e-07", "nan", "-inf".
@@ -44,6 +45,9 @@ inline std::string Index(const std::string& path, int i) { return path + "[" + s
 // Collects violations; one per field at most (the first rule a field breaks).
 class Checker {
  public:
+  Checker() = default;
+  explicit Checker(const AssetPolicy& assets) : assets_(assets) {}
+
   void Fail(const std::string& path, const std::string& what);
   // Returns whether v is in the interval, so callers can skip dependent checks.
   bool Real(const std::string& path, double v, const Interval& iv, const char* unit);
@@ -54,9 +58,13 @@ class Checker {
   // Returns whether the elements should be checked.
   bool MaxSize(const std::string& path, int size, int max, const char* noun);
   void Text(const std::string& path, const std::string& s, size_t max_chars);
+  // A server path the scenario names (a mesh, a field): checked against the caller's
+  // asset policy (asset_policy.h) without reading the file.
+  void AssetPath(const std::string& path, const std::string& given);
   Status Result() const;
 
  private:
+  AssetPolicy assets_;
   std::vector<std::string> errors_;
   int dropped_ = 0;
 };
@@ -64,4 +72,4 @@ class Checker {
 // [A-Za-z0-9_-]{1,64}.
 bool IsMaterialName(const std::string& s);
 
-}  // namespace sorter::server
+}  // namespace sorter::scenario

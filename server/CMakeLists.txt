@@ -5,19 +5,9 @@ add_library(sorter_server_lib STATIC
   tenant.cc
   auth_config.cc
   job_quotas.cc
-  validation_checker.cc
-  scenario_validation.cc
-  dem_settings_validation.cc
-  transport_validation.cc
-  sorting_validation.cc
   activation_paging.cc
-  sweep_validation.cc
-  sweep_expansion.cc
   sweep_aggregation.cc
   sweep_jobs.cc
-  scene_validation.cc
-  calibration_validation.cc
-  convergence_validation.cc
   job_convert.cc
   job_events.cc
   sorter_service.cc
@@ -28,18 +18,15 @@ add_library(sorter_server_lib STATIC
   server_setup.cc)
 target_include_directories(sorter_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_server_lib
-  PUBLIC sorter_proto grpc_health_proto sorter_storage sorter_result_tables sorter_snapshot_file sorter_dem_contact
+  PUBLIC sorter_proto grpc_health_proto sorter_storage sorter_result_tables sorter_snapshot_file sorter_scenario
          gRPC::grpc++ gRPC::grpc++_reflection Threads::Threads)
 # Auth (tenant.h, auth_config.h): token hashes are SHA-256 from OpenSSL's libcrypto.
 find_package(OpenSSL REQUIRED)
 target_link_libraries(sorter_server_lib PUBLIC OpenSSL::Crypto sorter_rpc_client sorter_structured_log)
-# The sorting run kind: its geometry rules use the engine's 2D sorter shapes
-# (engine/adjust/sorter_geometry_2d.h; sorter_engine links Eigen and OpenMP only), and
-# ListActivations pages the nozzle log of result files.
-target_link_libraries(sorter_server_lib PUBLIC sorter_engine sorter_nozzle_log_file)
-# The calibration kinds refuse drum speeds past centrifuging with the engine's formula
-# (CriticalDrumSpeedRpm) and take their defaults from the engine's config structs.
-target_link_libraries(sorter_server_lib PUBLIC sorter_dem_calibration)
+# ListActivations pages the nozzle log of result files. Validation, the cost estimate and
+# the run kinds come from the scenario compiler (scenario/CMakeLists.txt), which links only
+# the engine's config-level code into sorterd (no DEM solver: scripts/check_server_links.sh).
+target_link_libraries(sorter_server_lib PUBLIC sorter_nozzle_log_file)
 # Checkpoints of running jobs (checkpoint_service.h, docs/checkpoints.md).
 target_sources(sorter_server_lib PRIVATE checkpoint_service.cc)
 target_link_libraries(sorter_server_lib PUBLIC sorter_checkpoint_file)

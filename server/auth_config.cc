@@ -40,11 +40,32 @@ Status CheckQuotaValues(const std::string& p, const v1::TenantQuotas& q) {
                           non_negative("max_running_jobs", static_cast<double>(q.max_running_jobs())),
                           non_negative("max_particles", static_cast<double>(q.max_particles())),
                           non_negative("max_simulated_time", q.max_simulated_time()),
-                          non_negative("max_sweep_points", static_cast<double>(q.max_sweep_points()))}) {
+                          non_negative("max_sweep_points", static_cast<double>(q.max_sweep_points())),
+                          non_negative("max_job_sphere_steps", q.max_job_sphere_steps()),
+                          non_negative("max_job_flight_steps", q.max_job_flight_steps()),
+                          non_negative("max_job_simulated_seconds", q.max_job_simulated_seconds()),
+                          non_negative("max_job_peak_particles", static_cast<double>(q.max_job_peak_particles())),
+                          non_negative("max_job_output_bytes", static_cast<double>(q.max_job_output_bytes()))}) {
     if (!s.ok()) return s;
   }
-  if (!(q.max_simulated_time() <= 1e12)) {
-    return Status::InvalidArgument(p + ".quotas.max_simulated_time: must be finite, in s");
+  const std::pair<const char*, double> finite[] = {{"max_simulated_time", q.max_simulated_time()},
+                                                   {"max_job_sphere_steps", q.max_job_sphere_steps()},
+                                                   {"max_job_flight_steps", q.max_job_flight_steps()},
+                                                   {"max_job_simulated_seconds", q.max_job_simulated_seconds()}};
+  for (const auto& [field, v] : finite) {
+    if (!(v <= 1e30)) return Status::InvalidArgument(p + ".quotas." + field + ": must be finite");
+  }
+  return Status::Ok();
+}
+
+// The tokens shipped as placeholders (docker/k8s/secret.yaml) are public: a config that
+// accepts one would let anyone in. Refused by hash, naming the file that ships it.
+Status CheckNotPlaceholder(const std::string& field, const std::string& hash) {
+  for (const char* placeholder : {"placeholder-worker-token-replace-me", "placeholder-nightly-token-replace-me"}) {
+    if (hash == Sha256Hex(placeholder)) {
+      return Status::InvalidArgument(field + ": is the hash of the public placeholder token \"" + placeholder +
+                                     "\" of docker/k8s/secret.yaml; make real tokens (docker/make-dev-secrets.sh)");
+    }
   }
   return Status::Ok();
 }
@@ -106,6 +127,7 @@ Status AuthConfig::FromProto(const v1::AuthConfig& config, std::unique_ptr<AuthC
     for (int j = 0; j < t.token_sha256_size(); ++j) {
       const std::string f = p + ".token_sha256[" + std::to_string(j) + "]";
       if (!IsSha256Hex(t.token_sha256(j))) return Status::InvalidArgument(f + kHashRule);
+      if (Status s = CheckNotPlaceholder(f, t.token_sha256(j)); !s.ok()) return s;
       if (!result->tenant_by_hash_.emplace(t.token_sha256(j), i).second) {
         return Status::InvalidArgument(f + ": the same token hash is given twice");
       }
@@ -117,6 +139,7 @@ Status AuthConfig::FromProto(const v1::AuthConfig& config, std::unique_ptr<AuthC
     const std::string p = "workers[" + std::to_string(i) + "]";
     if (!IsPlainName(w.name())) return Status::InvalidArgument(p + ".name" + kNameRule);
     if (!IsSha256Hex(w.token_sha256())) return Status::InvalidArgument(p + ".token_sha256" + kHashRule);
+    if (Status s = CheckNotPlaceholder(p + ".token_sha256", w.token_sha256()); !s.ok()) return s;
     // One token, one role: a tenant token that also leased jobs would read every tenant's.
     if (result->tenant_by_hash_.count(w.token_sha256()) > 0) {
       return Status::InvalidArgument(p + ".token_sha256: is also a tenant's token; worker tokens must differ");

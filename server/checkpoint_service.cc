@@ -105,7 +105,9 @@ grpc::Status CheckpointServiceImpl::UploadCheckpoint(grpc::ServerContext* ctx,
     return Invalid("upload ended after " + std::to_string(state.size()) + " of the announced " +
                    std::to_string(h.size()) + " bytes");
   }
-  if (h.checksum() != 0 && storage::CheckpointChecksum(state) != h.checksum()) {
+  // Required: a zero would have skipped the check (a state whose FNV-1a is 0 is a 2^-64 case).
+  if (h.checksum() == 0) return Invalid("checksum: required (FNV-1a 64 of the state bytes)");
+  if (storage::CheckpointChecksum(state) != h.checksum()) {
     return grpc::Status(grpc::StatusCode::DATA_LOSS, "the checkpoint's checksum does not match its bytes");
   }
 

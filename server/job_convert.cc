@@ -13,9 +13,12 @@
 #include "server/auth_config.h"
 #include "server/grpc_status.h"
 #include "server/metrics.h"
-#include "server/scenario_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/scenario_validation.h"
 
 namespace sorter::server {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 using google::protobuf::util::TimeUtil;
@@ -193,9 +196,7 @@ Status ParseJobFilter(const std::string& filter, JobFilter* out) {
       have_kind = true;
       std::string kind(value);
       for (char& c : kind) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      bool known = false;
-      for (const char* k : kSupportedRunKinds) known = known || kind == k;
-      if (!known) return BadFilter("unknown run kind \"" + std::string(value.substr(0, 100)) + "\"");
+      if (scenario::FindRunKindByName(kind) == nullptr) return BadFilter("unknown run kind \"" + std::string(value.substr(0, 100)) + "\"");
       out->kind = kind;
     } else {
       return BadFilter("unknown key \"" + std::string(Trim(clause.substr(0, eq)).substr(0, 100)) + "\"");

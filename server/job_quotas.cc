@@ -3,45 +3,19 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
 
-#include "engine/sorting/run/sorting_config.h"
-#include "server/sweep_expansion.h"
-#include "server/validation_checker.h"
+#include "scenario/sweep_expansion.h"
+#include "scenario/validation_checker.h"
 
 namespace sorter::server {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
-
-namespace pb = google::protobuf;
-
-// The message in Scenario's `run` oneof, or null. Found by reflection so that run kinds
-// added later are measured without a change here when they use the common field names.
-const pb::Message* RunMessage(const v1::Scenario& scenario) {
-  const pb::OneofDescriptor* run = scenario.GetDescriptor()->FindOneofByName("run");
-  if (run == nullptr) return nullptr;
-  const pb::FieldDescriptor* set = scenario.GetReflection()->GetOneofFieldDescriptor(scenario, run);
-  if (set == nullptr || set->cpp_type() != pb::FieldDescriptor::CPPTYPE_MESSAGE) return nullptr;
-  return &scenario.GetReflection()->GetMessage(scenario, set);
-}
-
-void MeasureRun(const pb::Message& run, JobSize* size) {
-  const pb::Descriptor* d = run.GetDescriptor();
-  const pb::Reflection* r = run.GetReflection();
-  if (const pb::FieldDescriptor* f = d->FindFieldByName("particles"); f != nullptr && f->is_repeated()) {
-    size->particles = r->FieldSize(run, f);
-  }
-  if (const pb::FieldDescriptor* f = d->FindFieldByName("duration");
-      f != nullptr && !f->is_repeated() && f->cpp_type() == pb::FieldDescriptor::CPPTYPE_DOUBLE) {
-    if (r->HasField(run, f)) {
-      size->simulated_time = r->GetDouble(run, f);
-    } else if (d->full_name() == "sorter.v1.SortingRun") {
-      size->simulated_time = engine::sorting::SortingRunConfig{}.duration;
-    }
-  }
-}
 
 grpc::Status Exhausted(const std::string& quota, const Tenant& tenant, const std::string& limit,
                        const std::string& detail) {
@@ -49,35 +23,83 @@ grpc::Status Exhausted(const std::string& quota, const Tenant& tenant, const std
                       "quota " + quota + " of tenant " + tenant.name + ": limit " + limit + ", " + detail);
 }
 
-}  // namespace
+// One unit of the estimate against its server ceiling and tenant quota (and alias).
+struct UnitCheck {
+  const char* unit;          // for the message: "sphere-steps", "s simulated"
+  double estimate;
+  const char* ceiling_flag;  // "--max-job-sphere-steps"
+  double ceiling;
+  const char* quota;         // "max_job_sphere_steps"
+  double quota_limit;
+  const char* alias = nullptr;  // "max_particles"
+  double alias_limit = 0;
+};
 
-JobSize SizeOfJob(const v1::Scenario& scenario) {
-  JobSize size;
-  if (scenario.has_sweep()) {
-    size.sweep = true;
-    const uint64_t points = AxesOf(scenario.sweep()).Points();
-    size.points = static_cast<int64_t>(std::min<uint64_t>(points, std::numeric_limits<int64_t>::max()));
-    MeasureRun(scenario.sweep().base(), &size);
-    return size;
-  }
-  if (const pb::Message* run = RunMessage(scenario); run != nullptr) MeasureRun(*run, &size);
-  return size;
+std::string WithUnit(double v, const char* unit) { return Num(v) + " " + unit; }
+
+// An estimate to three significant digits: it is no more precise than that.
+std::string EstimateOf(const UnitCheck& u, const scenario::JobCost& cost) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", u.estimate);
+  return std::string("this job's estimate is ") + buf + " " + u.unit + " (" + cost.ToString() + ")";
 }
 
-grpc::Status CheckQuotas(const Tenant& tenant, const v1::Scenario& scenario) {
+grpc::Status CheckCeiling(const UnitCheck& u, const scenario::JobCost& cost) {
+  if (u.ceiling > 0 && u.estimate > u.ceiling) {
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        std::string("server limit ") + u.ceiling_flag + ": " + WithUnit(u.ceiling, u.unit) + ", " +
+                            EstimateOf(u, cost));
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status CheckTenantQuota(const Tenant& tenant, const UnitCheck& u, const scenario::JobCost& cost) {
+  // The smaller non-zero of the quota and its alias holds, named as the tenant wrote it.
+  const char* name = u.quota;
+  double limit = u.quota_limit;
+  if (u.alias != nullptr && u.alias_limit > 0 && (limit <= 0 || u.alias_limit < limit)) {
+    name = u.alias;
+    limit = u.alias_limit;
+  }
+  if (limit > 0 && u.estimate > limit) return Exhausted(name, tenant, WithUnit(limit, u.unit), EstimateOf(u, cost));
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
+grpc::Status CheckQuotas(const Tenant& tenant, const JobCeilings& ceilings, const scenario::JobCost& cost,
+                         const v1::Scenario& scenario) {
   const v1::TenantQuotas& q = tenant.quotas;
-  const JobSize size = SizeOfJob(scenario);
-  if (q.max_particles() > 0 && size.particles > q.max_particles()) {
-    return Exhausted("max_particles", tenant, std::to_string(q.max_particles()),
-                     "this job has " + std::to_string(size.particles) + " explicit particles");
+  // Particles first: the unit a fill mass or a feed is easiest to read in.
+  const UnitCheck checks[] = {
+      {"particles at once", static_cast<double>(cost.peak_particles), "--max-job-peak-particles",
+       static_cast<double>(ceilings.peak_particles), "max_job_peak_particles",
+       static_cast<double>(q.max_job_peak_particles()), "max_particles", static_cast<double>(q.max_particles())},
+      {"s simulated", cost.simulated_seconds, "--max-job-simulated-seconds", ceilings.simulated_seconds,
+       "max_job_simulated_seconds", q.max_job_simulated_seconds(), "max_simulated_time", q.max_simulated_time()},
+      {"sphere-steps", cost.sphere_steps, "--max-job-sphere-steps", ceilings.sphere_steps, "max_job_sphere_steps",
+       q.max_job_sphere_steps()},
+      {"flight steps", cost.flight_steps, "--max-job-flight-steps", ceilings.flight_steps, "max_job_flight_steps",
+       q.max_job_flight_steps()},
+      {"bytes of output", static_cast<double>(cost.output_bytes), "--max-job-output-bytes",
+       static_cast<double>(ceilings.output_bytes), "max_job_output_bytes",
+       static_cast<double>(q.max_job_output_bytes())},
+  };
+
+  // The tenant's own quotas first (the limit it can do something about), then the
+  // server's ceilings, which hold for every tenant.
+  for (const UnitCheck& u : checks) {
+    if (grpc::Status s = CheckTenantQuota(tenant, u, cost); !s.ok()) return s;
   }
-  if (q.max_simulated_time() > 0 && size.simulated_time > q.max_simulated_time()) {
-    return Exhausted("max_simulated_time", tenant, Num(q.max_simulated_time()) + " s",
-                     "this job simulates " + Num(size.simulated_time) + " s");
+  for (const UnitCheck& u : checks) {
+    if (grpc::Status s = CheckCeiling(u, cost); !s.ok()) return s;
   }
-  if (q.max_sweep_points() > 0 && size.sweep && size.points > q.max_sweep_points()) {
-    return Exhausted("max_sweep_points", tenant, std::to_string(q.max_sweep_points()),
-                     "this sweep has " + std::to_string(size.points) + " points");
+  if (scenario.has_sweep() && q.max_sweep_points() > 0) {
+    const uint64_t points = scenario::AxesOf(scenario.sweep()).Points();
+    if (points > static_cast<uint64_t>(q.max_sweep_points())) {
+      return Exhausted("max_sweep_points", tenant, std::to_string(q.max_sweep_points()),
+                       "this sweep has " + std::to_string(points) + " points");
+    }
   }
   return grpc::Status::OK;
 }

@@ -4,11 +4,13 @@
 // 2, in use 2, this job needs 1 more".
 //
 // Where each quota holds:
-//  - particles, simulated time, sweep points: CheckQuotas, from the request alone, before
-//    anything touches the store. Measured is what is cheaply known before any run:
-//    explicit particles of the run (scene particles, sorting particles; a sweep's base;
-//    particles fed at run time by a mass flow are not counted) and the run's `duration`
-//    (a sorting run's default when unset; kinds without a duration field have none).
+//  - the cost units (sphere-steps, flight steps, simulated seconds, peak particles,
+//    output bytes; scenario/job_cost.h) and sweep points: CheckQuotas, from the request's
+//    cost estimate alone, before anything touches the store. Each tenant quota of these
+//    units has a server-wide twin (JobCeilings, sorterd --max-job-*), which holds for every
+//    tenant, authenticated or not. The old names max_particles and max_simulated_time are
+//    aliases of max_job_peak_particles and max_job_simulated_seconds: the smaller non-zero
+//    limit holds, and the refusal names the field that set it.
 //  - queued jobs: inside the job store, in the transaction that inserts the job
 //    (storage::NewJob::max_queued_jobs), so concurrent creates cannot overshoot it. Counted
 //    are the tenant's QUEUED jobs that workers can run (sweep parents are bookkeeping) plus
@@ -27,6 +29,7 @@
 #include <map>
 #include <string>
 
+#include "scenario/job_cost.h"
 #include "server/tenant.h"
 #include "sorter/v1/auth.pb.h"
 #include "sorter/v1/scenario.pb.h"
@@ -35,18 +38,24 @@
 
 namespace sorter::server {
 
-struct JobSize {
-  int64_t particles = 0;
-  double simulated_time = 0.0;  // s, 0 = not known from the request
-  int64_t points = 1;           // jobs this request queues (a sweep's grid size)
-  bool sweep = false;
+// Server-wide ceilings of one job's cost estimate (sorterd --max-job-*); 0 = none.
+// The defaults refuse what no sorter study needs (a cylinder lifted for 1e298 s, a
+// drum turning once a millennium) while leaving the seed's whole §6 sweep (about 1e12
+// sphere-steps, 1,320 s simulated) well inside; operators tighten them.
+struct JobCeilings {
+  double sphere_steps = 1e13;
+  double flight_steps = 1e12;
+  double simulated_seconds = 1e5;
+  int64_t peak_particles = 1'000'000;
+  int64_t output_bytes = int64_t{64} << 30;
 };
 
-JobSize SizeOfJob(const v1::Scenario& scenario);
-
-// OK, or RESOURCE_EXHAUSTED naming the first size quota (particles, simulated time, sweep
-// points) the job would exceed. Reads nothing: the job-count quotas hold in the store.
-grpc::Status CheckQuotas(const Tenant& tenant, const v1::Scenario& scenario);
+// OK, or RESOURCE_EXHAUSTED naming the first limit the job's estimate exceeds: a server
+// ceiling ("server limit --max-job-sphere-steps: 1e+13, this job's estimate is ...") or a
+// tenant quota ("quota max_job_sphere_steps of tenant acme: limit ..."), with the whole
+// estimate. Reads nothing: the job-count quotas hold in the store.
+grpc::Status CheckQuotas(const Tenant& tenant, const JobCeilings& ceilings, const scenario::JobCost& cost,
+                         const v1::Scenario& scenario);
 
 // The running-job limits for LeaseNext: every tenant with max_running_jobs > 0.
 storage::LeaseLimits RunningJobLimits(const v1::AuthConfig& config);

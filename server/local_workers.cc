@@ -84,6 +84,9 @@ pid_t LocalWorkers::Spawn(int index) const {
     args.push_back("--log-format");
     args.push_back(options_.log_format);
   }
+  if (!options_.asset_dir.empty()) {
+    args.insert(args.end(), {"--asset-dir", options_.asset_dir, "--max-asset-mib", std::to_string(options_.max_asset_mib)});
+  }
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -24,6 +24,8 @@ struct LocalWorkersOptions {
   int threads = 1;             // --threads of each worker
   double checkpoint_seconds = 60;  // --checkpoint-seconds of each worker (docs/checkpoints.md)
   std::string log_format;      // --log-format of each worker ("text", "json"); "" = the worker's default
+  std::string asset_dir;       // --asset-dir of each worker (sorterd's, resolved); "" = none
+  int64_t max_asset_mib = 256; // --max-asset-mib of each worker
   std::chrono::milliseconds restart_delay = std::chrono::seconds(1);  // after an unexpected exit
   std::chrono::milliseconds stop_timeout = std::chrono::seconds(5);   // SIGTERM, then SIGKILL
 };

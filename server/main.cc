@@ -84,6 +84,12 @@ std::string JoinHostPort(const std::string& host, int port) {
   return (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
 }
 
+// Only this host can reach a listener on one of these.
+bool IsLoopbackHost(const std::string& host) {
+  return host == "localhost" || host == "::1" || host == "[::1]" || host.rfind("127.", 0) == 0 ||
+         host.rfind("unix:", 0) == 0;
+}
+
 // Where local workers connect: loopback when sorterd listens on a wildcard or loopback
 // address, else the address it listens on.
 std::string WorkerTarget(const std::string& host, int port) {
@@ -123,7 +129,7 @@ int main(int argc, char** argv) {
   int workers = 2;
   int worker_threads = 0;
   double lease_seconds = 10;
-  int max_sweep_points = sorter::server::kDefaultMaxSweepPoints;
+  int max_sweep_points = sorter::scenario::kDefaultMaxSweepPoints;
   app.add_option("--data", data_dir, "data folder: jobs.db and results/ (created if missing)")
       ->capture_default_str();
   app.add_option("--host", host, "address to listen on")->capture_default_str();
@@ -205,6 +211,38 @@ int main(int argc, char** argv) {
   app.add_option("--log-format", log_format, "log lines on stderr: text (key=value) or json (one object a line)")
       ->capture_default_str()
       ->check(CLI::IsMember({"text", "json"}));
+  // Which server files scenarios may name, and the ceilings of every job's cost estimate
+  // (scenario/asset_policy.h, scenario/job_cost.h, server/job_quotas.h).
+  std::string asset_dir;
+  int64_t max_asset_mib = 256;
+  app.add_option("--asset-dir", asset_dir,
+                 "folder of operator meshes and fields that scenarios may name by relative path (default: none; "
+                 "every server path in a scenario is refused)");
+  app.add_option("--max-asset-mib", max_asset_mib, "largest file under --asset-dir a scenario may name, MiB")
+      ->capture_default_str()
+      ->check(CLI::Range(int64_t{1}, int64_t{1} << 20));
+  sorter::server::JobCeilings ceilings;
+  app.add_option("--max-job-sphere-steps", ceilings.sphere_steps, "ceiling of a job's DEM sphere-steps; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-job-flight-steps", ceilings.flight_steps, "ceiling of a job's 2D-model flight steps; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-job-simulated-seconds", ceilings.simulated_seconds,
+                 "ceiling of a job's simulated time, summed over its runs, s; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-job-peak-particles", ceilings.peak_particles,
+                 "ceiling of the particles alive at once in a job's run; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-job-output-bytes", ceilings.output_bytes, "ceiling of a job's expected result bytes; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  bool insecure_no_auth = false;
+  app.add_flag("--insecure-no-auth", insecure_no_auth,
+               "allow listening on a non-loopback address without --auth-config (anyone who reaches the port "
+               "may submit jobs)");
   CLI11_PARSE(app, argc, argv);
   const double start_time_seconds =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -222,6 +260,22 @@ int main(int argc, char** argv) {
     }
     std::cout << sorter::server::Sha256Hex(hash_token) << std::endl;
     return 0;
+  }
+  // Secure default (DESIGN.md §6): no listener beyond this host without authentication,
+  // unless the operator says so in as many words.
+  if (auth_config_path.empty() && !insecure_no_auth) {
+    for (const std::string& h : {host, http_host, metrics_host}) {
+      if (!h.empty() && !IsLoopbackHost(h)) {
+        return Fail("refusing to listen on " + h +
+                    " without --auth-config: give an --auth-config (sorterd --hash-token makes its hashes), listen on "
+                    "127.0.0.1, or pass --insecure-no-auth");
+      }
+    }
+  }
+  sorter::scenario::AssetPolicy assets;
+  if (!asset_dir.empty()) {
+    std::string error;
+    if (!sorter::scenario::MakeAssetFolderPolicy(asset_dir, max_asset_mib << 20, &assets, &error)) return Fail(error);
   }
   std::unique_ptr<sorter::server::AuthConfig> auth;
   if (!auth_config_path.empty()) {
@@ -298,6 +352,8 @@ int main(int argc, char** argv) {
   sorter_options.engine_version = kEngineVersion;
   sorter_options.sweeps = &sweeps;
   sorter_options.auth = auth.get();
+  sorter_options.assets = assets;
+  sorter_options.ceilings = ceilings;
   sorter::server::SorterServiceImpl sorter_service(store.get(), &events, sorter_options);
   sorter::server::WorkerServiceOptions worker_options;
   worker_options.results_dir = results.string();
@@ -401,6 +457,8 @@ int main(int argc, char** argv) {
   local_options.threads = worker_threads;
   local_options.checkpoint_seconds = worker_checkpoint_seconds;
   local_options.log_format = log_format;
+  local_options.asset_dir = assets.folder;
+  local_options.max_asset_mib = max_asset_mib;
   sorter::server::LocalWorkers local_workers(local_options);
   if (workers > 0) local_workers.Start();
 

@@ -15,11 +15,14 @@
 #include "server/job_convert.h"
 #include "server/job_quotas.h"
 #include "server/metrics.h"
-#include "server/scenario_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/scenario_validation.h"
 #include "server/tenant.h"
 #include "storage/result_tables.h"
 
 namespace sorter::server {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 constexpr int kDefaultPageSize = 50;
@@ -77,7 +80,7 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
   // nothing, and an unauthenticated caller learns nothing about its request.
   Tenant tenant;
   if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
-  if (Status s = ValidateCreateJobRequest(*req); !s.ok()) return ToGrpcStatus(s);
+  if (Status s = ValidateCreateJobRequest(*req, options_.assets); !s.ok()) return ToGrpcStatus(s);
   if (grpc::Status s = CheckMaxWallSeconds(req->spec()); !s.ok()) return s;
   ServerMetrics& metrics = ServerMetrics::Global();
   storage::JobRecord record;
@@ -86,7 +89,10 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
   // create transaction (atomically, also for two first requests racing each other), so
   // the request_id is looked up here only when a quota refuses: a separate read on every
   // create would queue behind the store's group commit and halve the create rate.
-  if (grpc::Status quota = CheckQuotas(tenant, req->spec().scenario()); !quota.ok()) {
+  // The cost of the job, from the same compilation the worker will make (scenario/job_cost.h).
+  JobCost cost;
+  if (Status s = EstimateJobCost(req->spec().scenario(), &cost); !s.ok()) return ToGrpcStatus(s);
+  if (grpc::Status quota = CheckQuotas(tenant, options_.ceilings, cost, req->spec().scenario()); !quota.ok()) {
     if (!req->request_id().empty()) {
       bool found = false;
       if (Status s = store_->GetByRequestId(tenant.name, req->request_id(), &record, &found); !s.ok()) {
@@ -117,7 +123,8 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
                 {"tenant", tenant.name},
                 {"kind", record.kind},
                 {"points", std::to_string(record.child_count)},
-                {"cached_points", std::to_string(record.progress.step_index)}});
+                {"cached_points", std::to_string(record.progress.step_index)},
+                {"cost", cost.ToString()}});
     }
     return ToGrpcStatus(ToApiJob(record, resp));
   }
@@ -143,7 +150,8 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
       rpc::Log(rpc::LogLevel::kInfo, "job_cache_hit",
                {{"job", record.id}, {"tenant", tenant.name}, {"kind", record.kind}, {"cached_from", record.cached_from}});
     } else {
-      rpc::Log(rpc::LogLevel::kInfo, "job_created", {{"job", record.id}, {"tenant", tenant.name}, {"kind", record.kind}});
+      rpc::Log(rpc::LogLevel::kInfo, "job_created",
+               {{"job", record.id}, {"tenant", tenant.name}, {"kind", record.kind}, {"cost", cost.ToString()}});
     }
   }
   return ToGrpcStatus(ToApiJob(record, resp));
@@ -316,7 +324,7 @@ grpc::Status SorterServiceImpl::GetCapabilities(grpc::ServerContext* ctx, const 
   Tenant tenant;
   if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
   resp->set_engine_version(options_.engine_version);
-  for (const char* kind : kSupportedRunKinds) resp->add_run_kinds(kind);
+  for (const scenario::RunKind& kind : scenario::kRunKinds) resp->add_run_kinds(kind.name);
   const google::protobuf::EnumDescriptor* integrators = v1::Integrator_descriptor();
   for (int i = 0; i < integrators->value_count(); ++i) {
     if (integrators->value(i)->number() != 0) resp->add_integrators(integrators->value(i)->name());

@@ -14,7 +14,9 @@
 #include <string>
 
 #include "server/auth_config.h"
+#include "scenario/asset_policy.h"
 #include "server/job_events.h"
+#include "server/job_quotas.h"
 #include "server/sweep_jobs.h"
 #include "sorter/v1/sorter_service.grpc.pb.h"
 #include "storage/job_store.h"
@@ -35,6 +37,11 @@ struct SorterServiceOptions {
   // Tenants and their tokens and quotas (server/tenant.h); must outlive the service.
   // Null: auth off, every caller is tenant "local" (a single-user local install).
   const AuthConfig* auth = nullptr;
+  // Which server files a scenario may name (sorterd --asset-dir; scenario/asset_policy.h).
+  // The default refuses every path: tenants send meshes as content.
+  scenario::AssetPolicy assets;
+  // Server-wide ceilings of every job's cost estimate (sorterd --max-job-*).
+  JobCeilings ceilings;
 };
 
 class SorterServiceImpl final : public v1::SorterService::Service {

@@ -5,6 +5,8 @@
 #include "storage/status.h"
 
 namespace sorter::server {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "server/sweep_expansion.h"
+#include "scenario/sweep_expansion.h"
 #include "sorter/v1/results.pb.h"
 #include "storage/job_store.h"
 
@@ -43,7 +43,7 @@ struct SweepAggregate {
 
 // `points` is the parent's grid (ExpandSweepPoints); each child's record.point_index
 // selects its point (a row whose index is outside the grid keeps empty point values).
-SweepAggregate AggregateSweep(const std::vector<SweepPoint>& points, const std::vector<SweepChildResult>& children,
+SweepAggregate AggregateSweep(const std::vector<scenario::SweepPoint>& points, const std::vector<SweepChildResult>& children,
                               bool cancel_requested);
 
 }  // namespace sorter::server

@@ -9,12 +9,15 @@
 #include "rpc/structured_log.h"
 #include "server/clock.h"
 #include "server/job_convert.h"
-#include "server/scenario_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/scenario_validation.h"
 #include "server/sweep_aggregation.h"
-#include "server/sweep_expansion.h"
+#include "scenario/sweep_expansion.h"
 #include "storage/result_tables.h"
 
 namespace sorter::server {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 // As SorterService: result file names come from our records but are joined to a folder.
@@ -153,6 +156,10 @@ Status SweepJobs::TryFinish(const std::string& parent_id, bool* finished) {
   storage::JobRecord parent;
   if (Status s = store_->GetById(parent_id, &parent); !s.ok()) return s;
   if (parent.child_count == 0 || storage::IsTerminal(parent.state)) return Status::Ok();
+  // Every point that ends asks; only the last one reads the children (once per sweep).
+  int64_t open = 0;
+  if (Status s = store_->CountOpenChildren(parent_id, &open); !s.ok()) return s;
+  if (open > 0) return Status::Ok();
   std::vector<storage::JobRecord> children;
   if (Status s = store_->ListChildren(parent_id, &children); !s.ok()) return s;
   for (const storage::JobRecord& child : children) {

@@ -42,7 +42,7 @@
 #include <string>
 
 #include "server/job_events.h"
-#include "server/sweep_validation.h"
+#include "scenario/sweep_validation.h"
 #include "sorter/v1/results.pb.h"
 #include "sorter/v1/sorter_service.pb.h"
 #include "storage/job_store.h"
@@ -53,7 +53,7 @@ namespace sorter::server {
 struct SweepJobsOptions {
   std::string results_dir;                  // DIR/results: the children's files and the table
   std::string engine_version = "0.1.0";     // recorded in the table's provenance
-  int max_points = kDefaultMaxSweepPoints;  // the grid limit (sorterd --max-sweep-points), >= 1
+  int max_points = scenario::kDefaultMaxSweepPoints;  // the grid limit (sorterd --max-sweep-points), >= 1
   // How a child's result file is read; tests substitute results they make up.
   std::function<Status(const std::string& path, v1::Results* out)> read_result;  // default: storage::ReadResultFile
 };

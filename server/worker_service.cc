@@ -15,12 +15,15 @@
 #include "server/grpc_status.h"
 #include "server/job_convert.h"
 #include "server/metrics.h"
-#include "server/scenario_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/scenario_validation.h"
 #include "server/tenant.h"
 #include "storage/result_tables.h"
 #include "storage/snapshot_file.h"
 
 namespace sorter::server {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 constexpr size_t kMaxProgressDetailBytes = 1000;
@@ -142,7 +145,7 @@ grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* ctx, const v1::Lea
   if (req->run_kinds_size() > 0) {
     bool can_run = false;
     for (const std::string& kind : req->run_kinds()) {
-      for (const char* known : kSupportedRunKinds) can_run = can_run || kind == known;
+      can_run = can_run || scenario::FindRunKindByName(kind) != nullptr;
     }
     if (!can_run) {
       resp->set_leased(false);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/core/run_observer.h"
+#include "scenario/asset_policy.h"
 #include "sorter/v1/results.pb.h"
 #include "sorter/v1/scenario.pb.h"
 #include "storage/status.h"
@@ -31,6 +32,9 @@ struct RunRequest {
   // and the run starts from scratch. The run checkpoints whenever the observer asks.
   std::string resume_state = {};
   RunReport* report = nullptr;  // optional
+  // Which server files the scenario may name (meshes, fields): sorter-worker's
+  // --asset-dir, or the user's own files for sorter-sim (scenario/asset_policy.h).
+  scenario::AssetPolicy assets = {};
 };
 
 // Engine errors become: invalid configuration -> InvalidArgument, numerical trouble ->

@@ -2,9 +2,11 @@
 #include "engine/adjust/adjustment_study.h"
 #include "worker/result_convert.h"
 #include "worker/run_common.h"
-#include "worker/scenario_convert.h"
+#include "scenario/scenario_convert.h"
 
 namespace sorter::worker {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 
 Status RunAdjustmentJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                         v1::Results* results) {

@@ -14,12 +14,14 @@
 #include <vector>
 
 #include "engine/dem/calibration/sample_spread.h"
-#include "worker/calibration_convert.h"
+#include "scenario/calibration_convert.h"
 #include "worker/calibration_result_convert.h"
 #include "worker/run_calibration.h"
 #include "worker/run_common.h"
 
 namespace sorter::worker {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 namespace dem = engine::dem;

@@ -7,11 +7,13 @@
 #include <thread>
 
 #include "engine/runs/convergence/convergence_run.h"
-#include "worker/convergence_convert.h"
+#include "scenario/convergence_convert.h"
 #include "worker/convergence_result_convert.h"
 #include "worker/run_common.h"
 
 namespace sorter::worker {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 
 Status RunConvergenceJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                          v1::Results* results) {

@@ -15,11 +15,13 @@
 #include "engine/dem/scene/scene_run.h"
 #include "storage/snapshot_file.h"
 #include "worker/run_common.h"
-#include "worker/scene_convert.h"
+#include "scenario/scene_convert.h"
 #include "worker/scene_result_convert.h"
 #include "worker/snapshot_output.h"
 
 namespace sorter::worker {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 // Below this many particles per thread the per-step cost of sharing the contact stage
@@ -39,7 +41,7 @@ Status RunSceneJob(const v1::Scenario& scenario, const RunRequest& request, engi
                    v1::Results* results) {
   engine::dem::SceneRunConfig config;
   std::string error;
-  if (!ToSceneRunConfig(scenario, &config, &error)) return Status::InvalidArgument(error);
+  if (!ToSceneRunConfig(scenario, &config, &error, request.assets)) return Status::InvalidArgument(error);
   config.threads = SceneThreads(config.threads > 0 ? config.threads : request.threads, config.particles.size());
 
   std::unique_ptr<SnapshotOutput> snapshots;

@@ -10,10 +10,12 @@
 #include "engine/sorting/run/sorting_run.h"
 #include "storage/nozzle_log_file.h"
 #include "worker/run_common.h"
-#include "worker/sorting_convert.h"
+#include "scenario/sorting_convert.h"
 #include "worker/sorting_result_convert.h"
 
 namespace sorter::worker {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 Status WriteNozzleLog(const std::vector<engine::sorting::NozzleLogRow>& log, int nozzle_count,
@@ -34,7 +36,7 @@ Status RunSortingJob(const v1::Scenario& scenario, const RunRequest& request, en
                      v1::Results* results) {
   engine::sorting::SortingRunConfig config;
   std::string error;
-  if (!ToSortingRunConfig(scenario, &config, &error)) return Status::InvalidArgument(error);
+  if (!ToSortingRunConfig(scenario, &config, &error, request.assets)) return Status::InvalidArgument(error);
   if (config.threads == 0) config.threads = request.threads;
   // 0 = all cores; the engine wants a count, for the DEM and for the optimiser.
   if (config.threads <= 0) config.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -6,10 +6,12 @@
 #include "engine/dem/transport/transport_study.h"
 #include "worker/run_common.h"
 #include "worker/snapshot_output.h"
-#include "worker/transport_convert.h"
+#include "scenario/transport_convert.h"
 #include "worker/transport_result_convert.h"
 
 namespace sorter::worker {
+// The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 
 Status RunTransportJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                        v1::Results* results) {

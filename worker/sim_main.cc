@@ -72,8 +72,10 @@ int main(int argc, char** argv) {
 
   StderrProgress progress(quiet);
   sorter::v1::Results results;
-  const sorter::Status status =
-      sorter::worker::RunScenario(scenario, {"offline", out_path, threads}, progress, &results);
+  // Offline, the scenario's files are the user's own (scenario/asset_policy.h).
+  sorter::worker::RunRequest request{"offline", out_path, threads};
+  request.assets = sorter::scenario::AssetPolicy::LocalFiles();
+  const sorter::Status status = sorter::worker::RunScenario(scenario, request, progress, &results);
   if (!status.ok()) {
     std::fprintf(stderr, "\nsorter-sim: %s\n", status.ToString().c_str());
     return status.code() == sorter::Status::Code::kInvalidArgument ? 2 : 1;

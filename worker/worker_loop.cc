@@ -312,6 +312,24 @@ bool WorkerLoop::DownloadCheckpoint(const v1::Job& job, const std::string& token
   return true;
 }
 
+bool WorkerLoop::ReportFailure(const std::string& job_id, const std::string& token, const Status& why,
+                               bool cancelled) {
+  v1::FailJobRequest fail;
+  fail.set_worker_id(options_.worker_id);
+  fail.set_job_id(job_id);
+  fail.set_lease_token(token);
+  fail.set_cancelled(cancelled);
+  fail.mutable_error()->set_code(RpcCode(why));
+  fail.mutable_error()->set_message(why.message());
+  v1::FailJobResponse reply;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(Deadline(10));
+  const grpc::Status s = stub_->FailJob(&ctx, fail, &reply);
+  Log(cancelled ? LogLevel::kInfo : LogLevel::kWarn, cancelled ? "job_cancelled" : "job_failed",
+      {{"job", job_id}, {"error", why.ToString()}, {"reported", s.ok() ? "yes" : s.error_message()}});
+  return s.ok();
+}
+
 bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
   const v1::Job& job = lease.job();
   const std::string& token = lease.lease_token();
@@ -359,11 +377,21 @@ bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
   const std::string file = options_.scratch_dir + "/" + job.id() + "-a" + std::to_string(job.attempts()) + ".h5";
   RunRequest request{job.id(), file, options_.threads};
   request.resume_state = std::move(resume_state);
+  request.assets = options_.assets;
   RunReport report;
   request.report = &report;
   const auto t0 = Clock::now();
   v1::Results results;
-  const Status run = RunScenario(job.spec().scenario(), request, observer, &results);
+  // The exception barrier: whatever a run throws (an allocation the machine cannot give,
+  // a bug) fails this job with its cause instead of ending the worker and every retry.
+  Status run;
+  try {
+    run = RunScenario(job.spec().scenario(), request, observer, &results);
+  } catch (const std::exception& e) {
+    run = Status::Internal(std::string("the run ended with an exception: ") + e.what());
+  } catch (...) {
+    run = Status::Internal("the run ended with an exception of unknown type");
+  }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   uploader.Stop();
   stage.store(v1::JOB_STAGE_WRITING_RESULTS);
@@ -382,6 +410,10 @@ bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
        {"checkpoints_uploaded", std::to_string(uploader.sent())}});
 
   bool reported = false;
+  // An upload the server refused for good (not a transport problem) is reported with its
+  // cause, so the job fails or retries by the server's policy instead of being rerun until
+  // its lease lapses and it dead-letters as "worker lost".
+  Status upload_refused;
   if (lease_lost.load()) {
     Log(LogLevel::kWarn, "lease_lost", {{"job", job.id()}, {"action", "result dropped"}});
   } else if (run.ok()) {
@@ -393,7 +425,9 @@ bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
     header.mutable_header()->set_worker_id(options_.worker_id);
     header.mutable_header()->set_job_id(job.id());
     header.mutable_header()->set_lease_token(token);
-    header.mutable_header()->set_file_size(std::filesystem::file_size(file));
+    std::error_code size_error;
+    const uintmax_t size = std::filesystem::file_size(file, size_error);
+    header.mutable_header()->set_file_size(size_error ? 0 : size);
     bool ok = writer->Write(header);
     std::ifstream in(file, std::ios::binary);
     std::string buffer(kChunkBytes, '\0');
@@ -414,25 +448,22 @@ bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
       Log(LogLevel::kInfo, "job_completed", {{"job", job.id()}});
     }
     reported = s.ok();
+    const bool transient = s.error_code() == grpc::StatusCode::UNAVAILABLE ||
+                           s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED ||
+                           s.error_code() == grpc::StatusCode::FAILED_PRECONDITION ||  // lease lost: not ours
+                           s.error_code() == grpc::StatusCode::NOT_FOUND || s.error_code() == grpc::StatusCode::ABORTED;
+    if (!s.ok() && !transient) upload_refused = Status::Internal("the server refused the result upload: " + s.error_message());
+  }
+  if (!upload_refused.ok()) {
+    reported = ReportFailure(job.id(), token, upload_refused, /*cancelled=*/false);
+  } else if (lease_lost.load() || run.ok()) {
+    // Dropped or completed above.
   } else if (run.code() == Status::Code::kCancelled && !cancel_requested.load()) {
     // Stopped by our own shutdown: say nothing; the lease lapses and the job is re-queued
     // (and resumes from its last checkpoint).
     Log(LogLevel::kInfo, "job_abandoned", {{"job", job.id()}, {"reason", "worker stopping"}});
   } else {
-    v1::FailJobRequest fail;
-    fail.set_worker_id(options_.worker_id);
-    fail.set_job_id(job.id());
-    fail.set_lease_token(token);
-    fail.set_cancelled(cancel_requested.load() && run.code() == Status::Code::kCancelled);
-    fail.mutable_error()->set_code(RpcCode(run));
-    fail.mutable_error()->set_message(run.message());
-    v1::FailJobResponse reply;
-    grpc::ClientContext ctx;
-    ctx.set_deadline(Deadline(10));
-    const grpc::Status s = stub_->FailJob(&ctx, fail, &reply);
-    Log(fail.cancelled() ? LogLevel::kInfo : LogLevel::kWarn, fail.cancelled() ? "job_cancelled" : "job_failed",
-        {{"job", job.id()}, {"error", run.ToString()}, {"reported", s.ok() ? "yes" : s.error_message()}});
-    reported = s.ok();
+    reported = ReportFailure(job.id(), token, run, cancel_requested.load() && run.code() == Status::Code::kCancelled);
   }
 
   finished.store(true);

@@ -24,8 +24,10 @@
 #include <memory>
 #include <string>
 
+#include "scenario/asset_policy.h"
 #include "sorter/v1/checkpoint_service.grpc.pb.h"
 #include "sorter/v1/worker_service.grpc.pb.h"
+#include "storage/status.h"
 
 namespace sorter::worker {
 
@@ -37,6 +39,7 @@ struct WorkerOptions {
   double idle_poll_seconds = 0.2;   // wait between leases when the queue is empty (doubles to 2 s)
   double heartbeat_seconds = 0.25;
   double checkpoint_seconds = 60;   // wall time between checkpoints of a run; 0 = none
+  scenario::AssetPolicy assets;     // --asset-dir: the server files a scenario may name
 };
 
 class WorkerLoop {
@@ -49,6 +52,8 @@ class WorkerLoop {
 
  private:
   bool ProcessJob(const v1::LeaseJobResponse& lease);
+  // FailJob with `why` (cancelled: the acknowledgement of a cancel); whether it was taken.
+  bool ReportFailure(const std::string& job_id, const std::string& token, const Status& why, bool cancelled);
   // The job's checkpoint into *state, or false (logged) when there is none to use.
   bool DownloadCheckpoint(const v1::Job& job, const std::string& token, std::string* state);
 

@@ -59,6 +59,15 @@ int main(int argc, char** argv) {
   app.add_option("--tls-key", channel_options.tls_key, "PEM private key of --tls-cert");
   app.add_option("--tls-server-name", channel_options.tls_server_name,
                  "name to check in the server certificate (default: the host of --server)");
+  std::string asset_dir;
+  int64_t max_asset_mib = 256;
+  app.add_option("--asset-dir", asset_dir,
+                 "folder of the operator's meshes and fields that scenarios may name by relative path "
+                 "(default: none, every server path is refused)")
+      ->envname("SORTER_ASSET_DIR");
+  app.add_option("--max-asset-mib", max_asset_mib, "largest file under --asset-dir a scenario may name, MiB")
+      ->capture_default_str()
+      ->check(CLI::Range(int64_t{1}, int64_t{1} << 20));
   std::string log_format = "text";
   app.add_option("--log-format", log_format, "log lines on stderr: text (key=value) or json (one object a line)")
       ->capture_default_str()
@@ -85,6 +94,14 @@ int main(int argc, char** argv) {
       return 2;
     }
     channel_options.token = line;
+  }
+
+  if (!asset_dir.empty()) {
+    std::string error;
+    if (!sorter::scenario::MakeAssetFolderPolicy(asset_dir, max_asset_mib << 20, &options.assets, &error)) {
+      sorter::rpc::Log(sorter::rpc::LogLevel::kError, "startup_failed", {{"error", error}});
+      return 2;
+    }
   }
 
   if (options.scratch_dir.empty()) {

@@ -1,7 +1,7 @@
 # libFuzzer targets (clang only; configured by scripts/fuzz.sh with -DSORTER_FUZZ=ON in a
 # build folder of their own). The whole build there has ASan and UBSan (top-level
 # CMakeLists.txt); coverage instrumentation for the fuzzer is on the code under test only:
-# the server's validation and the worker's conversions, compiled here from their sources
+# the scenario compiler (scenario/: validation, compilation, cost), compiled here from its sources
 # so that nothing of the gRPC services, the job store or the HTTP server is built.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SORTER_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
@@ -10,12 +10,12 @@ endif()
 set(SORTER_FUZZ_SERVER_SOURCES
   validation_checker.cc scenario_validation.cc dem_settings_validation.cc transport_validation.cc
   sorting_validation.cc sweep_validation.cc sweep_expansion.cc scene_validation.cc calibration_validation.cc
-  convergence_validation.cc)
+  convergence_validation.cc asset_policy.cc run_kinds.cc job_cost.cc)
 set(SORTER_FUZZ_WORKER_SOURCES
   scenario_convert.cc dem_settings_convert.cc transport_convert.cc scene_convert.cc sorting_convert.cc
   calibration_convert.cc convergence_convert.cc)
-list(TRANSFORM SORTER_FUZZ_SERVER_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/server/)
-list(TRANSFORM SORTER_FUZZ_WORKER_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/worker/)
+list(TRANSFORM SORTER_FUZZ_SERVER_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/scenario/)
+list(TRANSFORM SORTER_FUZZ_WORKER_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/scenario/)
 
 add_library(sorter_fuzz_subject STATIC ${SORTER_FUZZ_SERVER_SOURCES} ${SORTER_FUZZ_WORKER_SOURCES})
 target_include_directories(sorter_fuzz_subject PUBLIC ${PROJECT_SOURCE_DIR})

@@ -21,6 +21,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -29,21 +30,23 @@
 #include "engine/dem/calibration/plate_impact.h"
 #include "engine/dem/calibration/rotating_drum.h"
 #include "engine/dem/calibration/static_repose.h"
-#include "server/scenario_validation.h"
-#include "server/sweep_expansion.h"
+#include "scenario/job_cost.h"
+#include "scenario/run_kinds.h"
+#include "scenario/scenario_validation.h"
+#include "scenario/sweep_expansion.h"
 #include "sorter/v1/sorter_service.pb.h"
-#include "worker/calibration_convert.h"
-#include "worker/convergence_convert.h"
-#include "worker/scenario_convert.h"
-#include "worker/scene_convert.h"
-#include "worker/sorting_convert.h"
-#include "worker/transport_convert.h"
+#include "scenario/calibration_convert.h"
+#include "scenario/convergence_convert.h"
+#include "scenario/scenario_convert.h"
+#include "scenario/scene_convert.h"
+#include "scenario/sorting_convert.h"
+#include "scenario/transport_convert.h"
 
 namespace {
 
 using sorter::Status;
 namespace v1 = sorter::v1;
-namespace w = sorter::worker;
+namespace w = sorter::scenario;
 
 // Sweeps larger than this are validated but not expanded (the server refuses grids over
 // --max-sweep-points, 500 by default, before expanding them).
@@ -92,11 +95,11 @@ void Convert(const v1::Scenario& scenario, int depth);
 
 void ConvertSweep(const v1::Scenario& scenario, int depth) {
   if (depth > 0) return;
-  if (sorter::server::AxesOf(scenario.sweep()).Points() > kMaxExpandedPoints) return;
-  const std::vector<sorter::server::SweepPoint> points = sorter::server::ExpandSweepPoints(scenario);
+  if (sorter::scenario::AxesOf(scenario.sweep()).Points() > kMaxExpandedPoints) return;
+  const std::vector<sorter::scenario::SweepPoint> points = sorter::scenario::ExpandSweepPoints(scenario);
   for (size_t i = 0; i < points.size(); ++i) {
-    (void)sorter::server::DescribeSweepPoint(points[i]);
-    if (i < static_cast<size_t>(kConvertedPoints)) Convert(sorter::server::SweepChildScenario(scenario, points[i]), depth + 1);
+    (void)sorter::scenario::DescribeSweepPoint(points[i]);
+    if (i < static_cast<size_t>(kConvertedPoints)) Convert(sorter::scenario::SweepChildScenario(scenario, points[i]), depth + 1);
   }
 }
 
@@ -166,15 +169,32 @@ void Convert(const v1::Scenario& scenario, int depth) {
 }
 
 void CheckRequest(const v1::CreateJobRequest& request) {
-  const Status s = sorter::server::ValidateCreateJobRequest(request);
+  const Status s = sorter::scenario::ValidateCreateJobRequest(request);
   if (!s.ok()) {
     if (s.code() != Status::Code::kInvalidArgument) Finding("a rejection that is not INVALID_ARGUMENT: " + s.ToString(), request);
     if (s.message().empty()) Finding("a rejection without a message", request);
     if (!NamesAField(s.message())) Finding("a rejection that names no field: " + s.message(), request);
     return;
   }
-  (void)sorter::server::RunKindOf(request.spec().scenario());
+  (void)sorter::scenario::RunKindOf(request.spec().scenario());
   Convert(request.spec().scenario(), 0);
+  // The cost estimate of every accepted scenario: a number for each unit (finite, >= 0), or
+  // a refusal that names a field; never a crash (the server calls it on every create).
+  if (request.spec().scenario().has_sweep() &&
+      sorter::scenario::AxesOf(request.spec().scenario().sweep()).Points() > kMaxExpandedPoints) {
+    return;
+  }
+  sorter::scenario::JobCost cost;
+  const Status c = sorter::scenario::EstimateJobCost(request.spec().scenario(), &cost);
+  if (!c.ok()) {
+    if (!NamesAField(c.message())) Finding("a cost refusal that names no field: " + c.message(), request);
+    return;
+  }
+  const double units[] = {cost.sphere_steps, cost.flight_steps, cost.simulated_seconds,
+                          static_cast<double>(cost.peak_particles), static_cast<double>(cost.output_bytes)};
+  for (double u : units) {
+    if (!(u >= 0.0) || !std::isfinite(u)) Finding("a cost that is not a finite number >= 0: " + cost.ToString(), request);
+  }
 }
 
 void CheckScenario(const v1::Scenario& scenario) {

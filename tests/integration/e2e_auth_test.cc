@@ -28,14 +28,7 @@ v1::Scenario LoadScenario(const std::string& name) {
   return test_util::LoadScenarioJson(std::string(SORTER_SCENARIO_DIR) + "/" + name);
 }
 
-// `sorterd --hash-token`: the tool the README tells operators to use.
-std::string HashToken(const std::string& token) {
-  std::string out;
-  EXPECT_EQ(RunCommand({SORTERD_PATH, "--hash-token", token}, &out), 0) << out;
-  while (!out.empty() && out.back() == '\n') out.pop_back();
-  EXPECT_EQ(out.size(), 64u) << out;
-  return out;
-}
+std::string HashToken(const std::string& token) { return HashTokenWithSorterd(SORTERD_PATH, token); }
 
 // A port that was free a moment ago (for --http-port, whose line ServerProcess skips).
 int FreePort() {
@@ -244,8 +237,18 @@ TEST_F(AuthEndToEnd, QuotasRefuseWithTheQuotaItsLimitAndTheUse) {
   EXPECT_NE(s.error_message().find("quota max_simulated_time of tenant tight: limit 1 s"), std::string::npos)
       << s.error_message();
   EXPECT_NE(s.error_message().find("1.2 s"), std::string::npos) << s.error_message();
-  // small_sweep queues several points at once (0.8 s each); tight may queue 1 job.
-  s = Create("tight-secret", LoadScenario("small_sweep.json"), &job);
+  // small_sweep's 4 points of 0.8 s are one job of 3.2 s: the whole job counts.
+  v1::Scenario sweep = LoadScenario("small_sweep.json");
+  s = Create("tight-secret", sweep, &job);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+  EXPECT_NE(s.error_message().find("quota max_simulated_time of tenant tight: limit 1 s simulated, this job's "
+                                   "estimate is 3.2 s simulated"),
+            std::string::npos)
+      << s.error_message();
+  // Points of 0.2 s fit the time quota (0.8 s), but queue 4 jobs at once; tight may queue 1.
+  sweep.mutable_sweep()->mutable_base()->set_duration(0.2);
+  sweep.mutable_sweep()->mutable_base()->set_warmup(0.1);
+  s = Create("tight-secret", sweep, &job);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
   EXPECT_NE(s.error_message().find("quota max_queued_jobs of tenant tight: limit 1, in use 0"), std::string::npos)
       << s.error_message();

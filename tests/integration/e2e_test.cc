@@ -12,13 +12,15 @@
 #include <sstream>
 #include <thread>
 
+#include "scenario/run_kinds.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server_process.h"
 #include "sorter/v1/sorter_service.grpc.pb.h"
 #include "worker/result_convert.h"
-#include "worker/scenario_convert.h"
+#include "scenario/scenario_convert.h"
 
 namespace sorter::testing {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -106,7 +108,7 @@ TEST_F(EndToEnd, IdempotentCreateWatchAndResultsEqualADirectEngineRun) {
 
   engine::AdjustmentStudyConfig config;
   std::string error;
-  ASSERT_TRUE(worker::ToAdjustmentStudyConfig(scenario, &config, &error));
+  ASSERT_TRUE(scenario::ToAdjustmentStudyConfig(scenario, &config, &error));
   engine::AdjustmentStudyResult direct;
   ASSERT_TRUE(engine::RunAdjustmentStudy(config, engine::NullObserver(), &direct).ok());
   for (int i = 0; i < 4; ++i) {

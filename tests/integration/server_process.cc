@@ -1,5 +1,7 @@
 #include "server_process.h"
 
+#include <gtest/gtest.h>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -171,6 +173,17 @@ std::string MakeTempDir(const std::string& prefix) {
   std::string templ = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
   if (!mkdtemp(templ.data())) return "";
   return templ;
+}
+
+std::string HashTokenWithSorterd(const std::string& sorterd, const std::string& token) {
+  std::string out;
+  const int rc = RunCommand({sorterd, "--hash-token", token}, &out);
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  if (rc != 0 || out.size() != 64) {
+    ADD_FAILURE() << sorterd << " --hash-token: exit " << rc << ", printed " << out;
+    return "";
+  }
+  return out;
 }
 
 }  // namespace sorter::testing

@@ -62,4 +62,8 @@ int RunCommand(const std::vector<std::string>& argv, std::string* output);
 
 std::string MakeTempDir(const std::string& prefix);
 
+// `SORTERD --hash-token TOKEN`: the tool the README tells operators to use for
+// --auth-config; "" (and a test failure) when it does not print a 64-digit hash.
+std::string HashTokenWithSorterd(const std::string& sorterd, const std::string& token);
+
 }  // namespace sorter::testing

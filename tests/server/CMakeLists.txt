@@ -77,3 +77,12 @@ add_executable(auth_config_tests auth_config_test.cc)
 target_link_libraries(auth_config_tests PRIVATE sorter_server_lib GTest::gtest_main)
 target_compile_definitions(auth_config_tests PRIVATE SORTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(auth_config_tests DISCOVERY_TIMEOUT 30)
+
+# sorterd links the scenario compiler without the DEM solver (scripts/check_server_links.sh).
+add_test(NAME ServerLinksNoDemSolver COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_server_links.sh $<TARGET_FILE:sorterd>)
+
+# The checkpoint service: lease fencing on upload and download, the checksum, a
+# checkpoint's life (server/checkpoint_service.h).
+add_executable(checkpoint_service_tests checkpoint_service_test.cc)
+target_link_libraries(checkpoint_service_tests PRIVATE sorter_server_lib GTest::gtest_main)
+gtest_discover_tests(checkpoint_service_tests DISCOVERY_TIMEOUT 30)

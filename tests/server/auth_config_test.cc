@@ -8,11 +8,15 @@
 #include <cstdio>
 #include <fstream>
 
+#include "scenario/run_kinds.h"
 #include "server/auth_config.h"
+#include "scenario/job_cost.h"
+#include "tests/scenario/cost_of.h"
 #include "server/job_quotas.h"
 #include "tests/common/scenario_json.h"
 
 namespace sorter::server {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 v1::Scenario LoadScenario(const std::string& name) {
@@ -92,34 +96,69 @@ TEST(AuthConfig, LoadNamesTheFileOnBadJson) {
   std::remove(path.c_str());
 }
 
-TEST(JobQuotas, MeasuresTheExampleScenarios) {
-  const JobSize sorting = SizeOfJob(LoadScenario("small_sorting.json"));
-  EXPECT_DOUBLE_EQ(sorting.simulated_time, 1.2);
-  EXPECT_EQ(sorting.points, 1);
-  EXPECT_FALSE(sorting.sweep);
-  const JobSize sweep = SizeOfJob(LoadScenario("small_sweep.json"));
-  EXPECT_TRUE(sweep.sweep);
-  EXPECT_GT(sweep.points, 1);
-  EXPECT_DOUBLE_EQ(sweep.simulated_time, 0.8);
-  const JobSize scene = SizeOfJob(LoadScenario("scenes/box_pour.json"));
-  EXPECT_GT(scene.particles, 1);
-  EXPECT_GT(scene.simulated_time, 0.0);
-  // A sorting run without a duration simulates the engine's default.
-  v1::Scenario unset = LoadScenario("small_sorting.json");
-  unset.mutable_sorting_run()->clear_duration();
-  EXPECT_GT(SizeOfJob(unset).simulated_time, 0.0);
-  // Kinds without a simulated duration measure none.
-  EXPECT_EQ(SizeOfJob(LoadScenario("small_adjustment.json")).simulated_time, 0.0);
+// The placeholder tokens of docker/k8s/secret.yaml are public: a config holding one of
+// their hashes does not load.
+TEST(AuthConfigLoad, ThePublicPlaceholderTokensAreRefused) {
+  const std::string dir = ::testing::TempDir();
+  const std::string path = dir + "/placeholder_auth.json";
+  std::ofstream(path) << R"({"tenants": [{"name": "nightly", "tokenSha256": [")" +
+                             Sha256Hex("placeholder-nightly-token-replace-me") + R"("]}]})";
+  std::unique_ptr<AuthConfig> config;
+  const Status s = AuthConfig::Load(path, &config);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("tenants[0].token_sha256[0]: is the hash of the public placeholder token"),
+            std::string::npos)
+      << s.message();
 }
 
 TEST(JobQuotas, NoQuotasNeedNoStore) {
   Tenant tenant;
   tenant.name = "local";
-  EXPECT_TRUE(CheckQuotas(tenant, LoadScenario("small_sweep.json")).ok());
+  const v1::Scenario sweep = LoadScenario("small_sweep.json");
+  EXPECT_TRUE(CheckQuotas(tenant, JobCeilings{}, CostOf(sweep), sweep).ok());
   tenant.quotas.set_max_sweep_points(1);
-  const grpc::Status s = CheckQuotas(tenant, LoadScenario("small_sweep.json"));
+  const grpc::Status s = CheckQuotas(tenant, JobCeilings{}, CostOf(sweep), sweep);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_NE(s.error_message().find("quota max_sweep_points of tenant local: limit 1, this sweep has"),
+            std::string::npos)
+      << s.error_message();
+}
+
+// The old quota names are aliases: the smaller non-zero limit holds and is named.
+TEST(JobQuotas, OldNamesAreAliasesOfTheCostUnits) {
+  Tenant tenant;
+  tenant.name = "t";
+  const v1::Scenario sorting = LoadScenario("small_sorting.json");  // 1.2 s
+  const JobCost cost = CostOf(sorting);
+  tenant.quotas.set_max_simulated_time(1.0);
+  tenant.quotas.set_max_job_simulated_seconds(100.0);
+  grpc::Status s = CheckQuotas(tenant, JobCeilings{}, cost, sorting);
+  EXPECT_NE(s.error_message().find("quota max_simulated_time of tenant t: limit 1 s simulated"), std::string::npos)
+      << s.error_message();
+  tenant.quotas.set_max_simulated_time(0);
+  tenant.quotas.set_max_job_simulated_seconds(1.1);
+  s = CheckQuotas(tenant, JobCeilings{}, cost, sorting);
+  EXPECT_NE(s.error_message().find("quota max_job_simulated_seconds of tenant t: limit 1.1 s simulated, this job's "
+                                   "estimate is 1.2 s simulated"),
+            std::string::npos)
+      << s.error_message();
+  tenant.quotas.set_max_job_simulated_seconds(0);
+  tenant.quotas.set_max_particles(1);  // fed particles count now
+  s = CheckQuotas(tenant, JobCeilings{}, cost, sorting);
+  EXPECT_NE(s.error_message().find("quota max_particles of tenant t: limit 1 particles at once"), std::string::npos)
+      << s.error_message();
+}
+
+// A server ceiling holds for every tenant and names its flag.
+TEST(JobQuotas, ServerCeilingsNameTheirFlag) {
+  Tenant tenant;
+  tenant.name = "t";
+  const v1::Scenario sorting = LoadScenario("small_sorting.json");
+  JobCeilings ceilings;
+  ceilings.sphere_steps = 1000;
+  const grpc::Status s = CheckQuotas(tenant, ceilings, CostOf(sorting), sorting);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(s.error_message().find("server limit --max-job-sphere-steps: 1000 sphere-steps, this job's estimate is"),
             std::string::npos)
       << s.error_message();
 }

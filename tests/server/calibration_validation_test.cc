@@ -2,7 +2,8 @@
 // names the field path and the allowed range (the drum: the critical speed), and the
 // example scenarios in scenarios/calibration and their effective forms (every default
 // spelled out by the worker) pass.
-#include "server/calibration_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/calibration_validation.h"
 
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
@@ -12,10 +13,11 @@
 #include <iterator>
 #include <string>
 
-#include "server/scenario_validation.h"
-#include "worker/calibration_convert.h"
+#include "scenario/scenario_validation.h"
+#include "scenario/calibration_convert.h"
 
 namespace sorter::server {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 v1::Scenario LoadScenario(const std::string& name) {
@@ -55,26 +57,26 @@ TEST(CalibrationValidation, ExampleScenariosAndTheirEffectiveFormsPass) {
     switch (s.run_case()) {
       case v1::Scenario::kStaticRepose: {
         engine::dem::StaticReposeConfig c;
-        ASSERT_TRUE(worker::ToStaticReposeConfig(s, &c, &error)) << error;
-        effective = worker::FromStaticReposeConfig(c, s);
+        ASSERT_TRUE(scenario::ToStaticReposeConfig(s, &c, &error)) << error;
+        effective = scenario::FromStaticReposeConfig(c, s);
         break;
       }
       case v1::Scenario::kRotatingDrum: {
         engine::dem::RotatingDrumConfig c;
-        ASSERT_TRUE(worker::ToRotatingDrumConfig(s, &c, &error)) << error;
-        effective = worker::FromRotatingDrumConfig(c, s);
+        ASSERT_TRUE(scenario::ToRotatingDrumConfig(s, &c, &error)) << error;
+        effective = scenario::FromRotatingDrumConfig(c, s);
         break;
       }
       case v1::Scenario::kPlateImpact: {
         engine::dem::PlateImpactConfig c;
-        ASSERT_TRUE(worker::ToPlateImpactConfig(s, &c, &error)) << error;
-        effective = worker::FromPlateImpactConfig(c, s);
+        ASSERT_TRUE(scenario::ToPlateImpactConfig(s, &c, &error)) << error;
+        effective = scenario::FromPlateImpactConfig(c, s);
         break;
       }
       case v1::Scenario::kCalibration: {
-        worker::CalibrationJobConfig c;
-        ASSERT_TRUE(worker::ToCalibrationJobConfig(s, &c, &error)) << error;
-        effective = worker::FromCalibrationJobConfig(c, s);
+        scenario::CalibrationJobConfig c;
+        ASSERT_TRUE(scenario::ToCalibrationJobConfig(s, &c, &error)) << error;
+        effective = scenario::FromCalibrationJobConfig(c, s);
         break;
       }
       default: FAIL() << "not a calibration kind";
@@ -120,7 +122,14 @@ TEST(CalibrationValidation, DrumSpeedAtOrPastCentrifugingNamesTheCriticalSpeed) 
   s.mutable_rotating_drum()->mutable_setup()->set_speeds_rpm(0, 140.0);
   ExpectInvalid(s, {"speeds_rpm[0]", "133.76 rpm", "R = 0.05 m"});
   s.mutable_rotating_drum()->mutable_setup()->set_speeds_rpm(0, -1.0);
-  ExpectInvalid(s, {"speeds_rpm[0]", "must be in (0, "});
+  ExpectInvalid(s, {"speeds_rpm[0]", "must be in [0.5, "});
+  // The physical lower bound: a drum at 1e-9 rpm would spin up for 1.5e10 s.
+  s.mutable_rotating_drum()->mutable_setup()->set_speeds_rpm(0, 1e-9);
+  ExpectInvalid(s, {"speeds_rpm[0]", "must be in [0.5, "});
+  // Spin-up at the slowest speed is bounded: 10 turns at 1 rpm take 600 s.
+  s.mutable_rotating_drum()->mutable_setup()->set_speeds_rpm(0, 1.0);
+  s.mutable_rotating_drum()->mutable_setup()->set_spin_up_revolutions(10);
+  ExpectInvalid(s, {"spin_up_revolutions: at most 300 s of spin-up at the slowest speed (1 rpm), got 600 s"});
 }
 
 TEST(CalibrationValidation, EmptyParameterRangeIsRefused) {
@@ -171,7 +180,7 @@ TEST(CalibrationValidation, OtherFieldsNameTheirPathAndRange) {
   v1::Scenario s = LoadScenario("small_static_repose.json");
   s.mutable_static_repose()->mutable_setup()->set_lift_speed(0.0);
   s.mutable_static_repose()->mutable_material()->set_sphere_radius(0.1);
-  ExpectInvalid(s, {"spec.scenario.static_repose.setup.lift_speed: must be in (0, 1] m/s, got 0",
+  ExpectInvalid(s, {"spec.scenario.static_repose.setup.lift_speed: must be in [0.001, 1] m/s, got 0",
                     "spec.scenario.static_repose.material.sphere_radius: must be in [0.0005, 0.02] m"});
   s = LoadScenario("small_static_repose.json");
   s.mutable_static_repose()->mutable_setup()->set_floor_material("XX");

@@ -1,13 +1,15 @@
 // Validation of the convergence run kind: the example scenarios pass, and each refusal
 // names its field and the allowed range or rule.
-#include "server/convergence_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/convergence_validation.h"
 
 #include <gtest/gtest.h>
 
-#include "server/scenario_validation.h"
+#include "scenario/scenario_validation.h"
 #include "tests/common/scenario_json.h"
 
 namespace sorter::server {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 v1::Scenario Load(const std::string& name) {

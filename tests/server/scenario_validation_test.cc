@@ -1,4 +1,5 @@
-#include "server/scenario_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/scenario_validation.h"
 
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include "tests/server/test_server.h"
 
 namespace sorter::server {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 using test::MinimalSpec;

@@ -1,6 +1,7 @@
 // Validation of the scene run kind: the example scenes pass, and each refusal names its
 // field (the step with the safe step, a missing pair, a bad shape source or reference).
-#include "server/scene_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/scene_validation.h"
 
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 namespace sorter::server {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 v1::Scenario Load(const std::string& name) {

@@ -2,7 +2,8 @@
 // message naming its field path and what is allowed, with the exact text pieces a user
 // reads; the example scenarios and the worker's effective scenarios (every default
 // spelled out) pass.
-#include "server/sorting_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/sorting_validation.h"
 
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/message_differencer.h>
@@ -15,10 +16,11 @@
 #include <string>
 
 #include "engine/dem/transport/builtin_clump_libraries.h"
-#include "server/scenario_validation.h"
-#include "worker/sorting_convert.h"
+#include "scenario/scenario_validation.h"
+#include "scenario/sorting_convert.h"
 
 namespace sorter::server {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 v1::Material* AddMaterial(v1::Scenario* sc, const std::string& name, v1::ParticleClass cls) {
@@ -85,8 +87,7 @@ v1::Scenario LoadScenario(const std::string& name) {
 TEST(SortingValidation, DefaultsPassAndTheKindIsSorting) {
   ExpectOk(SortingSpec());
   EXPECT_EQ(RunKindOf(SortingSpec().scenario()), "sorting");
-  const auto* end = std::end(kSupportedRunKinds);
-  EXPECT_NE(std::find(std::begin(kSupportedRunKinds), end, std::string("sorting")), end);
+  EXPECT_NE(scenario::FindRunKindByName("sorting"), nullptr);
   v1::JobSpec spec = SortingSpec();
   Explicit(spec);
   ExpectOk(spec);
@@ -354,24 +355,24 @@ TEST(SortingValidation, ExampleScenariosAndTheirEffectiveFormsPass) {
     ExpectOk(spec);
     engine::sorting::SortingRunConfig config;
     std::string error;
-    ASSERT_TRUE(worker::ToSortingRunConfig(spec.scenario(), &config, &error)) << error;
+    ASSERT_TRUE(scenario::ToSortingRunConfig(spec.scenario(), &config, &error)) << error;
     v1::JobSpec effective;
-    *effective.mutable_scenario() = worker::FromSortingRunConfig(config, spec.scenario());
+    *effective.mutable_scenario() = scenario::FromSortingRunConfig(config, spec.scenario());
     ExpectOk(effective);
     // Mapping the effective form again changes nothing: it holds every value the run used.
     engine::sorting::SortingRunConfig again;
-    ASSERT_TRUE(worker::ToSortingRunConfig(effective.scenario(), &again, &error)) << error;
+    ASSERT_TRUE(scenario::ToSortingRunConfig(effective.scenario(), &again, &error)) << error;
     EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(
-        worker::FromSortingRunConfig(again, effective.scenario()), effective.scenario()));
+        scenario::FromSortingRunConfig(again, effective.scenario()), effective.scenario()));
   }
   // The explicit form too.
   v1::JobSpec spec = SortingSpec();
   Explicit(spec);
   engine::sorting::SortingRunConfig config;
   std::string error;
-  ASSERT_TRUE(worker::ToSortingRunConfig(spec.scenario(), &config, &error)) << error;
+  ASSERT_TRUE(scenario::ToSortingRunConfig(spec.scenario(), &config, &error)) << error;
   v1::JobSpec effective;
-  *effective.mutable_scenario() = worker::FromSortingRunConfig(config, spec.scenario());
+  *effective.mutable_scenario() = scenario::FromSortingRunConfig(config, spec.scenario());
   ExpectOk(effective);
 }
 
@@ -379,7 +380,9 @@ TEST(SortingValidation, ExampleScenariosAndTheirEffectiveFormsPass) {
 TEST(SortingValidation, GridFileOnlyForSortingRuns) {
   v1::JobSpec spec = SortingSpec();
   spec.mutable_scenario()->mutable_jet()->set_grid_file("/data/fields/nozzle.h5");
-  ExpectOk(spec);
+  // Without an asset folder a server path is refused (scenario/asset_policy.h); with one,
+  // only a relative path to a file inside it passes.
+  ExpectInvalid(spec, {"spec.scenario.jet.grid_file: server file paths are not accepted"});
   spec.mutable_scenario()->mutable_jet()->set_grid_file(std::string(5000, 'a'));
   ExpectInvalid(spec, {"spec.scenario.jet.grid_file: at most 4096 characters"});
   spec.mutable_scenario()->mutable_jet()->set_grid_file("/data/fields/nozzle.h5");

@@ -1,4 +1,5 @@
 // The sweep table and final state from the children (server/sweep_aggregation.h).
+#include "scenario/run_kinds.h"
 #include "server/sweep_aggregation.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <vector>
 
 namespace sorter::server {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 using storage::JobState;

@@ -1,6 +1,7 @@
 // Expansion of a sweep into its points (server/sweep_expansion.h): order, count, the
 // values each child gets, and the SplitMix64 seeds.
-#include "server/sweep_expansion.h"
+#include "scenario/run_kinds.h"
+#include "scenario/sweep_expansion.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <vector>
 
 namespace sorter::server {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 using google::protobuf::util::MessageDifferencer;

@@ -3,6 +3,7 @@
 // aggregation when the last child ends, and its resumption after a restart. Children are
 // driven through the worker protocol (or the store, to stand for a crash) with result
 // files written here, so no engine runs.
+#include "scenario/run_kinds.h"
 #include "server/sweep_jobs.h"
 
 #include <google/protobuf/util/json_util.h>
@@ -20,12 +21,13 @@
 #include <vector>
 
 #include "server/job_events.h"
-#include "server/scenario_validation.h"
-#include "server/sweep_validation.h"
+#include "scenario/scenario_validation.h"
+#include "scenario/sweep_validation.h"
 #include "storage/result_tables.h"
 #include "tests/server/test_server.h"
 
 namespace sorter::server {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 using test::TestServer;

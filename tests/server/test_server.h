@@ -76,7 +76,7 @@ struct TestServerOptions {
   bool run_reaper = false;
   std::chrono::milliseconds reaper_period = std::chrono::milliseconds(100);
   std::chrono::milliseconds watch_poll = std::chrono::seconds(1);
-  int max_sweep_points = kDefaultMaxSweepPoints;
+  int max_sweep_points = scenario::kDefaultMaxSweepPoints;
   storage::RetryPolicy retry = NoBackoff();   // sorterd: --max-*-attempts, --retry-backoff-seconds
   int64_t default_max_wall_us = 0;            // sorterd --max-job-wall-seconds
   const AuthConfig* auth = nullptr;           // tenants; null = auth off (tenant "local")

@@ -1,7 +1,8 @@
 // Validation of the transport run kind: each bad field gives a message naming its path
 // and the allowed range; the example scenarios and their effective forms (every default
 // spelled out by the worker) pass.
-#include "server/transport_validation.h"
+#include "scenario/run_kinds.h"
+#include "scenario/transport_validation.h"
 
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/message_differencer.h>
@@ -12,10 +13,11 @@
 #include <string>
 
 #include "engine/dem/transport/builtin_clump_libraries.h"
-#include "server/scenario_validation.h"
-#include "worker/transport_convert.h"
+#include "scenario/scenario_validation.h"
+#include "scenario/transport_convert.h"
 
 namespace sorter::server {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 v1::Material* AddMaterial(v1::Scenario* sc, const std::string& name) {
@@ -279,13 +281,13 @@ TEST(TransportValidation, EffectiveScenariosRevalidateAndAreFixedPoints) {
     ExpectOk(spec);
     engine::dem::TransportStudyConfig config;
     std::string error;
-    ASSERT_TRUE(worker::ToTransportStudyConfig(spec.scenario(), &config, &error)) << name << ": " << error;
+    ASSERT_TRUE(scenario::ToTransportStudyConfig(spec.scenario(), &config, &error)) << name << ": " << error;
     v1::JobSpec effective;
-    *effective.mutable_scenario() = worker::FromTransportStudyConfig(config, spec.scenario());
+    *effective.mutable_scenario() = scenario::FromTransportStudyConfig(config, spec.scenario());
     ExpectOk(effective);
     engine::dem::TransportStudyConfig again;
-    ASSERT_TRUE(worker::ToTransportStudyConfig(effective.scenario(), &again, &error)) << error;
-    const v1::Scenario twice = worker::FromTransportStudyConfig(again, effective.scenario());
+    ASSERT_TRUE(scenario::ToTransportStudyConfig(effective.scenario(), &again, &error)) << error;
+    const v1::Scenario twice = scenario::FromTransportStudyConfig(again, effective.scenario());
     std::string report;
     google::protobuf::util::MessageDifferencer diff;
     diff.ReportDifferencesToString(&report);
@@ -294,9 +296,9 @@ TEST(TransportValidation, EffectiveScenariosRevalidateAndAreFixedPoints) {
   v1::JobSpec defaults = TransportSpec();
   engine::dem::TransportStudyConfig config;
   std::string error;
-  ASSERT_TRUE(worker::ToTransportStudyConfig(defaults.scenario(), &config, &error)) << error;
+  ASSERT_TRUE(scenario::ToTransportStudyConfig(defaults.scenario(), &config, &error)) << error;
   v1::JobSpec effective;
-  *effective.mutable_scenario() = worker::FromTransportStudyConfig(config, defaults.scenario());
+  *effective.mutable_scenario() = scenario::FromTransportStudyConfig(config, defaults.scenario());
   ExpectOk(effective);
 }
 

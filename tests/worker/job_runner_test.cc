@@ -1,3 +1,4 @@
+#include "scenario/run_kinds.h"
 #include "worker/job_runner.h"
 
 #include <gtest/gtest.h>
@@ -6,9 +7,10 @@
 
 #include "storage/result_tables.h"
 #include "worker/result_convert.h"
-#include "worker/scenario_convert.h"
+#include "scenario/scenario_convert.h"
 
 namespace sorter::worker {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 v1::Scenario SmallScenario() {

@@ -1,4 +1,5 @@
-#include "worker/scenario_convert.h"
+#include "scenario/run_kinds.h"
+#include "scenario/scenario_convert.h"
 
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/message_differencer.h>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 namespace sorter::worker {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 v1::Scenario LoadSeedScenario() {

@@ -10,13 +10,15 @@
 #include <numbers>
 #include <sstream>
 
+#include "scenario/run_kinds.h"
 #include "storage/result_tables.h"
 #include "storage/snapshot_file.h"
 #include "tests/common/temp_dir.h"
 #include "worker/job_runner.h"
-#include "worker/scene_convert.h"
+#include "scenario/scene_convert.h"
 
 namespace sorter::worker {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 constexpr double kG = 9.81;

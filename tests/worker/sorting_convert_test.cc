@@ -1,7 +1,8 @@
 // Scenario -> SortingRunConfig field by field (defaults from the engine, given values
 // mapped, the warm-up arrangement of OPTIMISE), refusals naming the field, and engine
 // result -> SortingResult and nozzle log blocks.
-#include "worker/sorting_convert.h"
+#include "scenario/run_kinds.h"
+#include "scenario/sorting_convert.h"
 
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 #include "worker/sorting_result_convert.h"
 
 namespace sorter::worker {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 namespace es = engine::sorting;
@@ -322,7 +324,7 @@ TEST(SortingConvert, GridFileBecomesTheEnginesSingleNozzleField) {
   s.mutable_jet()->set_grid_file(path);
   es::SortingRunConfig c;
   std::string error;
-  ASSERT_TRUE(ToSortingRunConfig(s, &c, &error)) << error;
+  ASSERT_TRUE(ToSortingRunConfig(s, &c, &error, AssetPolicy::LocalFiles())) << error;
   ASSERT_NE(c.field, nullptr);
   Eigen::Vector3d u;
   ASSERT_TRUE(c.field->Velocity(Eigen::Vector3d(0.05, 0.0, 0.0), &u));
@@ -330,8 +332,12 @@ TEST(SortingConvert, GridFileBecomesTheEnginesSingleNozzleField) {
   EXPECT_FALSE(c.field->Velocity(Eigen::Vector3d(0.2, 0.0, 0.0), &u));  // outside the grid: no air
 
   s.mutable_jet()->set_grid_file(::testing::TempDir() + "/no_such_field.h5");
-  EXPECT_FALSE(ToSortingRunConfig(s, &c, &error));
+  EXPECT_FALSE(ToSortingRunConfig(s, &c, &error, AssetPolicy::LocalFiles()));
   EXPECT_NE(error.find("jet.grid_file"), std::string::npos) << error;
+  // A worker without an asset folder opens no path a scenario names (scenario/asset_policy.h).
+  s.mutable_jet()->set_grid_file(path);
+  EXPECT_FALSE(ToSortingRunConfig(s, &c, &error));
+  EXPECT_NE(error.find("jet.grid_file: server file paths are not accepted"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Scenario <-> TransportStudyConfig and engine result -> TransportResult.
-#include "worker/transport_convert.h"
+#include "scenario/run_kinds.h"
+#include "scenario/transport_convert.h"
 
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include "worker/transport_result_convert.h"
 
 namespace sorter::worker {
+using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 namespace {
 
 v1::Scenario LoadScenario(const std::string& name) {

@@ -10,7 +10,8 @@ add_library(sorter_dem_calibration STATIC
   rotating_drum.cc
   plate_impact.cc
   nelder_mead.cc
-  calibration_run.cc)
+  calibration_run.cc
+  calibration_config.cc)
 target_include_directories(sorter_dem_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_dem_calibration PUBLIC sorter_dem_transport sorter_dem_world sorter_dem_clump
   Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -117,10 +117,6 @@ EngineError RunPoint(const RotatingDrumConfig& c, double rpm, uint64_t seed, Run
 
 }  // namespace
 
-double CriticalDrumSpeedRpm(double radius, double gravity) {
-  return 60.0 * std::sqrt(gravity / radius) / (2.0 * std::numbers::pi);
-}
-
 EngineError ValidateRotatingDrum(const RotatingDrumConfig& c) {
   if (EngineError e = ValidateParticles(c.particles, "rotating_drum.particles"); !e.ok()) return e;
   if (!(c.gravity > 0.0)) return EngineError::Invalid("rotating_drum.gravity: must be > 0");

@@ -1,0 +1,75 @@
+#include "scenario/asset_policy.h"
+
+#include <sys/stat.h>
+
+#include <climits>
+#include <cstdlib>
+#include <memory>
+
+namespace sorter::scenario {
+namespace {
+
+// realpath(3) into a std::string; false when the path does not resolve.
+bool RealPath(const std::string& path, std::string* out) {
+  std::unique_ptr<char, decltype(&std::free)> p(::realpath(path.c_str(), nullptr), &std::free);
+  if (p == nullptr) return false;
+  *out = p.get();
+  return true;
+}
+
+std::string UnderFolderRule(const AssetPolicy& policy) {
+  return "must name a regular file of at most " + std::to_string(policy.max_bytes >> 20) +
+         " MiB in this server's asset folder, as a relative path that stays inside it";
+}
+
+}  // namespace
+
+bool MakeAssetFolderPolicy(const std::string& folder, int64_t max_bytes, AssetPolicy* out, std::string* error) {
+  std::string resolved;
+  struct stat st {};
+  if (!RealPath(folder, &resolved) || ::stat(resolved.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    *error = "--asset-dir " + folder + ": not a directory";
+    return false;
+  }
+  if (max_bytes <= 0) {
+    *error = "--max-asset-bytes: must be > 0";
+    return false;
+  }
+  out->mode = AssetPolicy::Mode::kUnderFolder;
+  out->folder = resolved;
+  out->max_bytes = max_bytes;
+  return true;
+}
+
+bool ResolveAssetPath(const AssetPolicy& policy, const std::string& field, const std::string& given,
+                      std::string* resolved, std::string* error) {
+  switch (policy.mode) {
+    case AssetPolicy::Mode::kAnyPath:
+      *resolved = given;
+      return true;
+    case AssetPolicy::Mode::kNoPaths:
+      *error = field + ": server file paths are not accepted (this server has no asset folder); send the content "
+                       "instead (a mesh as stl_text)";
+      return false;
+    case AssetPolicy::Mode::kUnderFolder: break;
+  }
+  // Every refusal below gives the same message, so that a probe learns nothing about the
+  // file: not whether it exists, nor its type or size.
+  const std::string rule = field + ": " + UnderFolderRule(policy);
+  if (given.empty() || given.size() > 4096 || given.front() == '/' || given.find('\0') != std::string::npos) {
+    *error = rule;
+    return false;
+  }
+  std::string real;
+  struct stat st {};
+  const std::string prefix = policy.folder + "/";
+  if (!RealPath(policy.folder + "/" + given, &real) || real.compare(0, prefix.size(), prefix) != 0 ||
+      ::stat(real.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > policy.max_bytes) {
+    *error = rule;
+    return false;
+  }
+  *resolved = real;
+  return true;
+}
+
+}  // namespace sorter::scenario
