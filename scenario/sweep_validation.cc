@@ -73,8 +73,26 @@ void CheckSweep(Checker& c, const std::string& p, const v1::SweepRun& sweep, con
   }
 }
 
+v1::JobSpec SweepChildJobSpec(const v1::JobSpec& spec, const SweepPoint& point) {
+  v1::JobSpec child;
+  *child.mutable_scenario() = SweepChildScenario(spec.scenario(), point);
+  child.set_priority(spec.priority());
+  const std::string label = "point " + std::to_string(point.index) + ": " + DescribeSweepPoint(point);
+  child.set_label(label.substr(0, kMaxChildLabelChars));
+  return child;
+}
+
 Status ExpandSweepJob(const v1::JobSpec& spec, int max_points, std::vector<SweepChild>* children) {
   children->clear();
+  const Status s = ForEachSweepChild(spec, max_points, [children](const SweepPoint& point, const v1::JobSpec& child) {
+    children->push_back({point, child});
+  });
+  if (!s.ok()) children->clear();
+  return s;
+}
+
+Status ForEachSweepChild(const v1::JobSpec& spec, int max_points,
+                         const std::function<void(const SweepPoint&, const v1::JobSpec&)>& each) {
   const std::string path = "spec.scenario.sweep";
   const v1::Scenario& scenario = spec.scenario();
   const SweepAxes axes = AxesOf(scenario.sweep());
@@ -85,20 +103,16 @@ Status ExpandSweepJob(const v1::JobSpec& spec, int max_points, std::vector<Sweep
                                    " points (--max-sweep-points)");
   }
 
-  std::vector<SweepPoint> points = ExpandSweepPoints(scenario);
-  children->reserve(points.size());
+  const std::vector<SweepPoint> points = ExpandSweepPoints(scenario);
   int failing = 0;
   std::string first_error, listed;
-  for (SweepPoint& point : points) {
-    SweepChild child;
-    *child.spec.mutable_scenario() = SweepChildScenario(scenario, point);
-    child.spec.set_priority(spec.priority());
-    const std::string label = "point " + std::to_string(point.index) + ": " + DescribeSweepPoint(point);
-    child.spec.set_label(label.substr(0, kMaxChildLabelChars));
+  for (const SweepPoint& point : points) {
+    // One child at a time: a sweep of 500 points over a large base never holds 500 copies.
+    const v1::JobSpec child = SweepChildJobSpec(spec, point);
     // Each child is validated as the sorting job it will run as: ValidateJobSpec sends its
     // sorting_run through the scenario dispatch to the sorting kind's CheckSorting
-    // (server/sorting_validation.h), with everything the sweep shares with its children.
-    if (Status s = ValidateJobSpec(child.spec); !s.ok()) {
+    // (sorting_validation.h), with everything the sweep shares with its children.
+    if (Status s = ValidateJobSpec(child); !s.ok()) {
       if (failing == 0) {
         first_error = "point " + std::to_string(point.index) + " (" + DescribeSweepPoint(point) +
                       ") is not a valid sorting run: " + s.message();
@@ -106,12 +120,11 @@ Status ExpandSweepJob(const v1::JobSpec& spec, int max_points, std::vector<Sweep
         listed += (listed.empty() ? "" : ", ") + std::to_string(point.index);
       }
       ++failing;
+      continue;
     }
-    child.point = std::move(point);
-    children->push_back(std::move(child));
+    if (failing == 0) each(point, child);
   }
   if (failing > 0) {
-    children->clear();
     std::string msg = path + ": " + first_error;
     if (failing > 1) {
       msg += " (" + std::to_string(failing) + " of " + std::to_string(count) + " points fail; also points " + listed +

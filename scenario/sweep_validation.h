@@ -13,6 +13,7 @@
 // contributes a value).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,5 +43,16 @@ struct SweepChild {
 // (the message names the first such point, its values and the child's own error, and how
 // many points fail).
 Status ExpandSweepJob(const v1::JobSpec& spec, int max_points, std::vector<SweepChild>* children);
+
+// The same checks, handing each valid point's job spec to `each` in grid order instead of
+// keeping them all (the spec lives only during the call). When a point fails, `each` is
+// not called for the points after the first failing one, and the result is the error.
+Status ForEachSweepChild(const v1::JobSpec& spec, int max_points,
+                         const std::function<void(const SweepPoint&, const v1::JobSpec&)>& each);
+
+// The job spec of one point of the (validated) sweep `spec`: the point's sorting run, the
+// sweep's priority, the point's description as label. What ExpandSweepJob makes, for one
+// point, so that the server can rebuild a point's spec from its sweep (stored once).
+v1::JobSpec SweepChildJobSpec(const v1::JobSpec& spec, const SweepPoint& point);
 
 }  // namespace sorter::scenario

@@ -9,6 +9,7 @@ add_library(sorter_server_lib STATIC
   sweep_aggregation.cc
   sweep_jobs.cc
   job_convert.cc
+  child_specs.cc
   job_events.cc
   sorter_service.cc
   worker_service.cc

@@ -75,6 +75,11 @@ SorterServiceImpl::SorterServiceImpl(storage::JobStore* store, JobEvents* events
       options_(std::move(options)),
       results_dir_abs_(AbsolutePath(options_.results_dir)) {}
 
+Status SorterServiceImpl::ApiJob(storage::JobRecord record, v1::Job* out) {
+  if (Status s = child_specs_.Fill(&record); !s.ok()) return s;
+  return ToApiJob(record, out);
+}
+
 grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::CreateJobRequest* req, v1::Job* resp) {
   // Authenticate, then validate before anything touches the store: a bad request queues
   // nothing, and an unauthenticated caller learns nothing about its request.
@@ -100,7 +105,7 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
       }
       if (found) {
         metrics.CountCreate(false, false);
-        return ToGrpcStatus(ToApiJob(record, resp));
+        return ToGrpcStatus(ApiJob(record, resp));
       }
     }
     return quota;
@@ -126,7 +131,7 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
                 {"cached_points", std::to_string(record.progress.step_index)},
                 {"cost", cost.ToString()}});
     }
-    return ToGrpcStatus(ToApiJob(record, resp));
+    return ToGrpcStatus(ApiJob(record, resp));
   }
   storage::NewJob job;
   job.tenant = tenant.name;
@@ -154,7 +159,7 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
                {{"job", record.id}, {"tenant", tenant.name}, {"kind", record.kind}, {"cost", cost.ToString()}});
     }
   }
-  return ToGrpcStatus(ToApiJob(record, resp));
+  return ToGrpcStatus(ApiJob(record, resp));
 }
 
 grpc::Status SorterServiceImpl::GetJob(grpc::ServerContext* ctx, const v1::GetJobRequest* req, v1::Job* resp) {
@@ -164,7 +169,7 @@ grpc::Status SorterServiceImpl::GetJob(grpc::ServerContext* ctx, const v1::GetJo
   Tenant tenant;
   if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
   if (Status s = store_->Get(tenant.name, id, &record); !s.ok()) return ToGrpcStatus(s);
-  return ToGrpcStatus(ToApiJob(record, resp));
+  return ToGrpcStatus(ApiJob(record, resp));
 }
 
 grpc::Status SorterServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req,
@@ -197,7 +202,7 @@ grpc::Status SorterServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1::Lis
   storage::ListPage page;
   if (Status s = store_->List(filter, &page); !s.ok()) return ToGrpcStatus(s);
   for (const storage::JobRecord& record : page.jobs) {
-    if (Status s = ToApiJob(record, resp->add_jobs()); !s.ok()) return ToGrpcStatus(s);
+    if (Status s = ApiJob(record, resp->add_jobs()); !s.ok()) return ToGrpcStatus(s);
   }
   resp->set_next_page_token(EncodePageToken(page.next_after_seq));
   return grpc::Status::OK;
@@ -228,7 +233,7 @@ grpc::Status SorterServiceImpl::CancelJob(grpc::ServerContext* ctx, const v1::Ca
     }
     if (Status s = store_->Get(tenant, id, &record); !s.ok()) return ToGrpcStatus(s);
   }
-  return ToGrpcStatus(ToApiJob(record, resp));
+  return ToGrpcStatus(ApiJob(record, resp));
 }
 
 grpc::Status SorterServiceImpl::RetryJob(grpc::ServerContext* ctx, const v1::RetryJobRequest* req, v1::Job* resp) {
@@ -245,7 +250,7 @@ grpc::Status SorterServiceImpl::RetryJob(grpc::ServerContext* ctx, const v1::Ret
     options_.sweeps->OnRetried(record);
     if (Status s = store_->Get(caller.name, id, &record); !s.ok()) return ToGrpcStatus(s);
   }
-  return ToGrpcStatus(ToApiJob(record, resp));
+  return ToGrpcStatus(ApiJob(record, resp));
 }
 
 grpc::Status SorterServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
@@ -261,7 +266,7 @@ grpc::Status SorterServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::Wat
   storage::JobRecord record;
   if (Status s = store_->Get(tenant, id, &record); !s.ok()) return ToGrpcStatus(s);
   v1::Job last;
-  if (Status s = ToApiJob(record, &last); !s.ok()) return ToGrpcStatus(s);
+  if (Status s = ApiJob(record, &last); !s.ok()) return ToGrpcStatus(s);
   if (!writer->Write(last)) return grpc::Status(grpc::StatusCode::CANCELLED, "watcher went away");
 
   auto last_read = std::chrono::steady_clock::now();
@@ -276,7 +281,7 @@ grpc::Status SorterServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::Wat
     seen = events_->Version(id);
     if (Status s = store_->Get(tenant, id, &record); !s.ok()) return ToGrpcStatus(s);
     v1::Job job;
-    if (Status s = ToApiJob(record, &job); !s.ok()) return ToGrpcStatus(s);
+    if (Status s = ApiJob(record, &job); !s.ok()) return ToGrpcStatus(s);
     if (!WatchedFieldsDiffer(job, last)) continue;
     if (!writer->Write(job)) return grpc::Status(grpc::StatusCode::CANCELLED, "watcher went away");
     last = std::move(job);

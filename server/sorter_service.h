@@ -14,6 +14,7 @@
 #include <string>
 
 #include "server/auth_config.h"
+#include "server/child_specs.h"
 #include "scenario/asset_policy.h"
 #include "server/job_events.h"
 #include "server/job_quotas.h"
@@ -66,8 +67,12 @@ class SorterServiceImpl final : public v1::SorterService::Service {
                                v1::ListActivationsResponse* resp) override;
 
  private:
+  // ToApiJob of the record with a sweep point's whole spec filled in (child_specs.h).
+  Status ApiJob(storage::JobRecord record, v1::Job* out);
+
   storage::JobStore* const store_;
   JobEvents* const events_;
+  ChildSpecs child_specs_{store_};
   const SorterServiceOptions options_;
   const std::string results_dir_abs_;  // absolute form of options_.results_dir, for result_path
 };

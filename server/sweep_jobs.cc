@@ -54,9 +54,6 @@ std::string SweepJobs::TableFileName(const std::string& parent_id) { return pare
 
 Status SweepJobs::Create(const std::string& tenant, const v1::CreateJobRequest& request, storage::JobRecord* out,
                          bool* created, int64_t max_queued_jobs) {
-  std::vector<SweepChild> children;
-  if (Status s = ExpandSweepJob(request.spec(), options_.max_points, &children); !s.ok()) return s;
-
   storage::NewJob parent;
   parent.tenant = tenant;
   parent.request_id = request.request_id();
@@ -69,20 +66,29 @@ Status SweepJobs::Create(const std::string& tenant, const v1::CreateJobRequest& 
   parent.max_wall_us = static_cast<int64_t>(max_wall_seconds * 1e6);
   if (!request.spec().SerializeToString(&parent.spec)) return Status::Internal("cannot serialize the job spec");
 
+  // The base is stored once, in the parent's spec; a point's row holds only what is its
+  // own (label, priority, limit: a spec without a scenario), and its whole spec is rebuilt
+  // from the parent's when it is read (child_specs.h). The cache key is the whole point's.
   std::vector<storage::NewJob> rows;
-  rows.reserve(children.size());
-  for (SweepChild& child : children) {
-    storage::NewJob& row = rows.emplace_back();
-    row.tenant = tenant;
-    row.kind = RunKindOf(child.spec.scenario());
-    row.label = child.spec.label();
-    row.priority = child.spec.priority();
-    // The sweep's limit is each point's: the points are what runs.
-    child.spec.set_max_wall_seconds(max_wall_seconds);
-    row.max_wall_us = parent.max_wall_us;
-    row.result_hash = ResultCacheKey(child.spec.scenario(), options_.engine_version);
-    if (!child.spec.SerializeToString(&row.spec)) return Status::Internal("cannot serialize a child's job spec");
-  }
+  bool serialized = true;
+  const Status expanded = ForEachSweepChild(
+      request.spec(), options_.max_points, [&](const SweepPoint& /*point*/, const v1::JobSpec& child) {
+        storage::NewJob& row = rows.emplace_back();
+        row.tenant = tenant;
+        row.kind = RunKindOf(child.scenario());
+        row.label = child.label();
+        row.priority = child.priority();
+        // The sweep's limit is each point's: the points are what runs.
+        row.max_wall_us = parent.max_wall_us;
+        row.result_hash = ResultCacheKey(child.scenario(), options_.engine_version);
+        v1::JobSpec own;
+        own.set_label(child.label());
+        own.set_priority(child.priority());
+        own.set_max_wall_seconds(max_wall_seconds);
+        serialized = serialized && own.SerializeToString(&row.spec);
+      });
+  if (!expanded.ok()) return expanded;
+  if (!serialized) return Status::Internal("cannot serialize a child's job spec");
   if (Status s = store_->CreateWithChildren(parent, rows, NowMicros(), out, created); !s.ok()) return s;
   if (!*created) return Status::Ok();
   events_->Notify(out->id);

@@ -164,7 +164,8 @@ grpc::Status WorkerServiceImpl::LeaseJob(grpc::ServerContext* ctx, const v1::Lea
       return grpc::Status::OK;
     }
     events_->Notify(record->id);
-    if (Status s = ToApiJob(*record, resp->mutable_job()); !s.ok()) {
+    Status filled = child_specs_.Fill(&*record);
+    if (Status s = filled.ok() ? ToApiJob(*record, resp->mutable_job()) : filled; !s.ok()) {
       // No worker could ever run a job whose spec does not parse: fail it now rather than
       // letting it bounce between workers until its attempts run out.
       rpc::Log(rpc::LogLevel::kError, "job_unreadable", {{"job", record->id}, {"error", s.ToString()}});

@@ -27,6 +27,7 @@
 #include <string>
 
 #include "server/auth_config.h"
+#include "server/child_specs.h"
 #include "server/job_events.h"
 #include "sorter/v1/worker_service.grpc.pb.h"
 #include "storage/job_store.h"
@@ -85,6 +86,7 @@ class WorkerServiceImpl final : public v1::WorkerService::Service {
 
   storage::JobStore* const store_;
   JobEvents* const events_;
+  ChildSpecs child_specs_{store_};  // a leased sweep point gets its whole spec
   const WorkerServiceOptions options_;
 
   // Jobs with an upload in progress: a retried CompleteJob must not write the same .tmp

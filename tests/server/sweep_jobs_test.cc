@@ -356,6 +356,42 @@ TEST(SweepJobs, CreateQueuesTheParentAndEveryChildListedByParent) {
   EXPECT_EQ(sweeps.jobs(0).id(), parent.id());
 }
 
+// The base is stored once: a point's row holds only its own fields (no scenario), and the
+// API and the lease hand out the point's whole spec, the same as expanding the sweep.
+TEST(SweepJobs, APointIsStoredWithoutTheBaseAndReadWhole) {
+  TestServer server;
+  const v1::JobSpec sweep = SmallSweep();
+  const v1::Job parent = server.Create(sweep, "sweep-stored-once");
+  std::vector<storage::JobRecord> rows;
+  ASSERT_TRUE(server.store()->ListChildren(parent.id(), &rows).ok());
+  ASSERT_EQ(rows.size(), 4u);
+  storage::JobRecord parent_row;
+  ASSERT_TRUE(server.store()->GetById(parent.id(), &parent_row).ok());
+  std::vector<SweepChild> expanded;
+  ASSERT_TRUE(ExpandSweepJob(sweep, kDefaultMaxSweepPoints, &expanded).ok());
+  for (const storage::JobRecord& row : rows) {
+    v1::JobSpec own;
+    ASSERT_TRUE(own.ParseFromString(row.spec));
+    EXPECT_FALSE(own.has_scenario()) << "point " << row.point_index << " stores the base again";
+    EXPECT_LT(row.spec.size(), 200u);
+    EXPECT_LT(row.spec.size() * 10, parent_row.spec.size());
+  }
+  const std::vector<v1::Job> children = AllChildren(server, parent.name());
+  ASSERT_EQ(children.size(), expanded.size());
+  for (size_t i = 0; i < children.size(); ++i) {
+    EXPECT_EQ(children[i].spec().scenario().SerializeAsString(), expanded[i].spec.scenario().SerializeAsString())
+        << "point " << i;
+    EXPECT_EQ(children[i].spec().label(), expanded[i].spec.label());
+  }
+  // A worker leasing a point gets its whole spec too.
+  v1::LeaseJobResponse lease;
+  ASSERT_TRUE(server.Lease("w1", &lease).ok());
+  ASSERT_TRUE(lease.leased());
+  ASSERT_EQ(lease.job().spec().scenario().run_case(), v1::Scenario::kSortingRun);
+  EXPECT_EQ(lease.job().spec().scenario().SerializeAsString(),
+            expanded[static_cast<size_t>(lease.job().point_index())].spec.scenario().SerializeAsString());
+}
+
 TEST(SweepJobs, ListByParentPagesThroughTheChildrenOnce) {
   TestServer server;
   server.Create(test::MinimalSpec());
