@@ -283,13 +283,28 @@ grpc::Status WorkerServiceImpl::ReceiveResult(grpc::ServerReader<v1::CompleteJob
   const std::string final_path = options_.results_dir + "/" + file_name;
   const std::string tmp_path = final_path + ".tmp";
 
-  // The results folder itself failed (gone, not a folder, full, read-only): running the
-  // job again cannot help, so the job fails now with an error naming the folder and the
-  // cause, instead of its lease lapsing after every attempt ("worker lost"). Fenced like
-  // any Fail: a lease lost meanwhile leaves the job to its current holder.
+  // The results folder itself failed (gone, not a folder, read-only): running the job
+  // again cannot help, so the job fails now with an error naming the folder and the cause,
+  // instead of its lease lapsing after every attempt ("worker lost"). A FULL folder (or a
+  // quota) is another matter: space comes back when an operator or the retention frees it,
+  // so the job is retried with backoff like any transient failure, and the worker is told
+  // UNAVAILABLE (it reports nothing more). Fenced like any Fail: a lease lost meanwhile
+  // leaves the job to its current holder. `errno` is read first, as the failed call left it.
   const auto folder_error = [&](const Status& cause) {
+    const bool full = errno == ENOSPC || errno == EDQUOT;
     const std::string message =
         "cannot store the result in the results folder " + options_.results_dir + ": " + cause.message();
+    if (full) {
+      storage::JobState state = storage::JobState::kRunning;
+      if (store_->FailTransient(id, header.lease_token(), static_cast<int>(Status::Code::kUnavailable),
+                                message + " (the folder is full; retried with backoff)", options_.retry, NowMicros(),
+                                &state)
+              .ok() &&
+          storage::IsTerminal(state) && options_.on_job_finished) {
+        options_.on_job_finished(id);
+      }
+      return grpc::Status(grpc::StatusCode::UNAVAILABLE, message);
+    }
     if (store_->Fail(id, header.lease_token(), static_cast<int>(Status::Code::kIoError), message, NowMicros()).ok() &&
         options_.on_job_finished) {
       options_.on_job_finished(id);

@@ -282,6 +282,26 @@ TEST(WorkerService, CompleteWithStaleTokenIsRefusedAndLeavesNoFile) {
   EXPECT_EQ(GetJob(server, l.job.id()).state(), v1::JOB_STATE_RUNNING);
 }
 
+// A full results folder is transient: the job goes back to the queue with backoff (its
+// failed-run count up by one) instead of failing for good, and the worker is told
+// UNAVAILABLE. The upload's temporary file is made a link to /dev/full, whose writes fail
+// with ENOSPC as a full disk's do.
+TEST(WorkerService, AFullResultsFolderRetriesTheJobInsteadOfFailingIt) {
+  TestServer server;
+  const Leased l = CreateAndLease(server);
+  const std::string tmp = server.results_dir() + "/" + l.job.id() + "-a" + std::to_string(l.job.attempts()) + ".h5.tmp";
+  std::filesystem::create_symlink("/dev/full", tmp);
+  const std::string bytes = ResultFileBytes(server.dir(), l.job.id(), SmallResults());
+  const grpc::Status s = Upload(server, l.job.id(), l.token, bytes, bytes.size());
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::UNAVAILABLE) << s.error_message();
+  EXPECT_NE(s.error_message().find("No space left on device"), std::string::npos) << s.error_message();
+  const v1::Job after = GetJob(server, l.job.id());
+  EXPECT_EQ(after.state(), v1::JOB_STATE_QUEUED) << after.error().message();
+  EXPECT_EQ(after.failed_run_attempts(), 1);
+  EXPECT_NE(after.error().message().find("the folder is full; retried with backoff"), std::string::npos)
+      << after.error().message();
+}
+
 TEST(WorkerService, GarbageUploadIsInvalidArgumentAndLeavesNoFile) {
   TestServer server;
   const Leased l = CreateAndLease(server);
