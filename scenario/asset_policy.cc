@@ -72,4 +72,40 @@ bool ResolveAssetPath(const AssetPolicy& policy, const std::string& field, const
   return true;
 }
 
+bool IsAssetDigest(const std::string& s) {
+  if (s.size() != 7 + 64 || s.compare(0, 7, "sha256:") != 0) return false;
+  for (size_t i = 7; i < s.size(); ++i) {
+    const char c = s[i];
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  }
+  return true;
+}
+
+std::vector<std::pair<std::string, std::string>> AssetsOf(const v1::Scenario& s) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (s.has_scene()) {
+    for (int i = 0; i < s.scene().meshes_size(); ++i) {
+      const v1::SceneMesh& m = s.scene().meshes(i);
+      if (m.source_case() == v1::SceneMesh::kStlAsset) {
+        out.emplace_back("spec.scenario.scene.meshes[" + std::to_string(i) + "].stl_asset", m.stl_asset());
+      }
+    }
+  }
+  if (!s.jet().grid_asset().empty()) out.emplace_back("spec.scenario.jet.grid_asset", s.jet().grid_asset());
+  return out;
+}
+
+bool ResolveAssetDigest(const AssetPolicy& policy, const std::string& field, const std::string& digest,
+                        std::string* resolved, std::string* error) {
+  resolved->clear();
+  if (!policy.load) return true;
+  const auto it = policy.fetched.find(digest);
+  if (it == policy.fetched.end()) {
+    *error = field + ": asset " + digest.substr(0, 80) + " was not fetched for this run";
+    return false;
+  }
+  *resolved = it->second;
+  return true;
+}
+
 }  // namespace sorter::scenario

@@ -15,10 +15,20 @@
 //
 // A refusal says what the rule is and never whether the file exists, how large it is or
 // what it holds: the same message for every file the policy does not allow.
+//
+// What a tenant sends instead is content: an asset uploaded once (SorterService.UploadAsset)
+// and named by its digest, "sha256:<64 hex>" (SceneMesh.stl_asset, JetField.grid_asset).
+// The server checks that the tenant has it; the worker fetches it under the job's lease
+// into its scratch folder and lists it in `fetched`, where the compiler finds it.
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "sorter/v1/scenario.pb.h"
 
 namespace sorter::scenario {
 
@@ -34,6 +44,8 @@ struct AssetPolicy {
   // false: check the path but read no file (the server compiles a scenario for its cost
   // without meshes or fields: the worker reads them).
   bool load = true;
+  // Assets the worker fetched for this job: digest -> local file.
+  std::map<std::string, std::string> fetched;
 
   static AssetPolicy LocalFiles() {
     AssetPolicy p;
@@ -50,5 +62,17 @@ bool MakeAssetFolderPolicy(const std::string& folder, int64_t max_bytes, AssetPo
 // path broke (never a property of the file). `field` is the field path for the message.
 bool ResolveAssetPath(const AssetPolicy& policy, const std::string& field, const std::string& given,
                       std::string* resolved, std::string* error);
+
+// "sha256:" and 64 lowercase hex digits.
+bool IsAssetDigest(const std::string& s);
+
+// Every asset the scenario names, as (field path from "spec.scenario", digest), in field
+// order: scene meshes' stl_asset and the jet's grid_asset (a sweep's points share it).
+std::vector<std::pair<std::string, std::string>> AssetsOf(const v1::Scenario& scenario);
+
+// The local file of asset `digest` (the worker fetched it), or false with *error naming
+// the field. With policy.load false (the server's compile) true with *resolved empty.
+bool ResolveAssetDigest(const AssetPolicy& policy, const std::string& field, const std::string& digest,
+                        std::string* resolved, std::string* error);
 
 }  // namespace sorter::scenario

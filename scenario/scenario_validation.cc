@@ -83,6 +83,15 @@ void CheckSorter(Checker& c, const std::string& p, const v1::Sorter& s) {
 }
 
 void CheckJet(Checker& c, const std::string& p, const v1::JetField& jet, const v1::Scenario& s) {
+  if (!jet.grid_asset().empty()) {
+    if (s.run_case() != v1::Scenario::kSortingRun && s.run_case() != v1::Scenario::kSweep) {
+      c.Fail(Field(p, "grid_asset"), "only sorting runs (and sweeps of them) use a grid field");
+    } else if (!jet.grid_file().empty()) {
+      c.Fail(Field(p, "grid_asset"), "give grid_asset or grid_file, not both");
+    } else if (!IsAssetDigest(jet.grid_asset())) {
+      c.Fail(Field(p, "grid_asset"), "must be \"sha256:\" and 64 lowercase hex digits (sorterctl upload FILE prints it)");
+    }
+  }
   if (!jet.grid_file().empty()) {
     if (s.run_case() != v1::Scenario::kSortingRun && s.run_case() != v1::Scenario::kSweep) {
       c.Fail(Field(p, "grid_file"), "only sorting runs (and sweeps of them) use a grid field");

@@ -126,12 +126,20 @@ bool ToMesh(const v1::SceneMesh& in, const std::string& path, const AssetPolicy&
       s = geo::ReadStlFile(file, options, wall, out);
       break;
     }
+    case v1::SceneMesh::kStlAsset: {
+      field = ".stl_asset";
+      std::string file;
+      if (!ResolveAssetDigest(assets, path + field, in.stl_asset(), &file, error)) return false;
+      if (!assets.load) return true;
+      s = geo::ReadStlFile(file, options, wall, out);
+      break;
+    }
     case v1::SceneMesh::kStlText:
       field = ".stl_text";
       s = geo::ParseStl(in.stl_text(), path + field, options, wall, out);
       break;
     case v1::SceneMesh::SOURCE_NOT_SET:
-      *error = path + ": give stl_path or stl_text";
+      *error = path + ": give stl_text, stl_asset or stl_path";
       return false;
   }
   if (!s.ok()) {

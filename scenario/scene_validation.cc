@@ -126,7 +126,12 @@ void CheckMesh(Checker& c, const std::string& p, const v1::SceneMesh& m, std::se
         c.Fail(Field(p, "stl_text"), "must be ASCII STL text starting with \"solid\"");
       }
       break;
-    case v1::SceneMesh::SOURCE_NOT_SET: c.Fail(p, "give stl_path or stl_text"); break;
+    case v1::SceneMesh::kStlAsset:
+      if (!IsAssetDigest(m.stl_asset())) {
+        c.Fail(Field(p, "stl_asset"), "must be \"sha256:\" and 64 lowercase hex digits (sorterctl upload FILE prints it)");
+      }
+      break;
+    case v1::SceneMesh::SOURCE_NOT_SET: c.Fail(p, "give stl_text, stl_asset or stl_path"); break;
   }
   if (m.has_scale()) c.Real(Field(p, "scale"), m.scale(), OC(0, 1e3), "");
 }

@@ -15,20 +15,23 @@ namespace sorter::scenario {
 namespace {
 
 // The grid field of Scenario.jet.grid_file, read on this (the worker's) host.
-bool LoadGridField(const std::string& given, const AssetPolicy& assets,
+bool LoadGridField(const v1::JetField& jet, const AssetPolicy& assets,
                    std::shared_ptr<const engine::fluid::SingleNozzleField>* out, std::string* error) {
   std::string path;
-  if (!ResolveAssetPath(assets, "jet.grid_file", given, &path, error)) return false;
+  const std::string given = jet.grid_asset().empty() ? jet.grid_file() : jet.grid_asset();
+  const bool ok = jet.grid_asset().empty() ? ResolveAssetPath(assets, "jet.grid_file", given, &path, error)
+                                           : ResolveAssetDigest(assets, "jet.grid_asset", given, &path, error);
+  if (!ok) return false;
   if (!assets.load) return true;  // checked, not read (the server's cost estimate)
   storage::GridFieldRecord record;
   if (Status st = storage::ReadGridFieldFile(path, &record); !st.ok()) {
-    *error = "jet.grid_file: " + st.ToString();
+    *error = (jet.grid_asset().empty() ? "jet.grid_file: " : "jet.grid_asset: ") + st.ToString();
     return false;
   }
   engine::fluid::GridFieldData data{std::move(record.x), std::move(record.y), std::move(record.z), std::move(record.u)};
   std::shared_ptr<const engine::fluid::GridField> field;
   if (engine::EngineError e = engine::fluid::GridField::Create(std::move(data), &field); !e.ok()) {
-    *error = "jet.grid_file (" + given + "): " + e.message;
+    *error = (jet.grid_asset().empty() ? "jet.grid_file (" : "jet.grid_asset (") + given + "): " + e.message;
     return false;
   }
   *out = std::move(field);
@@ -222,7 +225,8 @@ bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::s
   c.recheck_sample = static_cast<int>(SORTER_OR(r, recheck_sample, static_cast<uint32_t>(c.recheck_sample)));
   // A run that can never fire a valve never reads its air field (PHYSICS.md §7), so a
   // large imported grid costs it nothing.
-  if (!s.jet().grid_file().empty() && es::SortingRunCanFire(c) && !LoadGridField(s.jet().grid_file(), assets, &c.field, error))
+  const bool gridded = !s.jet().grid_file().empty() || !s.jet().grid_asset().empty();
+  if (gridded && es::SortingRunCanFire(c) && !LoadGridField(s.jet(), assets, &c.field, error))
     return false;
   *out = std::move(c);
   return true;

@@ -10,6 +10,7 @@ add_library(sorter_server_lib STATIC
   sweep_jobs.cc
   job_convert.cc
   child_specs.cc
+  asset_store.cc
   job_events.cc
   sorter_service.cc
   worker_service.cc

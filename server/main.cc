@@ -353,6 +353,9 @@ int main(int argc, char** argv) {
   sorter_options.sweeps = &sweeps;
   sorter_options.auth = auth.get();
   sorter_options.assets = assets;
+  // Tenants' uploads (server/asset_store.h), in <data>/assets, each at most --max-asset-mib.
+  sorter::server::AssetStore asset_store((data / "assets").string(), max_asset_mib << 20);
+  sorter_options.asset_store = &asset_store;
   sorter_options.ceilings = ceilings;
   sorter::server::SorterServiceImpl sorter_service(store.get(), &events, sorter_options);
   sorter::server::WorkerServiceOptions worker_options;
@@ -361,6 +364,7 @@ int main(int argc, char** argv) {
   worker_options.on_job_finished = on_job_finished;
   worker_options.has_checkpoint = [&checkpoint_service](const std::string& id) { return checkpoint_service.Has(id); };
   worker_options.auth = auth.get();
+  worker_options.asset_store = &asset_store;
   worker_options.retry = retry;
   worker_options.lease_limits = lease_limits;
   sorter::server::WorkerServiceImpl worker_service(store.get(), &events, worker_options);

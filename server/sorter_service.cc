@@ -86,6 +86,14 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
   Tenant tenant;
   if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
   if (Status s = ValidateCreateJobRequest(*req, options_.assets); !s.ok()) return ToGrpcStatus(s);
+  // The assets it names must be the tenant's own uploads: a tenant names content it sent.
+  for (const auto& [field, digest] : AssetsOf(req->spec().scenario())) {
+    if (options_.asset_store == nullptr || !options_.asset_store->Has(tenant.name, digest)) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                          field + ": " + digest + " is not an asset of tenant " + tenant.name +
+                              " (upload the file first: sorterctl upload FILE)");
+    }
+  }
   if (grpc::Status s = CheckMaxWallSeconds(req->spec()); !s.ok()) return s;
   ServerMetrics& metrics = ServerMetrics::Global();
   storage::JobRecord record;
@@ -371,6 +379,58 @@ grpc::Status SorterServiceImpl::ListActivations(grpc::ServerContext* ctx, const 
       return grpc::Status(grpc::StatusCode::DATA_LOSS, "result file of job " + id + ": " + s.message());
     default: return grpc::Status(grpc::StatusCode::INTERNAL, "result file of job " + id + ": " + s.message());
   }
+}
+
+grpc::Status SorterServiceImpl::UploadAsset(grpc::ServerContext* ctx, grpc::ServerReader<v1::AssetChunk>* reader,
+                                            v1::Asset* resp) {
+  Tenant tenant;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
+  if (options_.asset_store == nullptr) {
+    return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "this server stores no assets");
+  }
+  v1::AssetChunk chunk;
+  if (!reader->Read(&chunk) || !chunk.has_header()) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "header: the first message of UploadAsset must be the header");
+  }
+  const v1::AssetHeader header = chunk.header();
+  const auto max = static_cast<uint64_t>(options_.asset_store->max_bytes());
+  if (header.size() == 0) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "header.size: must be >= 1 byte");
+  if (header.size() > max) {
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, "header.size: at most " + std::to_string(max) +
+                                                                  " bytes (--max-asset-mib), got " +
+                                                                  std::to_string(header.size()));
+  }
+  if (!header.digest().empty() && !IsAssetDigest(header.digest())) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "header.digest: must be \"sha256:\" and 64 lowercase hex digits");
+  }
+  std::string bytes;
+  bytes.reserve(header.size());
+  while (reader->Read(&chunk)) {
+    if (chunk.has_header()) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "only the first message of UploadAsset may be a header");
+    }
+    if (chunk.data().size() > header.size() - bytes.size()) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                          "the upload exceeds header.size of " + std::to_string(header.size()) + " bytes");
+    }
+    bytes += chunk.data();
+  }
+  if (bytes.size() != header.size()) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "the upload ended after " + std::to_string(bytes.size()) +
+                                                                " of header.size " + std::to_string(header.size()) +
+                                                                " bytes");
+  }
+  if (const std::string actual = AssetDigestOf(bytes); !header.digest().empty() && header.digest() != actual) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "header.digest: the bytes have digest " + actual + ", not " + header.digest());
+  }
+  std::string digest;
+  if (Status s = options_.asset_store->Put(tenant.name, bytes, &digest); !s.ok()) return ToGrpcStatus(s);
+  resp->set_digest(digest);
+  resp->set_size(bytes.size());
+  rpc::Log(rpc::LogLevel::kInfo, "asset_stored",
+           {{"tenant", tenant.name}, {"digest", digest}, {"bytes", std::to_string(bytes.size())}});
+  return grpc::Status::OK;
 }
 
 }  // namespace sorter::server

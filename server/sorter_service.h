@@ -13,6 +13,7 @@
 #include <chrono>
 #include <string>
 
+#include "server/asset_store.h"
 #include "server/auth_config.h"
 #include "server/child_specs.h"
 #include "scenario/asset_policy.h"
@@ -43,6 +44,9 @@ struct SorterServiceOptions {
   scenario::AssetPolicy assets;
   // Server-wide ceilings of every job's cost estimate (sorterd --max-job-*).
   JobCeilings ceilings;
+  // Tenants' uploaded assets (asset_store.h); null: UploadAsset is UNIMPLEMENTED and a
+  // scenario naming an asset is refused. Must outlive the service.
+  AssetStore* asset_store = nullptr;
 };
 
 class SorterServiceImpl final : public v1::SorterService::Service {
@@ -65,6 +69,8 @@ class SorterServiceImpl final : public v1::SorterService::Service {
   // Pages the nozzle log of a SUCCEEDED sorting job's result file (activation_paging.h).
   grpc::Status ListActivations(grpc::ServerContext* ctx, const v1::ListActivationsRequest* req,
                                v1::ListActivationsResponse* resp) override;
+  grpc::Status UploadAsset(grpc::ServerContext* ctx, grpc::ServerReader<v1::AssetChunk>* reader,
+                           v1::Asset* resp) override;
 
  private:
   // ToApiJob of the record with a sweep point's whole spec filled in (child_specs.h).

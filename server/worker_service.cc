@@ -5,12 +5,15 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <fstream>
+#include <iterator>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <utility>
 
 #include "rpc/structured_log.h"
+#include "scenario/asset_policy.h"
 #include "server/clock.h"
 #include "server/grpc_status.h"
 #include "server/job_convert.h"
@@ -267,11 +270,13 @@ grpc::Status WorkerServiceImpl::CompleteJob(grpc::ServerContext* ctx,
     std::lock_guard lock(uploads_mu_);
     uploads_.erase(header.job_id());
   }
-  events_->Notify(header.job_id());
+  // The metrics first, then the watchers: a client that sees SUCCEEDED and scrapes
+  // /metrics at once must find the job counted (deploy_e2e raced here under load).
   if (result.ok()) {
     ObserveFinished(header.job_id());
     rpc::Log(rpc::LogLevel::kInfo, "job_succeeded", {{"job", header.job_id()}, {"worker", header.worker_id()}});
   }
+  events_->Notify(header.job_id());
   if (result.ok() && options_.on_job_finished) options_.on_job_finished(header.job_id());
   return result;
 }
@@ -441,6 +446,40 @@ grpc::Status WorkerServiceImpl::FailJob(grpc::ServerContext* ctx, const v1::Fail
 void WorkerServiceImpl::ObserveFinished(const std::string& job_id) {
   storage::JobRecord record;
   if (store_->GetById(job_id, &record).ok()) ObserveJobEnd(record);
+}
+
+grpc::Status WorkerServiceImpl::FetchAsset(grpc::ServerContext* ctx, const v1::FetchAssetRequest* req,
+                                           grpc::ServerWriter<v1::AssetChunk>* writer) {
+  if (grpc::Status s = CheckWorker(options_.auth, *ctx); !s.ok()) return s;
+  storage::JobRecord record;
+  if (Status s = store_->GetById(req->job_id(), &record); !s.ok()) return ToGrpcStatus(s);
+  // Fenced like every call under a lease, and only what the job names, of its own tenant.
+  if (record.state != storage::JobState::kRunning || req->lease_token().empty() ||
+      record.lease_token != req->lease_token()) {
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION, "lease on job " + req->job_id() + " is not held");
+  }
+  if (Status s = child_specs_.Fill(&record); !s.ok()) return ToGrpcStatus(s);
+  v1::JobSpec spec;
+  bool named = false;
+  if (spec.ParseFromString(record.spec)) {
+    for (const auto& [field, digest] : scenario::AssetsOf(spec.scenario())) named = named || digest == req->digest();
+  }
+  if (!named || options_.asset_store == nullptr || !options_.asset_store->Has(record.tenant, req->digest())) {
+    return grpc::Status(grpc::StatusCode::NOT_FOUND, "job " + req->job_id() + " names no asset " + req->digest().substr(0, 80));
+  }
+  std::ifstream in(options_.asset_store->PathOf(record.tenant, req->digest()), std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  v1::AssetChunk header;
+  header.mutable_header()->set_size(bytes.size());
+  header.mutable_header()->set_digest(req->digest());
+  if (!writer->Write(header)) return grpc::Status::CANCELLED;
+  constexpr size_t kChunk = size_t{1} << 20;
+  for (size_t at = 0; at < bytes.size(); at += kChunk) {
+    v1::AssetChunk chunk;
+    chunk.set_data(bytes.substr(at, kChunk));
+    if (!writer->Write(chunk)) return grpc::Status::CANCELLED;
+  }
+  return grpc::Status::OK;
 }
 
 }  // namespace sorter::server

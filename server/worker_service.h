@@ -26,6 +26,7 @@
 #include <set>
 #include <string>
 
+#include "server/asset_store.h"
 #include "server/auth_config.h"
 #include "server/child_specs.h"
 #include "server/job_events.h"
@@ -47,6 +48,8 @@ struct WorkerServiceOptions {
   std::function<bool(const std::string& job_id)> has_checkpoint;
   // Worker tokens (server/tenant.h CheckWorker); must outlive the service. Null: auth off.
   const AuthConfig* auth = nullptr;
+  // Tenants' assets that leased jobs name (FetchAsset); null: none. Must outlive the service.
+  const AssetStore* asset_store = nullptr;
   // Retries of failed runs (sorterd --max-failed-run-attempts, --retry-backoff-seconds, ...).
   storage::RetryPolicy retry;
   // Tenants' max_running_jobs, applied when leasing (server/job_quotas.h RunningJobLimits).
@@ -73,6 +76,8 @@ class WorkerServiceImpl final : public v1::WorkerService::Service {
   grpc::Status CompleteJob(grpc::ServerContext* ctx, grpc::ServerReader<v1::CompleteJobChunk>* reader,
                            v1::CompleteJobResponse* resp) override;
   grpc::Status FailJob(grpc::ServerContext* ctx, const v1::FailJobRequest* req, v1::FailJobResponse* resp) override;
+  grpc::Status FetchAsset(grpc::ServerContext* ctx, const v1::FetchAssetRequest* req,
+                          grpc::ServerWriter<v1::AssetChunk>* writer) override;
 
  private:
   // Writes <result>.particles.xdmf beside a stored result that carries /snapshots.

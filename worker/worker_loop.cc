@@ -1,5 +1,7 @@
 #include "worker/worker_loop.h"
 
+#include <openssl/sha.h>
+
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -312,6 +314,45 @@ bool WorkerLoop::DownloadCheckpoint(const v1::Job& job, const std::string& token
   return true;
 }
 
+Status WorkerLoop::FetchAssets(const v1::Job& job, const std::string& token, scenario::AssetPolicy* assets,
+                               std::vector<std::string>* files) {
+  for (const auto& [field, digest] : scenario::AssetsOf(job.spec().scenario())) {
+    if (assets->fetched.count(digest) > 0) continue;
+    v1::FetchAssetRequest req;
+    req.set_worker_id(options_.worker_id);
+    req.set_job_id(job.id());
+    req.set_lease_token(token);
+    req.set_digest(digest);
+    grpc::ClientContext ctx;
+    ctx.set_deadline(Deadline(600));
+    auto reader = stub_->FetchAsset(&ctx, req);
+    std::string bytes;
+    v1::AssetChunk chunk;
+    while (reader->Read(&chunk)) {
+      if (!chunk.has_header()) bytes += chunk.data();
+    }
+    const grpc::Status s = reader->Finish();
+    if (!s.ok()) return Status::InvalidArgument(field + ": cannot fetch asset " + digest + ": " + s.error_message());
+    unsigned char sha[SHA256_DIGEST_LENGTH];
+    SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), sha);
+    std::string hex;
+    for (unsigned char b : sha) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      hex += kHex[b >> 4];
+      hex += kHex[b & 15];
+    }
+    if ("sha256:" + hex != digest) {
+      return Status::Internal(field + ": asset " + digest + " arrived damaged (its bytes have sha256:" + hex + ")");
+    }
+    const std::string path = options_.scratch_dir + "/" + job.id() + "-" + hex.substr(0, 16) + ".asset";
+    std::ofstream(path, std::ios::binary) << bytes;
+    files->push_back(path);
+    assets->fetched[digest] = path;
+    Log(LogLevel::kInfo, "asset_fetched", {{"job", job.id()}, {"digest", digest}, {"bytes", std::to_string(bytes.size())}});
+  }
+  return Status::Ok();
+}
+
 bool WorkerLoop::ReportFailure(const std::string& job_id, const std::string& token, const Status& why,
                                bool cancelled) {
   v1::FailJobRequest fail;
@@ -378,15 +419,17 @@ bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
   RunRequest request{job.id(), file, options_.threads};
   request.resume_state = std::move(resume_state);
   request.assets = options_.assets;
+  std::vector<std::string> fetched_files;
+  const Status fetched = FetchAssets(job, token, &request.assets, &fetched_files);
   RunReport report;
   request.report = &report;
   const auto t0 = Clock::now();
   v1::Results results;
   // The exception barrier: whatever a run throws (an allocation the machine cannot give,
   // a bug) fails this job with its cause instead of ending the worker and every retry.
-  Status run;
+  Status run = fetched;
   try {
-    run = RunScenario(job.spec().scenario(), request, observer, &results);
+    if (run.ok()) run = RunScenario(job.spec().scenario(), request, observer, &results);
   } catch (const std::exception& e) {
     run = Status::Internal(std::string("the run ended with an exception: ") + e.what());
   } catch (...) {
@@ -471,6 +514,7 @@ bool WorkerLoop::ProcessJob(const v1::LeaseJobResponse& lease) {
   heartbeat.join();
   std::error_code ignored;
   std::filesystem::remove(file, ignored);
+  for (const std::string& f : fetched_files) std::filesystem::remove(f, ignored);
   return reported;
 }
 

@@ -23,6 +23,7 @@
 #include <atomic>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "scenario/asset_policy.h"
 #include "sorter/v1/checkpoint_service.grpc.pb.h"
@@ -52,6 +53,10 @@ class WorkerLoop {
 
  private:
   bool ProcessJob(const v1::LeaseJobResponse& lease);
+  // The assets the job names (scenario/asset_policy.h AssetsOf), fetched under its lease
+  // into the scratch folder and checked against their digests: into assets->fetched.
+  Status FetchAssets(const v1::Job& job, const std::string& token, scenario::AssetPolicy* assets,
+                     std::vector<std::string>* files);
   // FailJob with `why` (cancelled: the acknowledgement of a cancel); whether it was taken.
   bool ReportFailure(const std::string& job_id, const std::string& token, const Status& why, bool cancelled);
   // The job's checkpoint into *state, or false (logged) when there is none to use.

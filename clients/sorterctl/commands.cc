@@ -3,6 +3,8 @@
 #include <grpcpp/client_context.h>
 
 #include <cctype>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 #include "clients/sorterctl/job_format.h"
@@ -184,6 +186,33 @@ int RunCancel(Stub& stub, const GlobalOptions& global, const std::string& id, co
   console.out << "job " << job.id() << " " << v1::JobState_Name(job.state());
   if (!IsTerminal(job.state()) && job.cancel_requested()) console.out << " (cancel requested)";
   console.out << '\n';
+  return exit_code::kOk;
+}
+
+int RunUpload(Stub& stub, const GlobalOptions& global, const std::string& path, const Console& console) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    console.err << "sorterctl: cannot read " << path << '\n';
+    return exit_code::kUsage;
+  }
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  grpc::ClientContext context;
+  SetDeadline(context, global);
+  v1::Asset asset;
+  auto writer = stub.UploadAsset(&context, &asset);
+  v1::AssetChunk header;
+  header.mutable_header()->set_size(bytes.size());
+  bool ok = writer->Write(header);
+  constexpr size_t kChunk = size_t{1} << 20;
+  for (size_t at = 0; ok && at < bytes.size(); at += kChunk) {
+    v1::AssetChunk chunk;
+    chunk.set_data(bytes.substr(at, kChunk));
+    ok = writer->Write(chunk);
+  }
+  writer->WritesDone();
+  const grpc::Status status = writer->Finish();
+  if (!status.ok()) return ReportRpcError(console.err, "UploadAsset", status);
+  console.out << asset.digest() << '\n';
   return exit_code::kOk;
 }
 

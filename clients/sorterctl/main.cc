@@ -115,6 +115,12 @@ int main(int argc, char** argv) {
     run = [&](cli::Stub& stub) { return cli::RunActivations(stub, global, activations, console); };
   });
 
+  std::string upload_path;
+  CLI::App* upload_cmd = app.add_subcommand(
+      "upload", "Upload a mesh or grid field file; prints the digest a scenario names (stlAsset, gridAsset)");
+  upload_cmd->add_option("file", upload_path, "STL mesh or grid field (HDF5) file")->required();
+  upload_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunUpload(stub, global, upload_path, console); }; });
+
   CLI::App* caps_cmd = app.add_subcommand("capabilities", "Show what the service can run");
   caps_cmd->add_option("--format", format, "Output format")->check(table_json)->capture_default_str();
   caps_cmd->callback([&] {

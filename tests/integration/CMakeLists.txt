@@ -100,9 +100,10 @@ if(TARGET sorterd AND TARGET sorterctl)
   add_executable(e2e_hostile_tests server_process.cc e2e_hostile_test.cc)
   target_link_libraries(e2e_hostile_tests PRIVATE sorter_proto GTest::gtest_main gRPC::grpc++)
   target_include_directories(e2e_hostile_tests PRIVATE ${PROJECT_SOURCE_DIR})
-  add_dependencies(e2e_hostile_tests sorterd sorter-worker)
+  add_dependencies(e2e_hostile_tests sorterd sorter-worker sorterctl)
   target_compile_definitions(e2e_hostile_tests PRIVATE
     SORTERD_PATH="$<TARGET_FILE:sorterd>"
+    SORTERCTL_PATH="$<TARGET_FILE:sorterctl>"
     SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
   gtest_discover_tests(e2e_hostile_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 120)
   if(SORTER_OPENSSL)

@@ -72,6 +72,18 @@ class HostileTenant : public ::testing::Test {
     EXPECT_TRUE(stub_->ListJobs(&ctx, req, &resp).ok());
     return resp.jobs_size();
   }
+  // The job's last update (WatchJob ends after a terminal state).
+  v1::Job WatchToEnd(const std::string& token, v1::Job job) {
+    v1::WatchJobRequest req;
+    req.set_id(job.id());
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("authorization", "Bearer " + token);
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    auto reader = stub_->WatchJob(&ctx, req);
+    v1::Job update;
+    while (reader->Read(&update)) job = update;
+    return job;
+  }
   bool Serving() {
     v1::Capabilities caps;
     grpc::ClientContext ctx;
@@ -153,15 +165,67 @@ TEST_F(HostileTenant, AnOperatorAssetByRelativePathRuns) {
   v1::Job job;
   const grpc::Status st = Create("operator-secret", SceneWithMesh("ramp.stl"), &job);
   ASSERT_TRUE(st.ok()) << st.error_message();
-  v1::WatchJobRequest req;
-  req.set_id(job.id());
-  grpc::ClientContext ctx;
-  ctx.AddMetadata("authorization", "Bearer operator-secret");
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-  auto reader = stub_->WatchJob(&ctx, req);
-  v1::Job update;
-  while (reader->Read(&update)) job = update;
+  job = WatchToEnd("operator-secret", job);
   EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.error().message();
+}
+
+// A tenant sends content, not paths: uploaded once (sorterctl upload), named by digest,
+// fetched by the worker under the job's lease, and usable only by the tenant that sent it.
+TEST_F(HostileTenant, AssetsAreNamedByDigestAndOnlyByTheirTenant) {
+  const std::string file = data_ + "/my_ramp.stl";
+  std::ofstream(file) << kRamp;
+  std::string out;
+  ASSERT_EQ(RunCommand({SORTERCTL_PATH, "--server", server_->address(), "--token", "operator-secret", "upload", file},
+                       &out),
+            0)
+      << out;
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  ASSERT_EQ(out.rfind("sha256:", 0), 0u) << out;
+  const std::string digest = out;
+  // The same bytes again: the same digest.
+  std::string again;
+  ASSERT_EQ(RunCommand({SORTERCTL_PATH, "--server", server_->address(), "--token", "operator-secret", "upload", file},
+                       &again),
+            0);
+  EXPECT_EQ(again, digest + "\n");
+
+  v1::Scenario scene = LoadScenario("scenes/drop_cor.json");
+  v1::SceneMesh* m = scene.mutable_scene()->add_meshes();
+  m->mutable_wall()->set_material("W");
+  m->set_allow_open(true);
+  m->set_stl_asset(digest);
+  v1::Job job;
+  ASSERT_TRUE(Create("operator-secret", scene, &job).ok());
+  job = WatchToEnd("operator-secret", job);
+  EXPECT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.error().message();
+
+  // Another tenant cannot name it, nor a digest it never uploaded, nor a malformed one.
+  ExpectRefused("scene.meshes[0].stlAsset = another tenant's asset", scene, grpc::StatusCode::INVALID_ARGUMENT,
+                {"spec.scenario.scene.meshes[0].stl_asset: " + digest + " is not an asset of tenant mallory"});
+  m->set_stl_asset("sha256:" + std::string(64, '0'));
+  ExpectRefused("scene.meshes[0].stlAsset = a digest never uploaded", scene, grpc::StatusCode::INVALID_ARGUMENT,
+                {"is not an asset of tenant mallory"});
+  m->set_stl_asset("../../etc/passwd");
+  ExpectRefused("scene.meshes[0].stlAsset = ../../etc/passwd", scene, grpc::StatusCode::INVALID_ARGUMENT,
+                {"spec.scenario.scene.meshes[0].stl_asset: must be \"sha256:\" and 64 lowercase hex digits"});
+
+  // An upload whose bytes do not have the digest it declares is refused and stores nothing.
+  v1::Asset asset;
+  grpc::ClientContext up;
+  up.AddMetadata("authorization", "Bearer mallory-secret");
+  auto writer = stub_->UploadAsset(&up, &asset);
+  v1::AssetChunk header;
+  header.mutable_header()->set_size(5);
+  header.mutable_header()->set_digest(digest);
+  writer->Write(header);
+  v1::AssetChunk data;
+  data.set_data("hello");
+  writer->Write(data);
+  writer->WritesDone();
+  const grpc::Status st = writer->Finish();
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << st.error_message();
+  EXPECT_NE(st.error_message().find("header.digest: the bytes have digest sha256:"), std::string::npos)
+      << st.error_message();
 }
 
 TEST(SecureDefaults, NoNonLoopbackListenerWithoutAuth) {

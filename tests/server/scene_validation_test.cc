@@ -99,7 +99,7 @@ TEST(SceneValidationTest, RangesAndSizes) {
   EXPECT_NE(m.find("scene.gravity: length must be at most 100 m/s^2"), std::string::npos) << m;
   s = Load("drop_cor.json");
   s.mutable_scene()->add_meshes()->mutable_wall()->set_material("W");
-  EXPECT_NE(Check(s).find("meshes[0]: give stl_path or stl_text"), std::string::npos) << Check(s);
+  EXPECT_NE(Check(s).find("meshes[0]: give stl_text, stl_asset or stl_path"), std::string::npos) << Check(s);
 }
 
 }  // namespace

@@ -338,6 +338,19 @@ TEST(SortingConvert, GridFileBecomesTheEnginesSingleNozzleField) {
   s.mutable_jet()->set_grid_file(path);
   EXPECT_FALSE(ToSortingRunConfig(s, &c, &error));
   EXPECT_NE(error.find("jet.grid_file: server file paths are not accepted"), std::string::npos) << error;
+  // The same field as a tenant's asset: found only where the worker fetched it.
+  s.mutable_jet()->clear_grid_file();
+  const std::string digest = "sha256:" + std::string(64, 'a');
+  s.mutable_jet()->set_grid_asset(digest);
+  EXPECT_FALSE(ToSortingRunConfig(s, &c, &error));
+  EXPECT_NE(error.find("jet.grid_asset: asset " + digest + " was not fetched for this run"), std::string::npos) << error;
+  AssetPolicy fetched;
+  fetched.fetched[digest] = path;
+  es::SortingRunConfig from_asset;
+  ASSERT_TRUE(ToSortingRunConfig(s, &from_asset, &error, fetched)) << error;
+  ASSERT_NE(from_asset.field, nullptr);
+  ASSERT_TRUE(from_asset.field->Velocity(Eigen::Vector3d(0.05, 0.0, 0.0), &u));
+  EXPECT_DOUBLE_EQ(u.x(), 50.0);
 }
 
 }  // namespace
