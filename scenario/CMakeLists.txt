@@ -28,3 +28,6 @@ add_library(sorter_scenario STATIC
 target_include_directories(sorter_scenario PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_scenario PUBLIC sorter_proto sorter_storage sorter_engine sorter_dem_transport
   sorter_dem_scene sorter_sorting_run sorter_dem_calibration sorter_convergence sorter_dem_contact)
+# Asset digests (asset_policy.h AssetDigestOf): SHA-256 from OpenSSL's libcrypto.
+find_package(OpenSSL REQUIRED)
+target_link_libraries(sorter_scenario PUBLIC OpenSSL::Crypto)

@@ -1,5 +1,6 @@
 #include "scenario/asset_policy.h"
 
+#include <openssl/sha.h>
 #include <sys/stat.h>
 
 #include <climits>
@@ -70,6 +71,18 @@ bool ResolveAssetPath(const AssetPolicy& policy, const std::string& field, const
   }
   *resolved = real;
   return true;
+}
+
+std::string AssetDigestOf(const std::string& bytes) {
+  unsigned char sha[SHA256_DIGEST_LENGTH];
+  SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), sha);
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out = "sha256:";
+  for (const unsigned char b : sha) {
+    out += kHex[b >> 4];
+    out += kHex[b & 15];
+  }
+  return out;
 }
 
 bool IsAssetDigest(const std::string& s) {

@@ -66,6 +66,10 @@ bool ResolveAssetPath(const AssetPolicy& policy, const std::string& field, const
 // "sha256:" and 64 lowercase hex digits.
 bool IsAssetDigest(const std::string& s);
 
+// The digest a scenario names `bytes` by: "sha256:" + their SHA-256 in lowercase hex
+// (OpenSSL). The server stores uploads under it; the worker checks what it fetched.
+std::string AssetDigestOf(const std::string& bytes);
+
 // Every asset the scenario names, as (field path from "spec.scenario", digest), in field
 // order: scene meshes' stl_asset and the jet's grid_asset (a sweep's points share it).
 std::vector<std::pair<std::string, std::string>> AssetsOf(const v1::Scenario& scenario);

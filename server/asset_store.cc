@@ -17,8 +17,6 @@ Status ErrnoStatus(const std::string& what) { return Status::IoError(what + ": "
 
 }  // namespace
 
-std::string AssetDigestOf(const std::string& bytes) { return "sha256:" + Sha256Hex(bytes); }
-
 std::string AssetStore::TenantDir(const std::string& tenant) const {
   return root_ + "/" + Sha256Hex(tenant).substr(0, 32);
 }
@@ -34,7 +32,7 @@ bool AssetStore::Has(const std::string& tenant, const std::string& digest) const
 }
 
 Status AssetStore::Put(const std::string& tenant, const std::string& bytes, std::string* digest) {
-  *digest = AssetDigestOf(bytes);
+  *digest = scenario::AssetDigestOf(bytes);
   if (Has(tenant, *digest)) return Status::Ok();
   std::error_code ec;
   std::filesystem::create_directories(TenantDir(tenant), ec);

@@ -32,7 +32,4 @@ class AssetStore {
   const int64_t max_bytes_;
 };
 
-// "sha256:" + the SHA-256 of `bytes` in lowercase hex.
-std::string AssetDigestOf(const std::string& bytes);
-
 }  // namespace sorter::server

@@ -420,7 +420,7 @@ grpc::Status SorterServiceImpl::UploadAsset(grpc::ServerContext* ctx, grpc::Serv
                                                                 " of header.size " + std::to_string(header.size()) +
                                                                 " bytes");
   }
-  if (const std::string actual = AssetDigestOf(bytes); !header.digest().empty() && header.digest() != actual) {
+  if (const std::string actual = scenario::AssetDigestOf(bytes); !header.digest().empty() && header.digest() != actual) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                         "header.digest: the bytes have digest " + actual + ", not " + header.digest());
   }

@@ -10,9 +10,6 @@ add_library(sorter_worker_lib STATIC
   worker_loop.cc)
 target_link_libraries(sorter_worker_lib PUBLIC sorter_scenario sorter_engine sorter_dem_transport sorter_proto sorter_result_tables gRPC::grpc++ sorter_structured_log)
 target_compile_definitions(sorter_worker_lib PRIVATE SORTER_GIT_COMMIT="${SORTER_GIT_COMMIT}")
-# Fetched assets are checked against their SHA-256 digest (worker_loop.cc FetchAssets).
-find_package(OpenSSL REQUIRED)
-target_link_libraries(sorter_worker_lib PUBLIC OpenSSL::Crypto)
 
 add_executable(sorter-worker worker_main.cc)
 target_link_libraries(sorter-worker PRIVATE sorter_worker_lib sorter_rpc_client CLI11::CLI11)

@@ -1,7 +1,5 @@
 #include "worker/worker_loop.h"
 
-#include <openssl/sha.h>
-
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -333,18 +331,10 @@ Status WorkerLoop::FetchAssets(const v1::Job& job, const std::string& token, sce
     }
     const grpc::Status s = reader->Finish();
     if (!s.ok()) return Status::InvalidArgument(field + ": cannot fetch asset " + digest + ": " + s.error_message());
-    unsigned char sha[SHA256_DIGEST_LENGTH];
-    SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), sha);
-    std::string hex;
-    for (unsigned char b : sha) {
-      static constexpr char kHex[] = "0123456789abcdef";
-      hex += kHex[b >> 4];
-      hex += kHex[b & 15];
+    if (const std::string actual = scenario::AssetDigestOf(bytes); actual != digest) {
+      return Status::Internal(field + ": asset " + digest + " arrived damaged (its bytes have " + actual + ")");
     }
-    if ("sha256:" + hex != digest) {
-      return Status::Internal(field + ": asset " + digest + " arrived damaged (its bytes have sha256:" + hex + ")");
-    }
-    const std::string path = options_.scratch_dir + "/" + job.id() + "-" + hex.substr(0, 16) + ".asset";
+    const std::string path = options_.scratch_dir + "/" + job.id() + "-" + digest.substr(7, 16) + ".asset";
     std::ofstream(path, std::ios::binary) << bytes;
     files->push_back(path);
     assets->fetched[digest] = path;

@@ -22,6 +22,8 @@ target_include_directories(sorter_fuzz_subject PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(sorter_fuzz_subject PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(sorter_fuzz_subject PUBLIC sorter_proto sorter_storage sorter_engine sorter_dem_transport
   sorter_dem_scene sorter_sorting_run sorter_dem_calibration sorter_convergence sorter_dem_contact)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(sorter_fuzz_subject PUBLIC OpenSSL::Crypto)
 
 add_executable(scenario_fuzzer scenario_fuzzer.cc)
 target_compile_options(scenario_fuzzer PRIVATE -fsanitize=fuzzer)

@@ -64,6 +64,13 @@ TEST_F(AssetFolder, EveryOtherPathGetsTheSameAnswer) {
   }
 }
 
+// The digest against FIPS 180-2's test vector for "abc".
+TEST(AssetPolicy, AssetDigestIsTheSha256OfTheBytes) {
+  EXPECT_EQ(AssetDigestOf("abc"), "sha256:ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_TRUE(IsAssetDigest(AssetDigestOf("")));
+  EXPECT_FALSE(IsAssetDigest("sha256:BA7816BF8F01CFEA414140DE5DAE2223B00361A396177A9CB410FF61F20015AD"));
+}
+
 TEST(AssetPolicy, WithoutAFolderNoPathIsAccepted) {
   std::string resolved, error;
   EXPECT_FALSE(ResolveAssetPath(AssetPolicy{}, "spec.scenario.jet.grid_file", "/etc/passwd", &resolved, &error));
