@@ -24,6 +24,8 @@ add_library(sorter_scenario STATIC
   calibration_convert.cc
   convergence_convert.cc
   run_kinds.cc
+  run_compilers.cc
+  compile.cc
   job_cost.cc)
 target_include_directories(sorter_scenario PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_scenario PUBLIC sorter_proto sorter_storage sorter_engine sorter_dem_transport

@@ -50,7 +50,9 @@ double Effective(bool has, double value, const Interval& range, double fallback)
   return has && range.Contains(value) ? value : fallback;
 }
 
-double Gravity(const v1::Scenario& s) { return Effective(s.has_gravity(), s.gravity(), OC(0, 100), 9.81); }
+double Gravity(const v1::Scenario& s) {
+  return Effective(s.has_gravity(), s.gravity(), OC(0, 100), engine::dem::RotatingDrumConfig{}.gravity);
+}
 
 double TimeStep(const v1::DemSettings& d) {
   return Effective(d.has_time_step(), d.time_step(), CC(1e-8, 1e-3), DefaultTimeStep());

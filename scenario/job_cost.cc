@@ -6,15 +6,12 @@
 #include <map>
 #include <mutex>
 #include <tuple>
+#include <variant>
 
 #include "engine/dem/clump/mass_properties.h"
-#include "scenario/calibration_convert.h"
-#include "scenario/convergence_convert.h"
-#include "scenario/scenario_convert.h"
-#include "scenario/scene_convert.h"
-#include "scenario/sorting_convert.h"
+#include "scenario/compile.h"
+#include "scenario/run_kinds.h"
 #include "scenario/sweep_expansion.h"
-#include "scenario/transport_convert.h"
 
 namespace sorter::scenario {
 namespace {
@@ -379,18 +376,6 @@ AssetPolicy NoFiles() {
   return p;
 }
 
-Status Compiled(bool ok, const std::string& error) {
-  return ok ? Status::Ok() : Status::InvalidArgument("spec.scenario: " + error);
-}
-
-Status SortingScenarioCost(const v1::Scenario& s, JobCost* out) {
-  engine::sorting::SortingRunConfig c;
-  std::string error;
-  if (Status st = Compiled(ToSortingRunConfig(s, &c, &error, NoFiles()), error); !st.ok()) return st;
-  *out = SortingCost(c);
-  return Status::Ok();
-}
-
 Status SweepCost(const v1::Scenario& s, JobCost* out) {
   // Model and valve mode do not change what a point costs the DEM, nor the seed: points
   // that differ only in those share one compiled estimate.
@@ -400,15 +385,24 @@ Status SweepCost(const v1::Scenario& s, JobCost* out) {
     const auto key = std::make_tuple(p.belt_velocity, p.mass_flow, p.mixture_index);
     auto it = by_feed.find(key);
     if (it == by_feed.end()) {
-      JobCost point;
-      if (Status st = SortingScenarioCost(SweepChildScenario(s, p), &point); !st.ok()) return st;
-      it = by_feed.emplace(key, point).first;
+      CompiledScenario point;
+      if (Status st = CompileSortingRun(SweepChildScenario(s, p), NoFiles(), &point); !st.ok()) return st;
+      it = by_feed.emplace(key, CostOfRun(point.config)).first;
     }
     total.Add(it->second);
   }
   *out = total;
   return Status::Ok();
 }
+
+// std::visit needs one callable for every alternative: a RunConfig alternative without a
+// cost does not compile.
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
 
 }  // namespace
 
@@ -431,63 +425,31 @@ std::string JobCost::ToString() const {
   return buf;
 }
 
+JobCost CostOfRun(const RunConfig& config) {
+  return std::visit(Overloaded{[](const std::monostate&) { return JobCost{}; },
+                               [](const engine::AdjustmentStudyConfig& c) { return AdjustmentCost(c); },
+                               [](const dem::TransportStudyConfig& c) { return TransportCost(c); },
+                               [](const dem::SceneRunConfig& c) { return SceneCost(c); },
+                               [](const engine::sorting::SortingRunConfig& c) { return SortingCost(c); },
+                               [](const dem::StaticReposeConfig& c) { return StaticReposeCost(c); },
+                               [](const dem::RotatingDrumConfig& c) { return RotatingDrumCost(c); },
+                               [](const dem::PlateImpactConfig& c) { return PlateImpactCost(c); },
+                               [](const CalibrationJobConfig& c) { return CalibrationCost(c); },
+                               [](const engine::convergence::ConvergenceConfig& c) { return ConvergenceCost(c); }},
+                    config);
+}
+
 Status EstimateJobCost(const v1::Scenario& s, JobCost* out) {
-  std::string error;
   *out = JobCost{};
-  switch (s.run_case()) {
-    case v1::Scenario::kAdjustment: {
-      engine::AdjustmentStudyConfig c;
-      if (Status st = Compiled(ToAdjustmentStudyConfig(s, &c, &error), error); !st.ok()) return st;
-      *out = AdjustmentCost(c);
-      return Status::Ok();
-    }
-    case v1::Scenario::kTransport: {
-      dem::TransportStudyConfig c;
-      if (Status st = Compiled(ToTransportStudyConfig(s, &c, &error), error); !st.ok()) return st;
-      *out = TransportCost(c);
-      return Status::Ok();
-    }
-    case v1::Scenario::kScene: {
-      dem::SceneRunConfig c;
-      if (Status st = Compiled(ToSceneRunConfig(s, &c, &error, NoFiles()), error); !st.ok()) return st;
-      *out = SceneCost(c);
-      return Status::Ok();
-    }
-    case v1::Scenario::kSortingRun: return SortingScenarioCost(s, out);
-    case v1::Scenario::kSweep: return SweepCost(s, out);
-    case v1::Scenario::kStaticRepose: {
-      dem::StaticReposeConfig c;
-      if (Status st = Compiled(ToStaticReposeConfig(s, &c, &error), error); !st.ok()) return st;
-      *out = StaticReposeCost(c);
-      return Status::Ok();
-    }
-    case v1::Scenario::kRotatingDrum: {
-      dem::RotatingDrumConfig c;
-      if (Status st = Compiled(ToRotatingDrumConfig(s, &c, &error), error); !st.ok()) return st;
-      *out = RotatingDrumCost(c);
-      return Status::Ok();
-    }
-    case v1::Scenario::kPlateImpact: {
-      dem::PlateImpactConfig c;
-      if (Status st = Compiled(ToPlateImpactConfig(s, &c, &error), error); !st.ok()) return st;
-      *out = PlateImpactCost(c);
-      return Status::Ok();
-    }
-    case v1::Scenario::kCalibration: {
-      CalibrationJobConfig c;
-      if (Status st = Compiled(ToCalibrationJobConfig(s, &c, &error), error); !st.ok()) return st;
-      *out = CalibrationCost(c);
-      return Status::Ok();
-    }
-    case v1::Scenario::kConvergence: {
-      engine::convergence::ConvergenceConfig c;
-      if (Status st = Compiled(ToConvergenceConfig(s, &c, &error), error); !st.ok()) return st;
-      *out = ConvergenceCost(c);
-      return Status::Ok();
-    }
-    case v1::Scenario::RUN_NOT_SET: break;
+  const RunKind* kind = FindRunKind(s.run_case());
+  if (kind == nullptr) return Status::InvalidArgument("spec.scenario.run: required");
+  if (kind->run_case == v1::Scenario::kSweep) return SweepCost(s, out);
+  CompiledScenario compiled;
+  if (Status st = kind->compile(s, NoFiles(), &compiled); !st.ok()) {
+    return Status::InvalidArgument("spec.scenario: " + st.message());
   }
-  return Status::InvalidArgument("spec.scenario.run: required");
+  *out = CostOfRun(compiled.config);
+  return Status::Ok();
 }
 
 }  // namespace sorter::scenario

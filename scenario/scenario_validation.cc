@@ -356,6 +356,12 @@ Status ValidateJobSpec(const v1::JobSpec& spec, const AssetPolicy& assets) {
   return c.Result();
 }
 
+Status ValidateScenario(const v1::Scenario& scenario, const std::string& path, const AssetPolicy& assets) {
+  Checker c(assets);
+  CheckScenario(c, path, scenario);
+  return c.Result();
+}
+
 Status ValidateCreateJobRequest(const v1::CreateJobRequest& request, const AssetPolicy& assets) {
   Checker c(assets);
   if (!request.has_spec()) {

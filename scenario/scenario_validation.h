@@ -38,6 +38,10 @@ inline constexpr int kMaxReportedViolations = 20;
 // (meshes, fields) must pass `assets` (asset_policy.h; the default refuses every path).
 Status ValidateJobSpec(const v1::JobSpec& spec, const AssetPolicy& assets = AssetPolicy{});
 
+// A scenario on its own (sorter-sim's file, a worker's job); field paths start with `path`.
+Status ValidateScenario(const v1::Scenario& scenario, const std::string& path,
+                        const AssetPolicy& assets = AssetPolicy{});
+
 // ValidateJobSpec plus the request's own fields (request_id).
 Status ValidateCreateJobRequest(const v1::CreateJobRequest& request, const AssetPolicy& assets = AssetPolicy{});
 

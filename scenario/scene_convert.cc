@@ -14,7 +14,6 @@ namespace {
 namespace dem = engine::dem;
 namespace geo = engine::geometry;
 
-constexpr double kDefaultGravity = 9.81;  // m/s^2, scenario.proto
 constexpr double kDefaultSamplesPerRun = 100.0;
 
 std::string At(const std::string& path, int i) { return path + "[" + std::to_string(i) + "]"; }
@@ -165,7 +164,7 @@ bool ToSceneRunConfig(const v1::Scenario& scenario, dem::SceneRunConfig* out, st
     *error = p + "." + *error;
     return false;
   }
-  const double g = scenario.has_gravity() ? scenario.gravity() : kDefaultGravity;
+  const double g = scenario.has_gravity() ? scenario.gravity() : -dem::SceneRunConfig{}.gravity.z();
   c.gravity = in.has_gravity() ? ToVector(in.gravity()) : Eigen::Vector3d(0.0, 0.0, -g);
   if (!in.has_duration()) {
     *error = p + ".duration: required";

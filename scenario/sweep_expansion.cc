@@ -4,7 +4,14 @@
 #include <cstdio>
 #include <limits>
 
+#include "engine/sorting/run/sorting_config.h"
+
 namespace sorter::scenario {
+
+double DefaultSortingBeltVelocity() { return engine::sorting::SortingRunConfig{}.geometry.belt_velocity; }
+double DefaultSortingMassFlow() { return engine::sorting::SortingRunConfig{}.mass_flow; }
+uint64_t DefaultScenarioSeed() { return engine::sorting::SortingRunConfig{}.seed; }
+
 namespace {
 
 constexpr uint64_t kGoldenGamma = 0x9E3779B97F4A7C15ull;
@@ -66,7 +73,7 @@ uint64_t SweepChildSeed(uint64_t scenario_seed, uint64_t index) {
 std::vector<SweepPoint> ExpandSweepPoints(const v1::Scenario& scenario) {
   const v1::SweepRun& sweep = scenario.sweep();
   const v1::SortingRun& base = sweep.base();
-  const uint64_t seed = scenario.has_seed() ? scenario.seed() : kDefaultScenarioSeed;
+  const uint64_t seed = scenario.has_seed() ? scenario.seed() : DefaultScenarioSeed();
   const SweepAxes axes = AxesOf(sweep);
 
   std::vector<SweepPoint> points;
@@ -83,10 +90,10 @@ std::vector<SweepPoint> ExpandSweepPoints(const v1::Scenario& scenario) {
             const int id = static_cast<int>(d), il = static_cast<int>(l);
             p.belt_velocity = sweep.belt_velocities_size() > 0 ? sweep.belt_velocities(iv)
                               : base.has_belt_velocity()       ? base.belt_velocity()
-                                                               : kDefaultSortingBeltVelocity;
+                                                               : DefaultSortingBeltVelocity();
             p.mass_flow = sweep.mass_flows_size() > 0 ? sweep.mass_flows(im)
                           : base.has_mass_flow()      ? base.mass_flow()
-                                                      : kDefaultSortingMassFlow;
+                                                      : DefaultSortingMassFlow();
             if (sweep.mixtures_size() > 0) {
               p.mixture_index = ix;
               p.mixture = sweep.mixtures(ix).label();

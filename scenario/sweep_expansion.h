@@ -29,11 +29,12 @@
 
 namespace sorter::scenario {
 
-// Defaults of SortingRun (sorting.proto) and of the engine's sorting settings, as the
-// points report them when an axis is empty and the base leaves the field unset.
-inline constexpr double kDefaultSortingBeltVelocity = 1.1;  // m/s
-inline constexpr double kDefaultSortingMassFlow = 0.1;      // kg/s
-inline constexpr uint64_t kDefaultScenarioSeed = 1;
+// Defaults of SortingRun (sorting.proto) as the points report them when an axis is empty
+// and the base leaves the field unset: the engine's SortingRunConfig defaults, read in the
+// .cc so that this header (included across the server) pulls in no engine header.
+double DefaultSortingBeltVelocity();  // m/s
+double DefaultSortingMassFlow();      // kg/s
+uint64_t DefaultScenarioSeed();
 
 struct SweepPoint {
   int index = 0;                 // position in the grid (order above)

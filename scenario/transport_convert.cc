@@ -8,12 +8,6 @@ namespace {
 
 #define SORTER_OR(msg, field, fallback) ((msg).has_##field() ? (msg).field() : (fallback))
 
-std::string DefaultPairCode(const std::string& library) {
-  if (library == "brick") return "B";
-  if (library == "sand_lime_brick") return "SB";
-  return "";
-}
-
 Eigen::Vector3d ToVector(const v1::Vector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 void SetVector(const Eigen::Vector3d& v, v1::Vector3* out) {
@@ -30,6 +24,12 @@ const v1::Material* FindMaterial(const v1::Scenario& s, const std::string& name)
 }
 
 }  // namespace
+
+std::string DefaultPairCode(const std::string& library) {
+  if (library == "brick") return "B";
+  if (library == "sand_lime_brick") return "SB";
+  return "";
+}
 
 engine::geometry::SorterSceneGeometryConfig SorterGeometryOf(const v1::Scenario& s) {
   engine::geometry::SorterSceneGeometryConfig g;

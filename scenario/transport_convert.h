@@ -45,6 +45,10 @@ void WriteFeedRows(const std::vector<Material>& materials, const v1::TransportRu
 
 v1::TransportRun EffectiveTransportFeeds(const v1::Scenario& scenario);
 
+// A feed's pair-table code when it gives none, by clump library (transport.proto, seed
+// Tab. 1): "B" for brick, "SB" for sand_lime_brick, else "" (the feed must give one).
+std::string DefaultPairCode(const std::string& library);
+
 // Each material's clump library is the built-in one; a material's explicit density (when
 // given) replaces the library's, so that mass and density agree with the scenario. The
 // belt and the walls are the pair-table codes "CB" and "SW" (seed Tab. 1).

@@ -10,6 +10,7 @@
 #include "engine/dem/contact/material_pairs.h"
 #include "engine/dem/transport/transport_study.h"
 #include "scenario/dem_settings_validation.h"
+#include "scenario/transport_convert.h"
 
 namespace sorter::scenario {
 namespace {
@@ -34,13 +35,6 @@ bool IsBuiltinLibrary(const std::string& name) {
     if (n == name) return true;
   }
   return false;
-}
-
-// transport.proto: pair code "B" for brick, "SB" for sand_lime_brick (seed Tab. 1).
-std::string DefaultPairCode(const std::string& library) {
-  if (library == "brick") return "B";
-  if (library == "sand_lime_brick") return "SB";
-  return "";
 }
 
 // A value of the scenario that other checks depend on: the given one when it is in

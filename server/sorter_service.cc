@@ -15,6 +15,7 @@
 #include "server/job_convert.h"
 #include "server/job_quotas.h"
 #include "server/metrics.h"
+#include "scenario/compile.h"
 #include "scenario/run_kinds.h"
 #include "scenario/scenario_validation.h"
 #include "server/tenant.h"
@@ -85,7 +86,11 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
   // nothing, and an unauthenticated caller learns nothing about its request.
   Tenant tenant;
   if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
-  if (Status s = ValidateCreateJobRequest(*req, options_.assets); !s.ok()) return ToGrpcStatus(s);
+  // Checked, compiled and priced in one call, by the compiler the worker runs too
+  // (scenario/compile.h); nothing is read from disk here.
+  CompiledScenario compiled;
+  if (Status s = CompileCreateJobRequest(*req, options_.assets, &compiled); !s.ok()) return ToGrpcStatus(s);
+  const JobCost& cost = compiled.cost;
   // The assets it names must be the tenant's own uploads: a tenant names content it sent.
   for (const auto& [field, digest] : AssetsOf(req->spec().scenario())) {
     if (options_.asset_store == nullptr || !options_.asset_store->Has(tenant.name, digest)) {
@@ -102,9 +107,6 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
   // create transaction (atomically, also for two first requests racing each other), so
   // the request_id is looked up here only when a quota refuses: a separate read on every
   // create would queue behind the store's group commit and halve the create rate.
-  // The cost of the job, from the same compilation the worker will make (scenario/job_cost.h).
-  JobCost cost;
-  if (Status s = EstimateJobCost(req->spec().scenario(), &cost); !s.ok()) return ToGrpcStatus(s);
   if (grpc::Status quota = CheckQuotas(tenant, options_.ceilings, cost, req->spec().scenario()); !quota.ok()) {
     if (!req->request_id().empty()) {
       bool found = false;
@@ -144,7 +146,7 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
   storage::NewJob job;
   job.tenant = tenant.name;
   job.request_id = req->request_id();
-  job.kind = RunKindOf(req->spec().scenario());
+  job.kind = compiled.kind->name;
   job.label = req->spec().label();
   job.priority = req->spec().priority();
   job.max_wall_us = static_cast<int64_t>(req->spec().max_wall_seconds() * 1e6);

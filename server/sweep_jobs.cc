@@ -221,7 +221,7 @@ Status SweepJobs::Finish(const storage::JobRecord& parent, const std::vector<sto
   v1::Provenance* p = table.mutable_provenance();
   p->set_engine_version(options_.engine_version);
   p->set_git_commit(git_commit.empty() ? "unknown" : git_commit);
-  p->set_seed(spec.scenario().has_seed() ? spec.scenario().seed() : kDefaultScenarioSeed);
+  p->set_seed(spec.scenario().has_seed() ? spec.scenario().seed() : DefaultScenarioSeed());
   p->set_threads(0);
   p->set_wall_time_seconds(parent.start_time_us > 0 ? static_cast<double>(now - parent.start_time_us) * 1e-6 : 0.0);
   p->set_created_utc(UtcNow());

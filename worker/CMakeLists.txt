@@ -4,6 +4,7 @@ add_library(sorter_worker_lib STATIC
   result_convert.cc
   transport_result_convert.cc
   job_runner.cc
+  runners.cc
   run_adjustment.cc
   run_transport.cc
   run_scene.cc

@@ -7,9 +7,9 @@
 
 #include "engine/core/version.h"
 #include "storage/result_tables.h"
-#include "worker/run_calibration.h"
+#include "scenario/compile.h"
 #include "worker/run_common.h"
-#include "worker/run_convergence.h"
+#include "worker/runners.h"
 
 #ifndef SORTER_GIT_COMMIT
 #define SORTER_GIT_COMMIT "unknown"
@@ -75,24 +75,23 @@ Status WriteRunResults(const RunRequest& request, const std::string& run_kind, c
 
 Status RunScenario(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                    v1::Results* results) {
-  switch (scenario.run_case()) {
-    case v1::Scenario::kAdjustment: return RunAdjustmentJob(scenario, request, observer, results);
-    case v1::Scenario::kTransport: return RunTransportJob(scenario, request, observer, results);
-    case v1::Scenario::kScene: return RunSceneJob(scenario, request, observer, results);
-    case v1::Scenario::kSortingRun: return RunSortingJob(scenario, request, observer, results);
-    case v1::Scenario::kStaticRepose: return RunStaticReposeJob(scenario, request, observer, results);
-    case v1::Scenario::kRotatingDrum: return RunRotatingDrumJob(scenario, request, observer, results);
-    case v1::Scenario::kPlateImpact: return RunPlateImpactJob(scenario, request, observer, results);
-    case v1::Scenario::kCalibration: return RunCalibrationJob(scenario, request, observer, results);
-    case v1::Scenario::kConvergence: return RunConvergenceJob(scenario, request, observer, results);
-    // The server never hands out a sweep's parent: its points run as sorting jobs.
-    case v1::Scenario::kSweep:
-      return Status::InvalidArgument("scenario.sweep: a sweep does not run on a worker; its points run as sorting jobs");
-    case v1::Scenario::RUN_NOT_SET: break;
+  // The server never hands out a sweep's parent: its points run as sorting jobs. Refused
+  // before the compiler would check all its points.
+  const scenario::RunKind* kind = scenario::FindRunKind(scenario.run_case());
+  if (kind != nullptr && kind->compile == nullptr) {
+    return Status::InvalidArgument(request.scenario_path + "." + kind->field + ": a " + kind->name +
+                                   " does not run on a worker; its points run as sorting jobs");
   }
-  return Status::InvalidArgument(
-      "scenario.run: required; supported kinds: adjustment, transport, scene, sorting, static_repose, rotating_drum, "
-      "plate_impact, calibration, convergence");
+  // The same compiler as the server's CreateJob (scenario/compile.h): what it refuses is
+  // refused here with the same words, and the config is the one it priced.
+  scenario::CompileOptions options;
+  options.path = request.scenario_path;
+  options.assets = request.assets;
+  scenario::CompiledScenario job;
+  if (Status s = scenario::CompileScenario(scenario, options, &job); !s.ok()) return s;
+  const Runner run = FindRunner(*job.kind);
+  if (run == nullptr) return Status::Internal(std::string("no runner for run kind ") + job.kind->name);
+  return run(job.config, scenario, request, observer, results);
 }
 
 }  // namespace sorter::worker

@@ -35,6 +35,9 @@ struct RunRequest {
   // Which server files the scenario may name (meshes, fields): sorter-worker's
   // --asset-dir, or the user's own files for sorter-sim (scenario/asset_policy.h).
   scenario::AssetPolicy assets = {};
+  // The scenario's field path in messages: a job's "spec.scenario", sorter-sim's file's
+  // "scenario".
+  std::string scenario_path = "spec.scenario";
 };
 
 // Engine errors become: invalid configuration -> InvalidArgument, numerical trouble ->

@@ -8,11 +8,9 @@ namespace sorter::worker {
 // The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
 using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 
-Status RunAdjustmentJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunAdjustmentJob(RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                         v1::Results* results) {
-  engine::AdjustmentStudyConfig config;
-  std::string error;
-  if (!ToAdjustmentStudyConfig(scenario, &config, &error)) return Status::InvalidArgument(error);
+  engine::AdjustmentStudyConfig config = std::get<engine::AdjustmentStudyConfig>(std::move(compiled));
   if (config.threads == 0) config.threads = request.threads;
 
   engine::AdjustmentStudyResult study;

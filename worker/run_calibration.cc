@@ -101,13 +101,11 @@ class ReportingExperiments : public dem::CalibrationExperiments {
   UnitProgress& progress_;
 };
 
-// Maps the scenario onto the experiment's config, picks the threads and validates.
+// Takes the experiment's compiled config, picks the threads and validates.
 template <class Config>
-Status Prepare(const v1::Scenario& scenario, const RunRequest& request,
-               bool (*to_config)(const v1::Scenario&, Config*, std::string*),
-               engine::EngineError (*validate)(const Config&), Config* config) {
-  std::string error;
-  if (!to_config(scenario, config, &error)) return Status::InvalidArgument(error);
+Status Prepare(RunConfig& compiled, const RunRequest& request, engine::EngineError (*validate)(const Config&),
+               Config* config) {
+  *config = std::get<Config>(std::move(compiled));
   config->threads = Threads(config->threads, request);
   return ToStatus(validate(*config));
 }
@@ -129,10 +127,10 @@ Status RunEachSeed(const Config& config, EngineRun engine_run, engine::RunObserv
 
 }  // namespace
 
-Status RunStaticReposeJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunStaticReposeJob(RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                           v1::Results* results) {
   dem::StaticReposeConfig config;
-  if (Status s = Prepare(scenario, request, &ToStaticReposeConfig, &dem::ValidateStaticRepose, &config); !s.ok()) return s;
+  if (Status s = Prepare(compiled, request, &dem::ValidateStaticRepose, &config); !s.ok()) return s;
 
   UnitProgress progress(observer, static_cast<long long>(config.seeds.size()));
   dem::StaticReposeResult all;
@@ -154,10 +152,10 @@ Status RunStaticReposeJob(const v1::Scenario& scenario, const RunRequest& reques
                 config.threads, progress.Elapsed(), std::move(out), results);
 }
 
-Status RunRotatingDrumJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunRotatingDrumJob(RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                           v1::Results* results) {
   dem::RotatingDrumConfig config;
-  if (Status s = Prepare(scenario, request, &ToRotatingDrumConfig, &dem::ValidateRotatingDrum, &config); !s.ok()) return s;
+  if (Status s = Prepare(compiled, request, &dem::ValidateRotatingDrum, &config); !s.ok()) return s;
 
   UnitProgress progress(observer, static_cast<long long>(config.speeds_rpm.size() * config.seeds.size()));
   dem::RotatingDrumResult all;
@@ -186,10 +184,10 @@ Status RunRotatingDrumJob(const v1::Scenario& scenario, const RunRequest& reques
                 config.threads, progress.Elapsed(), std::move(out), results);
 }
 
-Status RunPlateImpactJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunPlateImpactJob(RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                          v1::Results* results) {
   dem::PlateImpactConfig config;
-  if (Status s = Prepare(scenario, request, &ToPlateImpactConfig, &dem::ValidatePlateImpact, &config); !s.ok()) return s;
+  if (Status s = Prepare(compiled, request, &dem::ValidatePlateImpact, &config); !s.ok()) return s;
 
   UnitProgress progress(observer, static_cast<long long>(config.seeds.size()));
   dem::PlateImpactResult all;
@@ -215,11 +213,9 @@ Status RunPlateImpactJob(const v1::Scenario& scenario, const RunRequest& request
                 config.threads, progress.Elapsed(), std::move(out), results);
 }
 
-Status RunCalibrationJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunCalibrationJob(RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                          v1::Results* results) {
-  CalibrationJobConfig config;
-  std::string error;
-  if (!ToCalibrationJobConfig(scenario, &config, &error)) return Status::InvalidArgument(error);
+  CalibrationJobConfig config = std::get<CalibrationJobConfig>(std::move(compiled));
   for (int* threads : {&config.static_repose.threads, &config.rotating_drum.threads, &config.plate_impact.threads}) {
     *threads = Threads(*threads, request);
   }

@@ -5,18 +5,19 @@
 #include "engine/core/run_observer.h"
 #include "sorter/v1/results.pb.h"
 #include "sorter/v1/scenario.pb.h"
+#include "scenario/run_config.h"
 #include "storage/status.h"
 #include "worker/job_runner.h"
 
 namespace sorter::worker {
 
-Status RunStaticReposeJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunStaticReposeJob(scenario::RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                           v1::Results* results);
-Status RunRotatingDrumJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunRotatingDrumJob(scenario::RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                           v1::Results* results);
-Status RunPlateImpactJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunPlateImpactJob(scenario::RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                          v1::Results* results);
-Status RunCalibrationJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunCalibrationJob(scenario::RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                          v1::Results* results);
 
 }  // namespace sorter::worker

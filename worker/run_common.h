@@ -9,6 +9,7 @@
 #include "engine/core/run_observer.h"
 #include "sorter/v1/results.pb.h"
 #include "sorter/v1/scenario.pb.h"
+#include "scenario/run_config.h"
 #include "storage/status.h"
 #include "worker/job_runner.h"
 
@@ -27,13 +28,13 @@ Status WriteRunResults(const RunRequest& request, const std::string& run_kind, c
                        v1::Results* results);
 
 // One function per run kind; each validates what it maps (InvalidArgument naming the field).
-Status RunAdjustmentJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunAdjustmentJob(scenario::RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                         v1::Results* results);
-Status RunTransportJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunTransportJob(scenario::RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                        v1::Results* results);
-Status RunSceneJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunSceneJob(scenario::RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                    v1::Results* results);
-Status RunSortingJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunSortingJob(scenario::RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                      v1::Results* results);
 
 }  // namespace sorter::worker

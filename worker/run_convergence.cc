@@ -15,11 +15,9 @@ namespace sorter::worker {
 // The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
 using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 
-Status RunConvergenceJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunConvergenceJob(RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                          v1::Results* results) {
-  engine::convergence::ConvergenceConfig config;
-  std::string error;
-  if (!ToConvergenceConfig(scenario, &config, &error)) return Status::InvalidArgument(error);
+  engine::convergence::ConvergenceConfig config = std::get<engine::convergence::ConvergenceConfig>(std::move(compiled));
   // The DEM subjects time one clump or one pair on one thread (rows comparable across
   // machines); a sorting base runs on the job's threads like a sorting job.
   int threads = config.sorting.sorting.threads;

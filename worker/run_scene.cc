@@ -37,11 +37,9 @@ std::string BaseName(const std::string& path) { return std::filesystem::path(pat
 
 }  // namespace
 
-Status RunSceneJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunSceneJob(RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                    v1::Results* results) {
-  engine::dem::SceneRunConfig config;
-  std::string error;
-  if (!ToSceneRunConfig(scenario, &config, &error, request.assets)) return Status::InvalidArgument(error);
+  engine::dem::SceneRunConfig config = std::get<engine::dem::SceneRunConfig>(std::move(compiled));
   config.threads = SceneThreads(config.threads > 0 ? config.threads : request.threads, config.particles.size());
 
   std::unique_ptr<SnapshotOutput> snapshots;

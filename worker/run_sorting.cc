@@ -32,11 +32,9 @@ Status WriteNozzleLog(const std::vector<engine::sorting::NozzleLogRow>& log, int
 
 }  // namespace
 
-Status RunSortingJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunSortingJob(RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                      v1::Results* results) {
-  engine::sorting::SortingRunConfig config;
-  std::string error;
-  if (!ToSortingRunConfig(scenario, &config, &error, request.assets)) return Status::InvalidArgument(error);
+  engine::sorting::SortingRunConfig config = std::get<engine::sorting::SortingRunConfig>(std::move(compiled));
   if (config.threads == 0) config.threads = request.threads;
   // 0 = all cores; the engine wants a count, for the DEM and for the optimiser.
   if (config.threads <= 0) config.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

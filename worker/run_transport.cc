@@ -13,11 +13,9 @@ namespace sorter::worker {
 // The scenario compiler's names (scenario/): validation, compilation, sweeps, run kinds.
 using namespace ::sorter::scenario;  // NOLINT(google-build-using-namespace)
 
-Status RunTransportJob(const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
+Status RunTransportJob(RunConfig& compiled, const v1::Scenario& scenario, const RunRequest& request, engine::RunObserver& observer,
                        v1::Results* results) {
-  engine::dem::TransportStudyConfig config;
-  std::string error;
-  if (!ToTransportStudyConfig(scenario, &config, &error)) return Status::InvalidArgument(error);
+  engine::dem::TransportStudyConfig config = std::get<engine::dem::TransportStudyConfig>(std::move(compiled));
   if (config.threads == 0) config.threads = request.threads;
   // 0 = all cores; the transport engine wants a count.
   if (config.threads <= 0) config.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

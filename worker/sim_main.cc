@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   // Offline, the scenario's files are the user's own (scenario/asset_policy.h).
   sorter::worker::RunRequest request{"offline", out_path, threads};
   request.assets = sorter::scenario::AssetPolicy::LocalFiles();
+  request.scenario_path = "scenario";
   const sorter::Status status = sorter::worker::RunScenario(scenario, request, progress, &results);
   if (!status.ok()) {
     std::fprintf(stderr, "\nsorter-sim: %s\n", status.ToString().c_str());

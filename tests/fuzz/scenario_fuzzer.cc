@@ -8,7 +8,9 @@
 //  3. Every parsed message through the server's CreateJob validation
 //     (ValidateCreateJobRequest). A rejection must be INVALID_ARGUMENT with a non-empty
 //     message whose first violation names a field ("spec.scenario....: ...").
-//  4. Every accepted scenario through the worker's conversion to the engine config of its
+//  4. Every accepted request through the server's one compile call (CompileCreateJobRequest:
+//     the run kind, a finite cost >= 0 in every unit, or a refusal naming a field).
+//  5. Every accepted scenario through the worker's conversion to the engine config of its
 //     run kind (worker/*_convert.cc), the engine-side checks the worker runs before a
 //     simulation (calibration experiments), and the reverse conversion to the effective
 //     scenario written into result files; a sweep through the server's grid expansion
@@ -30,6 +32,7 @@
 #include "engine/dem/calibration/plate_impact.h"
 #include "engine/dem/calibration/rotating_drum.h"
 #include "engine/dem/calibration/static_repose.h"
+#include "scenario/compile.h"
 #include "scenario/job_cost.h"
 #include "scenario/run_kinds.h"
 #include "scenario/scenario_validation.h"
@@ -184,12 +187,17 @@ void CheckRequest(const v1::CreateJobRequest& request) {
       sorter::scenario::AxesOf(request.spec().scenario().sweep()).Points() > kMaxExpandedPoints) {
     return;
   }
-  sorter::scenario::JobCost cost;
-  const Status c = sorter::scenario::EstimateJobCost(request.spec().scenario(), &cost);
+  // The server's one call (scenario/compile.h): checked again, compiled, priced.
+  sorter::scenario::CompiledScenario compiled;
+  const Status c = sorter::scenario::CompileCreateJobRequest(request, sorter::scenario::AssetPolicy{}, &compiled);
   if (!c.ok()) {
     if (!NamesAField(c.message())) Finding("a cost refusal that names no field: " + c.message(), request);
     return;
   }
+  if (compiled.kind == nullptr || sorter::scenario::RunKindOf(request.spec().scenario()) != compiled.kind->name) {
+    Finding("compiled to another run kind than the scenario's", request);
+  }
+  const sorter::scenario::JobCost& cost = compiled.cost;
   const double units[] = {cost.sphere_steps, cost.flight_steps, cost.simulated_seconds,
                           static_cast<double>(cost.peak_particles), static_cast<double>(cost.output_bytes)};
   for (double u : units) {

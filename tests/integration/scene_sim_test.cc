@@ -76,8 +76,8 @@ TEST(SceneSimTest, TooLargeStepIsRefusedNamingTheSafeStep) {
                            " --quiet 2>&1",
                        &err);
   EXPECT_NE(rc, 0);
-  EXPECT_NE(err.find("dem.time_step"), std::string::npos) << err;
-  EXPECT_NE(err.find("at most 2.5e-05 s"), std::string::npos) << err;
+  EXPECT_NE(err.find("scenario.scene.dem.time_step"), std::string::npos) << err;
+  EXPECT_NE(err.find("must be at most 0.000025 s"), std::string::npos) << err;
   EXPECT_FALSE(std::filesystem::exists(dir.File("bad.h5")));
 }
 

@@ -142,8 +142,8 @@ TEST(SweepExpansion, EmptyAxesLeaveTheBaseUntouched) {
   w->add_models(v1::SORTING_MODEL_TRACKING);
   const std::vector<SweepPoint> points = ExpandSweepPoints(s);
   ASSERT_EQ(points.size(), 2u);
-  EXPECT_EQ(points[1].belt_velocity, kDefaultSortingBeltVelocity) << "absent in the base: the documented default";
-  EXPECT_EQ(points[1].mass_flow, kDefaultSortingMassFlow);
+  EXPECT_EQ(points[1].belt_velocity, DefaultSortingBeltVelocity()) << "absent in the base: the documented default";
+  EXPECT_EQ(points[1].mass_flow, DefaultSortingMassFlow());
   EXPECT_EQ(points[1].mixture, "");
   EXPECT_EQ(points[1].mixture_index, -1);
   EXPECT_EQ(points[1].valve_mode, v1::VALVE_MODE_LAGGED);

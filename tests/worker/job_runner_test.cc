@@ -1,5 +1,6 @@
 #include "scenario/run_kinds.h"
 #include "worker/job_runner.h"
+#include "worker/runners.h"
 
 #include <gtest/gtest.h>
 
@@ -7,6 +8,7 @@
 
 #include "storage/result_tables.h"
 #include "worker/result_convert.h"
+#include "scenario/compile.h"
 #include "scenario/scenario_convert.h"
 
 namespace sorter::worker {
@@ -85,6 +87,49 @@ TEST(RunScenario, InvalidEngineInputIsInvalidArgumentAndWritesNothing) {
   const Status st = RunScenario(s, {"jbad", path, 1}, engine::NullObserver(), &results);
   EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+// The worker compiles with the server's compiler (scenario/compile.h): a scenario the
+// server's CreateJob refuses is refused by the worker with the same field-path message,
+// and nothing is written.
+TEST(RunScenario, RefusesWhatTheServerRefusesWithTheSameMessage) {
+  v1::Scenario s = SmallScenario();
+  s.mutable_adjustment()->set_belt_velocities(1, -1.0);
+  v1::CreateJobRequest request;
+  *request.mutable_spec()->mutable_scenario() = s;
+  CompiledScenario compiled;
+  const Status server = CompileCreateJobRequest(request, AssetPolicy{}, &compiled);
+  ASSERT_EQ(server.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(server.message().find("spec.scenario.adjustment.belt_velocities[1]"), std::string::npos)
+      << server.message();
+  const std::string path = (std::filesystem::temp_directory_path() / "sorter_job_runner_refused.h5").string();
+  v1::Results results;
+  const Status worker = RunScenario(s, {"jrefused", path, 1}, engine::NullObserver(), &results);
+  EXPECT_EQ(worker.code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(worker.message(), server.message());
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+// The runner column of the run-kind table: every kind that compiles to a run has a runner
+// on the worker, and the kind without a run of its own (a sweep) has none.
+TEST(RunnerTable, EveryKindThatCompilesToARunHasARunner) {
+  for (const RunKind& kind : kRunKinds) {
+    if (kind.compile != nullptr) {
+      EXPECT_NE(FindRunner(kind), nullptr) << kind.name;
+    } else {
+      EXPECT_EQ(FindRunner(kind), nullptr) << kind.name;
+    }
+  }
+}
+
+TEST(RunScenario, ASweepDoesNotRunOnAWorker) {
+  v1::Scenario s = SmallScenario();
+  s.mutable_sweep();
+  v1::Results results;
+  const Status st = RunScenario(s, {"jsweep", "/nonexistent/x.h5", 1}, engine::NullObserver(), &results);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("spec.scenario.sweep: a sweep does not run on a worker"), std::string::npos)
+      << st.message();
 }
 
 }  // namespace

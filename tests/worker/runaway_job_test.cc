@@ -7,7 +7,9 @@
 
 #include "tests/common/scenario_json.h"
 #include "tests/common/temp_dir.h"
+#include "scenario/compile.h"
 #include "worker/job_runner.h"
+#include "worker/runners.h"
 
 namespace sorter::worker {
 namespace {
@@ -18,9 +20,10 @@ v1::Scenario LoadScene(const std::string& name) {
 
 // drop_cor.json's ball with seven more stacked above it, at 1.25 steps per contact time
 // with the step check lowered to let it run: velocity Verlet on the contact springs is
-// unstable (omega dt > 2), the column's energy grows every contact. (The service refuses
-// min_steps_per_contact below 5; the worker runs what it is given, so the guard is the
-// last line of defence.)
+// unstable (omega dt > 2), the column's energy grows every contact. (The scenario compiler
+// refuses min_steps_per_contact below 5, on the server and the worker alike; the test runs
+// the kind's converter and runner without it, as a scenario that slipped past validation
+// would run, to show that the engine's guard is the last line of defence.)
 v1::Scenario DivergingColumn() {
   v1::Scenario s = LoadScene("drop_cor.json");
   v1::SceneRun* scene = s.mutable_scene();
@@ -37,10 +40,26 @@ v1::Scenario DivergingColumn() {
   return s;
 }
 
+// The kind's converter and runner, without the compiler's validation.
+Status RunUnvalidated(const v1::Scenario& s, const RunRequest& request, v1::Results* r) {
+  const scenario::RunKind* kind = scenario::FindRunKind(s.run_case());
+  scenario::CompiledScenario compiled;
+  if (Status st = kind->compile(s, request.assets, &compiled); !st.ok()) return st;
+  return FindRunner(*kind)(compiled.config, s, request, engine::NullObserver(), r);
+}
+
+TEST(RunawayJob, RefusedByTheCompilerAsByTheServer) {
+  test_util::TempDir dir;
+  v1::Results r;
+  const Status st = RunScenario(DivergingColumn(), {"offline", dir.File("refused.h5"), 1}, engine::NullObserver(), &r);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument) << st.ToString();
+  EXPECT_NE(st.message().find("spec.scenario.scene.dem.min_steps_per_contact"), std::string::npos) << st.message();
+}
+
 TEST(RunawayJob, FailsWithFailedPreconditionNamingTimeClumpAndCauseThenServesTheNextJob) {
   test_util::TempDir dir;
   v1::Results r;
-  const Status st = RunScenario(DivergingColumn(), {"offline", dir.File("blowup.h5"), 1}, engine::NullObserver(), &r);
+  const Status st = RunUnvalidated(DivergingColumn(), {"offline", dir.File("blowup.h5"), 1}, &r);
   EXPECT_EQ(st.code(), Status::Code::kFailedPrecondition) << st.ToString();
   EXPECT_NE(st.message().find("t = "), std::string::npos) << st.message();
   EXPECT_NE(st.message().find("clump "), std::string::npos) << st.message();

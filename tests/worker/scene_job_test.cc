@@ -118,7 +118,11 @@ void ExpectRefused(const v1::Scenario& s, Status::Code code, const std::string& 
 TEST(SceneJobTest, RefusesTooLargeStep) {
   v1::Scenario s = Load("incline_slide.json");
   s.mutable_scene()->mutable_dem()->set_time_step(1e-4);
-  ExpectRefused(s, Status::Code::kFailedPrecondition, "use a time step of at most 2.5e-05 s");
+  // The compiler refuses it as the server would (the engine's own step check, a
+  // FailedPrecondition, is the guard behind it).
+  ExpectRefused(s, Status::Code::kInvalidArgument,
+                "spec.scenario.scene.dem.time_step: too large for the contact time 0.0005 s: must be at most "
+                "0.000025 s");
 }
 
 TEST(SceneJobTest, RefusesOverlappingParticles) {
