@@ -30,6 +30,8 @@ services:
       - --metrics-port=9090
       - --workers=0
       - --lease-seconds=30
+      - --result-retention-days=90
+      - --checkpoint-retention-hours=72
       - --auth-config=/run/secrets/auth_config
       - --tls-cert=/run/secrets/server_cert
       - --tls-key=/run/secrets/server_key

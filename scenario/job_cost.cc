@@ -386,7 +386,11 @@ Status SweepCost(const v1::Scenario& s, JobCost* out) {
     auto it = by_feed.find(key);
     if (it == by_feed.end()) {
       CompiledScenario point;
-      if (Status st = CompileSortingRun(SweepChildScenario(s, p), NoFiles(), &point); !st.ok()) return st;
+      if (Status st = CompileSortingRun(SweepChildScenario(s, p), NoFiles(), &point); !st.ok()) {
+        return Status::InvalidArgument("spec.scenario.sweep: point " + std::to_string(p.index) + " (" +
+                                       DescribeSweepPoint(p) + ") is not a valid sorting run: spec.scenario." +
+                                       st.message());
+      }
       it = by_feed.emplace(key, CostOfRun(point.config)).first;
     }
     total.Add(it->second);

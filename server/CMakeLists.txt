@@ -11,6 +11,8 @@ add_library(sorter_server_lib STATIC
   job_convert.cc
   child_specs.cc
   asset_store.cc
+  stored_bytes.cc
+  result_retention.cc
   job_events.cc
   sorter_service.cc
   worker_service.cc

@@ -31,6 +31,17 @@ bool AssetStore::Has(const std::string& tenant, const std::string& digest) const
   return std::filesystem::is_regular_file(PathOf(tenant, digest), ec);
 }
 
+int64_t AssetStore::TenantBytes(const std::string& tenant) const {
+  int64_t total = 0;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(TenantDir(tenant), ec)) {
+    std::error_code size_ec;
+    const auto size = entry.file_size(size_ec);
+    if (!size_ec) total += static_cast<int64_t>(size);
+  }
+  return total;
+}
+
 Status AssetStore::Put(const std::string& tenant, const std::string& bytes, std::string* digest) {
   *digest = scenario::AssetDigestOf(bytes);
   if (Has(tenant, *digest)) return Status::Ok();

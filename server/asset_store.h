@@ -22,6 +22,9 @@ class AssetStore {
   Status Put(const std::string& tenant, const std::string& bytes, std::string* digest);
   // Whether `tenant` uploaded `digest` (a well-formed "sha256:<hex>").
   bool Has(const std::string& tenant, const std::string& digest) const;
+  // Bytes of the tenant's stored assets (its folder walked; temporary files of uploads in
+  // progress count too, they are on the disk).
+  int64_t TenantBytes(const std::string& tenant) const;
   // The file of the asset (whether or not it exists).
   std::string PathOf(const std::string& tenant, const std::string& digest) const;
 

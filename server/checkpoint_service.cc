@@ -1,6 +1,7 @@
 #include "server/checkpoint_service.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <utility>
@@ -196,6 +197,32 @@ void CheckpointServiceImpl::OnJobFinished(const std::string& job_id) {
   const bool removed = std::filesystem::remove(PathOf(job_id), ec);
   std::filesystem::remove(PathOf(job_id) + ".tmp", ec);
   if (removed) rpc::Log(rpc::LogLevel::kInfo, "checkpoint_deleted", {{"job", job_id}});
+}
+
+int CheckpointServiceImpl::RemoveNotRunningOlderThan(int64_t cutoff_us) {
+  int removed = 0;
+  std::error_code ec;
+  std::lock_guard lock(files_mu_);
+  for (const auto& entry : std::filesystem::directory_iterator(options_.checkpoints_dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= 3 || name.compare(name.size() - 3, 3, ".h5") != 0) continue;
+    std::error_code time_ec;
+    const auto written = std::filesystem::last_write_time(entry.path(), time_ec);
+    if (time_ec) continue;
+    const int64_t written_us = std::chrono::duration_cast<std::chrono::microseconds>(
+                                   std::chrono::file_clock::to_sys(written).time_since_epoch())
+                                   .count();
+    if (written_us >= cutoff_us) continue;
+    storage::JobRecord record;
+    const Status s = store_->GetById(name.substr(0, name.size() - 3), &record);
+    if (s.ok() && record.state == storage::JobState::kRunning) continue;  // in use
+    std::error_code rm;
+    if (std::filesystem::remove(entry.path(), rm)) {
+      ++removed;
+      rpc::Log(rpc::LogLevel::kInfo, "checkpoint_expired", {{"job", name.substr(0, name.size() - 3)}});
+    }
+  }
+  return removed;
 }
 
 int CheckpointServiceImpl::RemoveOrphans() {

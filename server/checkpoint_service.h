@@ -50,6 +50,9 @@ class CheckpointServiceImpl final : public v1::CheckpointService::Service {
   // Start-up: deletes *.tmp leftovers and the checkpoints of jobs that are terminal or
   // unknown. Returns how many files it removed.
   int RemoveOrphans();
+  // Retention (server/result_retention.h): deletes the checkpoints last written before
+  // `cutoff_us` (microseconds since the epoch) of jobs that are not RUNNING. Returns how many.
+  int RemoveNotRunningOlderThan(int64_t cutoff_us);
 
   std::string PathOf(const std::string& job_id) const;
 

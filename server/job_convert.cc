@@ -90,6 +90,7 @@ Status ToApiJob(const storage::JobRecord& r, v1::Job* out) {
   out->set_failed_run_attempts(r.failed_run_attempts);
   if (r.state == storage::JobState::kQueued && r.not_before_us > 0) SetTime(r.not_before_us, out->mutable_not_before());
   if (!r.cached_from.empty()) out->set_cached_from("jobs/" + r.cached_from);
+  if (r.results_removed_us != 0) SetTime(r.results_removed_us, out->mutable_results_remove_time());
   out->set_request_id(r.request_id);
   out->set_run_kind(r.kind);
   out->set_result_file(r.result_file);

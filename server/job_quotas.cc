@@ -104,6 +104,22 @@ grpc::Status CheckQuotas(const Tenant& tenant, const JobCeilings& ceilings, cons
   return grpc::Status::OK;
 }
 
+std::string MegaBytes(int64_t bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g MB", static_cast<double>(bytes) / 1e6);
+  return buf;
+}
+
+grpc::Status CheckStorageQuota(const Tenant& tenant, const StoredUse& use, int64_t adding, const std::string& what) {
+  const int64_t limit = tenant.quotas.max_stored_bytes();
+  const int64_t in_use = use.result_bytes + use.asset_bytes;
+  if (limit <= 0 || in_use + adding <= limit) return grpc::Status::OK;
+  return Exhausted("max_stored_bytes", tenant, MegaBytes(limit) + " stored",
+                   "in use " + MegaBytes(in_use) + " (results " + MegaBytes(use.result_bytes) + ", assets " +
+                       MegaBytes(use.asset_bytes) + "), " + what + " " + MegaBytes(adding) +
+                       "; free space with DeleteResults (sorterctl delete-results ID)");
+}
+
 storage::LeaseLimits RunningJobLimits(const v1::AuthConfig& config) {
   storage::LeaseLimits limits;
   for (const v1::TenantConfig& t : config.tenants()) {

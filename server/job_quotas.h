@@ -19,6 +19,9 @@
 //  - running jobs: at lease time. LeaseNext skips a tenant's jobs while it has
 //    max_running_jobs RUNNING (storage::LeaseLimits, from RunningJobLimits), so its queued
 //    work waits instead of being refused.
+//  - stored bytes (max_stored_bytes): CheckStorageQuota, at CreateJob against the job's
+//    expected output and at UploadAsset against the upload's size, from the server's
+//    index of what each tenant keeps (server/stored_bytes.h).
 // CreateJob answers a repeated request_id before any of these: a retried create of an
 // accepted job is never refused because the tenant is at a quota now.
 #pragma once
@@ -56,6 +59,19 @@ struct JobCeilings {
 // estimate. Reads nothing: the job-count quotas hold in the store.
 grpc::Status CheckQuotas(const Tenant& tenant, const JobCeilings& ceilings, const scenario::JobCost& cost,
                          const v1::Scenario& scenario);
+
+// What a tenant keeps on the server (server/stored_bytes.h).
+struct StoredUse {
+  int64_t result_bytes = 0;
+  int64_t asset_bytes = 0;
+};
+// OK, or RESOURCE_EXHAUSTED when `use` plus `adding` bytes would pass the tenant's
+// max_stored_bytes: "quota max_stored_bytes of tenant acme: limit 100 MB stored, in use
+// 98 MB (results 90 MB, assets 8 MB), this job's expected output adds 4 MB; free space
+// with DeleteResults ...". `what` says what adds ("this job's expected output adds").
+grpc::Status CheckStorageQuota(const Tenant& tenant, const StoredUse& use, int64_t adding, const std::string& what);
+// "3.2 MB".
+std::string MegaBytes(int64_t bytes);
 
 // The running-job limits for LeaseNext: every tenant with max_running_jobs > 0.
 storage::LeaseLimits RunningJobLimits(const v1::AuthConfig& config);

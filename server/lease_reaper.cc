@@ -37,24 +37,6 @@ LeaseReaper::LeaseReaper(storage::JobStore* store, JobEvents* events, std::chron
 
 LeaseReaper::~LeaseReaper() { Stop(); }
 
-void LeaseReaper::Start() {
-  if (thread_.joinable()) return;
-  {
-    std::lock_guard lock(mu_);
-    stop_ = false;
-  }
-  thread_ = std::thread([this] { Loop(); });
-}
-
-void LeaseReaper::Stop() {
-  {
-    std::lock_guard lock(mu_);
-    stop_ = true;
-  }
-  wake_.notify_all();
-  if (thread_.joinable()) thread_.join();
-}
-
 void LeaseReaper::RunOnce() {
   // Wall-time limits first: a job past its limit whose lease also lapsed then ends FAILED
   // (DEADLINE_EXCEEDED) in the same pass instead of being retried.
@@ -98,16 +80,6 @@ void LeaseReaper::RunOnce() {
     events_->Notify(t.id);
     // A re-queued job is not finished; the hook looks the job up and ignores it.
     if (options_.on_job_finished) options_.on_job_finished(t.id);
-  }
-}
-
-void LeaseReaper::Loop() {
-  std::unique_lock lock(mu_);
-  while (!stop_) {
-    lock.unlock();
-    RunOnce();
-    lock.lock();
-    wake_.wait_for(lock, options_.period, [this] { return stop_; });
   }
 }
 

@@ -10,14 +10,12 @@
 #pragma once
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
-#include <mutex>
 #include <string>
-#include <thread>
 
 #include "server/job_events.h"
+#include "server/periodic_task.h"
 #include "storage/job_store.h"
 
 namespace sorter::server {
@@ -45,24 +43,20 @@ class LeaseReaper {
   LeaseReaper(const LeaseReaper&) = delete;
   LeaseReaper& operator=(const LeaseReaper&) = delete;
 
-  void Start();
+  void Start() {
+    task_.Start(options_.period, [this] { RunOnce(); });
+  }
   // Stops and joins the thread; idempotent. Returns within one store call.
-  void Stop();
+  void Stop() { task_.Stop(); }
 
   // One pass, also usable without the thread (tests).
   void RunOnce();
 
  private:
-  void Loop();
-
   storage::JobStore* const store_;
   JobEvents* const events_;
   const LeaseReaperOptions options_;
-
-  std::mutex mu_;
-  std::condition_variable wake_;
-  bool stop_ = false;  // guarded by mu_
-  std::thread thread_;
+  PeriodicTask task_;  // last: stopped before the members it uses go
 };
 
 }  // namespace sorter::server

@@ -177,6 +177,21 @@ int main(int argc, char** argv) {
                  "wall-time limit of an attempt for jobs that set no spec.max_wall_seconds; 0 = none")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 2592000.0));
+  // Retention (docs/job-lifecycle.md "Retention", server/result_retention.h).
+  double result_retention_days = 0;
+  double checkpoint_retention_hours = 0;
+  double retention_sweep_seconds = 600;
+  app.add_option("--result-retention-days", result_retention_days,
+                 "remove result files of jobs that ended this long ago (records stay); 0 = keep until DeleteResults")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 36500.0));
+  app.add_option("--checkpoint-retention-hours", checkpoint_retention_hours,
+                 "remove checkpoints not written for this long of jobs that are not running; 0 = keep while the job lives")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 876000.0));
+  app.add_option("--retention-sweep-seconds", retention_sweep_seconds, "time between two retention passes")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 86400.0));
   int http_port = -1;
   std::string http_host;
   std::string http_cors_origin;
@@ -328,11 +343,35 @@ int main(int argc, char** argv) {
   checkpoint_options.auth = auth.get();
   sorter::server::CheckpointServiceImpl checkpoint_service(store.get(), checkpoint_options);
   checkpoint_service.RemoveOrphans();
-  // After every terminal transition (and after retries, which both hooks ignore): a sweep
-  // may finish, and a finished job's checkpoint is deleted.
-  const auto on_job_finished = [&sweeps, &checkpoint_service](const std::string& job_id) {
+  // Tenants' uploads (server/asset_store.h), in <data>/assets, each at most --max-asset-mib.
+  sorter::server::AssetStore asset_store((data / "assets").string(), max_asset_mib << 20);
+  // What each tenant keeps (max_stored_bytes) and the retention of result files and
+  // checkpoints. Result files no stored job names (a crash between a removal's record and
+  // its deletion) go before serving.
+  sorter::server::StoredBytes stored(results.string(), &asset_store);
+  sorter::server::ResultRetentionOptions retention_options;
+  retention_options.results_dir = results.string();
+  retention_options.result_ttl_us = static_cast<int64_t>(result_retention_days * 86400e6);
+  retention_options.checkpoint_ttl_us = static_cast<int64_t>(checkpoint_retention_hours * 3600e6);
+  retention_options.period = std::chrono::milliseconds(static_cast<int64_t>(retention_sweep_seconds * 1000));
+  sorter::server::ResultRetention retention(store.get(), &stored, &events, &checkpoint_service, retention_options);
+  if (const int removed = retention.RemoveUnreferenced(); removed > 0) {
+    Log(LogLevel::kInfo, "unreferenced_results_removed", {{"count", std::to_string(removed)}});
+  }
+  if (sorter::Status s = stored.Load(store.get()); !s.ok()) return Fail("job store: " + s.ToString());
+  // After every terminal transition (and after retries, which the hooks ignore): a sweep
+  // may finish, a finished job's checkpoint is deleted, and its result file (and a
+  // finished sweep's table) counts for its tenant.
+  const auto on_job_finished = [&sweeps, &checkpoint_service, &stored, &store](const std::string& job_id) {
     sweeps.OnJobFinished(job_id);
     checkpoint_service.OnJobFinished(job_id);
+    sorter::storage::JobRecord record;
+    if (!store->GetById(job_id, &record).ok() || !sorter::storage::IsTerminal(record.state)) return;
+    stored.AddJob(record);
+    if (!record.parent_id.empty() && store->GetById(record.parent_id, &record).ok() &&
+        sorter::storage::IsTerminal(record.state)) {
+      stored.AddJob(record);
+    }
   };
   sorter::storage::RetryPolicy retry;
   retry.max_lost_worker_attempts = max_lost_worker_attempts;
@@ -353,9 +392,9 @@ int main(int argc, char** argv) {
   sorter_options.sweeps = &sweeps;
   sorter_options.auth = auth.get();
   sorter_options.assets = assets;
-  // Tenants' uploads (server/asset_store.h), in <data>/assets, each at most --max-asset-mib.
-  sorter::server::AssetStore asset_store((data / "assets").string(), max_asset_mib << 20);
   sorter_options.asset_store = &asset_store;
+  sorter_options.stored = &stored;
+  sorter_options.retention = &retention;
   sorter_options.ceilings = ceilings;
   sorter::server::SorterServiceImpl sorter_service(store.get(), &events, sorter_options);
   sorter::server::WorkerServiceOptions worker_options;
@@ -454,6 +493,7 @@ int main(int argc, char** argv) {
   reaper_options.on_job_finished = on_job_finished;
   sorter::server::LeaseReaper reaper(store.get(), &events, reaper_options);
   reaper.Start();
+  retention.Start();
   sorter::server::LocalWorkersOptions local_options;
   local_options.binary = sorter::server::WorkerBinaryNextToSelf();
   local_options.server_address = local_socket ? socket_target : WorkerTarget(host, selected_port);
@@ -477,6 +517,7 @@ int main(int argc, char** argv) {
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   server->Wait();
   reaper.Stop();
+  retention.Stop();
   Log(LogLevel::kInfo, "stopped");
   return 0;
 }

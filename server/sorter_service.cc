@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <utility>
 
@@ -59,6 +60,18 @@ bool WatchedFieldsDiffer(const v1::Job& a, const v1::Job& b) {
 bool IsPlainFileName(const std::string& name) {
   return !name.empty() && name.find('/') == std::string::npos && name.find("..") == std::string::npos &&
          name.find('\0') == std::string::npos;
+}
+
+// GetResults and ListActivations of a job whose files were removed (result_retention.h).
+grpc::Status ResultsRemoved(const std::string& id, int64_t removed_us) {
+  const std::time_t t = static_cast<std::time_t>(removed_us / 1'000'000);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                      "the results of job " + id + " were removed at " + when +
+                          " (the server's result retention or DeleteResults); the job record stays");
 }
 
 std::string AbsolutePath(const std::string& dir) {
@@ -118,6 +131,12 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
         return ToGrpcStatus(ApiJob(record, resp));
       }
     }
+    return quota;
+  }
+  // Stored bytes after the cost: the job's expected output is what it would add.
+  if (grpc::Status quota = CheckStorageQuota(tenant, StoredUseOf(tenant.name), cost.output_bytes,
+                                             "this job's expected output adds");
+      !quota.ok()) {
     return quota;
   }
   bool created = false;
@@ -315,6 +334,7 @@ grpc::Status SorterServiceImpl::GetResults(grpc::ServerContext* ctx, const v1::G
     return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
                         "job " + id + " is " + v1::JobState_Name(state) + "; results exist once it SUCCEEDED");
   }
+  if (record.results_removed_us != 0) return ResultsRemoved(id, record.results_removed_us);
   if (!IsPlainFileName(record.result_file)) {
     return grpc::Status(grpc::StatusCode::INTERNAL,
                         "job " + id + " records an unusable result file name; refusing to read it");
@@ -367,6 +387,7 @@ grpc::Status SorterServiceImpl::ListActivations(grpc::ServerContext* ctx, const 
     return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
                         "job " + id + " is a " + record.kind + " job; only sorting jobs have a nozzle log");
   }
+  if (record.results_removed_us != 0) return ResultsRemoved(id, record.results_removed_us);
   if (!IsPlainFileName(record.result_file)) {
     return grpc::Status(grpc::StatusCode::INTERNAL,
                         "job " + id + " records an unusable result file name; refusing to read it");
@@ -402,6 +423,12 @@ grpc::Status SorterServiceImpl::UploadAsset(grpc::ServerContext* ctx, grpc::Serv
                                                                   " bytes (--max-asset-mib), got " +
                                                                   std::to_string(header.size()));
   }
+  // Before reading the bytes: the declared size is what the upload would add.
+  if (grpc::Status quota = CheckStorageQuota(tenant, StoredUseOf(tenant.name), static_cast<int64_t>(header.size()),
+                                             "this upload adds");
+      !quota.ok()) {
+    return quota;
+  }
   if (!header.digest().empty() && !IsAssetDigest(header.digest())) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "header.digest: must be \"sha256:\" and 64 lowercase hex digits");
   }
@@ -433,6 +460,53 @@ grpc::Status SorterServiceImpl::UploadAsset(grpc::ServerContext* ctx, grpc::Serv
   rpc::Log(rpc::LogLevel::kInfo, "asset_stored",
            {{"tenant", tenant.name}, {"digest", digest}, {"bytes", std::to_string(bytes.size())}});
   return grpc::Status::OK;
+}
+
+StoredUse SorterServiceImpl::StoredUseOf(const std::string& tenant) const {
+  StoredUse use;
+  if (options_.stored != nullptr) {
+    use.result_bytes = options_.stored->ResultBytes(tenant);
+    use.asset_bytes = options_.stored->AssetBytes(tenant);
+  }
+  return use;
+}
+
+grpc::Status SorterServiceImpl::DeleteResults(grpc::ServerContext* ctx, const v1::DeleteResultsRequest* req,
+                                              v1::Job* resp) {
+  const std::string id = JobIdFromName(req->id());
+  if (id.empty()) return InvalidId();
+  Tenant tenant;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
+  if (options_.retention == nullptr) {
+    return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "this server does not delete results");
+  }
+  storage::JobRecord record;
+  if (Status s = store_->Get(tenant.name, id, &record); !s.ok()) return ToGrpcStatus(s);
+  if (!storage::IsTerminal(record.state)) {
+    const auto state = static_cast<v1::JobState>(static_cast<int>(record.state));
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                        "job " + id + " is " + v1::JobState_Name(state) + "; its results can be deleted once it ended");
+  }
+  // A sweep's points first, then its table: a crash in between leaves a table whose
+  // points are gone, never points without the record of their removal.
+  std::vector<std::string> files;
+  if (record.child_count > 0) {
+    std::vector<storage::JobRecord> children;
+    if (Status s = store_->ListChildren(id, &children); !s.ok()) return ToGrpcStatus(s);
+    for (const storage::JobRecord& c : children) {
+      if (!c.result_file.empty() && c.results_removed_us == 0) files.push_back(c.result_file);
+    }
+  }
+  if (!record.result_file.empty() && record.results_removed_us == 0) files.push_back(record.result_file);
+  const int64_t now = NowMicros();
+  for (const std::string& file : files) {
+    if (!IsPlainFileName(file)) continue;
+    if (Status s = options_.retention->RemoveFile(file, now, nullptr); !s.ok()) return ToGrpcStatus(s);
+  }
+  rpc::Log(rpc::LogLevel::kInfo, "results_deleted",
+           {{"job", id}, {"tenant", tenant.name}, {"files", std::to_string(files.size())}});
+  if (Status s = store_->Get(tenant.name, id, &record); !s.ok()) return ToGrpcStatus(s);
+  return ToGrpcStatus(ApiJob(record, resp));
 }
 
 }  // namespace sorter::server

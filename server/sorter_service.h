@@ -19,6 +19,8 @@
 #include "scenario/asset_policy.h"
 #include "server/job_events.h"
 #include "server/job_quotas.h"
+#include "server/result_retention.h"
+#include "server/stored_bytes.h"
 #include "server/sweep_jobs.h"
 #include "sorter/v1/sorter_service.grpc.pb.h"
 #include "storage/job_store.h"
@@ -47,6 +49,10 @@ struct SorterServiceOptions {
   // Tenants' uploaded assets (asset_store.h); null: UploadAsset is UNIMPLEMENTED and a
   // scenario naming an asset is refused. Must outlive the service.
   AssetStore* asset_store = nullptr;
+  // What each tenant keeps, for max_stored_bytes (stored_bytes.h); null: not checked.
+  StoredBytes* stored = nullptr;
+  // Removes result files for DeleteResults (result_retention.h); null: UNIMPLEMENTED.
+  ResultRetention* retention = nullptr;
 };
 
 class SorterServiceImpl final : public v1::SorterService::Service {
@@ -71,10 +77,14 @@ class SorterServiceImpl final : public v1::SorterService::Service {
                                v1::ListActivationsResponse* resp) override;
   grpc::Status UploadAsset(grpc::ServerContext* ctx, grpc::ServerReader<v1::AssetChunk>* reader,
                            v1::Asset* resp) override;
+  // Removes a finished job's result files, a sweep's with its points' (result_retention.h).
+  grpc::Status DeleteResults(grpc::ServerContext* ctx, const v1::DeleteResultsRequest* req, v1::Job* resp) override;
 
  private:
   // ToApiJob of the record with a sweep point's whole spec filled in (child_specs.h).
   Status ApiJob(storage::JobRecord record, v1::Job* out);
+  // What the tenant keeps now (zeros without options_.stored).
+  StoredUse StoredUseOf(const std::string& tenant) const;
 
   storage::JobStore* const store_;
   JobEvents* const events_;

@@ -1,6 +1,10 @@
 add_library(sorter_storage STATIC
   status.cc
-  sqlite_job_store.cc
+  job_lifecycle.cc
+  open_sqlite_job_store.cc
+  sqlite_job_repository.cc
+  sqlite_job_schema.cc
+  sqlite_statement.cc
   hdf5_handle.cc
   hdf5_io.cc
   result_file.cc

@@ -134,6 +134,9 @@ struct JobRecord {
   // ResultCacheKey; empty = not cacheable), and for a cache hit the id of the job that ran.
   std::string result_hash;
   std::string cached_from;
+  // Retention (docs/job-lifecycle.md "Retention"): when result_file was removed (by the
+  // server's retention or DeleteResults); 0 while it is stored. The row stays.
+  int64_t results_removed_us = 0;
 };
 
 struct NewJob {
@@ -163,6 +166,15 @@ struct JobTransition {
   int64_t start_time_us = 0;           // first lease
   int64_t end_time_us = 0;             // 0 unless terminal
   int64_t not_before_us = 0;           // a retry: when it may be leased again
+};
+
+// A result file still stored, with what retention needs to judge it.
+struct StoredResult {
+  std::string result_file;
+  std::string tenant;
+  // The latest end of the jobs naming the file (a cache hit shares its source's file);
+  // INT64_MAX while one of them has not ended.
+  int64_t last_end_time_us = 0;
 };
 
 struct ListFilter {
@@ -271,6 +283,19 @@ class JobStore {
   // Ids of parents that are not terminal although every child is, oldest first: the
   // aggregations a restarted server must finish.
   virtual Status ListFinishableParents(std::vector<std::string>* ids) = 0;
+
+  // --- retention ------------------------------------------------------------------------
+  // Result files no job has had removed whose every job naming them ended at or before
+  // `ended_before_us`, the longest-ended first, at most `limit` (<= 0: all). With INT64_MAX
+  // every stored file, of running jobs too (a sweep re-queued after it ended keeps its
+  // table's name).
+  virtual Status ListStoredResults(int64_t ended_before_us, int limit, std::vector<StoredResult>* out) = 0;
+  // Records that `result_file` was removed: every job naming it gets results_removed_us =
+  // now_us (and update_time_us) and loses its result_hash, so the result cache can never
+  // serve the removed file; *job_ids (may be null) are those jobs. One transaction; jobs
+  // already marked keep their time. A job that completes again later (a retried sweep's
+  // table, a new attempt) clears the mark.
+  virtual Status MarkResultRemoved(const std::string& result_file, int64_t now_us, std::vector<std::string>* job_ids) = 0;
 
   // --- observability --------------------------------------------------------------------
   // Number of jobs in each state over all tenants (the /metrics queue-depth gauges);

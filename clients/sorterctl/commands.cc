@@ -189,6 +189,18 @@ int RunCancel(Stub& stub, const GlobalOptions& global, const std::string& id, co
   return exit_code::kOk;
 }
 
+int RunDeleteResults(Stub& stub, const GlobalOptions& global, const std::string& id, const Console& console) {
+  grpc::ClientContext context;
+  SetDeadline(context, global);
+  v1::DeleteResultsRequest request;
+  request.set_id(id);
+  v1::Job job;
+  const grpc::Status status = stub.DeleteResults(&context, request, &job);
+  if (!status.ok()) return ReportRpcError(console.err, "DeleteResults", status);
+  console.out << "job " << job.id() << " results removed\n";
+  return exit_code::kOk;
+}
+
 int RunUpload(Stub& stub, const GlobalOptions& global, const std::string& path, const Console& console) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {

@@ -62,6 +62,10 @@ int RunList(Stub& stub, const GlobalOptions& global, const ListOptions& options,
 
 int RunCancel(Stub& stub, const GlobalOptions& global, const std::string& id, const Console& console);
 
+// DeleteResults: removes a finished job's result files (a sweep's with its points');
+// prints "job <id> results removed".
+int RunDeleteResults(Stub& stub, const GlobalOptions& global, const std::string& id, const Console& console);
+
 // Uploads FILE as an asset of the caller's tenant and prints its digest ("sha256:<hex>"),
 // which a scenario names as SceneMesh.stlAsset or JetField.gridAsset.
 int RunUpload(Stub& stub, const GlobalOptions& global, const std::string& path, const Console& console);

@@ -89,6 +89,11 @@ int main(int argc, char** argv) {
   cancel_cmd->add_option("id", id, "Job id")->required();
   cancel_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunCancel(stub, global, id, console); }; });
 
+  CLI::App* delete_cmd = app.add_subcommand(
+      "delete-results", "Remove the result files of a finished job (a sweep: with its points'); the job record stays");
+  delete_cmd->add_option("id", id, "Job id")->required();
+  delete_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunDeleteResults(stub, global, id, console); }; });
+
   CLI::App* retry_cmd =
       app.add_subcommand("retry", "Queue a dead-lettered or failed job again (its retry counters start from zero)");
   retry_cmd->add_option("id", id, "Job id")->required();

@@ -93,6 +93,8 @@ spec:
             - --metrics-port=9090
             - --workers=0
             - --lease-seconds=30
+            - --result-retention-days=90
+            - --checkpoint-retention-hours=72
             - --auth-config=/etc/sorter/auth/auth.json
             - --tls-cert=/etc/sorter/tls/tls.crt
             - --tls-key=/etc/sorter/tls/tls.key

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The Python client (clients/python/sorter_client) against a real sorterd with one local
 worker: submit scenarios/small_sorting.json, watch it to the end, results as numpy arrays
-equal to the messages, the whole nozzle log paged, and the server's errors as gRPC codes.
+equal to the messages, the whole nozzle log paged, the server's errors as gRPC codes, and
+DeleteResults.
 
     SORTERD=build/bin/sorterd SORTER_SCENARIOS=scenarios \\
     PYTHONPATH=build/python:clients/python /usr/bin/python3 sorter_client_test.py
@@ -90,6 +91,16 @@ class SorterClientTest(unittest.TestCase):
         ids = [j.id for j in self.client.list(filter="kind=sorting AND state=SUCCEEDED")]
         self.assertIn(self.job.id, ids)
         self.assertEqual([j.id for j in self.client.list(filter="state=FAILED")], [])
+
+    # Named to run last (unittest orders by name): it removes the files the others read.
+    def test_zz_delete_results_removes_the_files_and_keeps_the_record(self):
+        job = self.client.delete_results(self.job.id)
+        self.assertTrue(job.HasField("results_remove_time"))
+        self.assertEqual(job.state, job_pb2.JOB_STATE_SUCCEEDED)
+        with self.assertRaises(grpc.RpcError) as e:
+            self.client.results(self.job.id)
+        self.assertEqual(e.exception.code(), grpc.StatusCode.FAILED_PRECONDITION)
+        self.assertIn("were removed at", e.exception.details())
 
 
 if __name__ == "__main__":

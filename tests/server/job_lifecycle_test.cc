@@ -22,6 +22,7 @@
 #include "server/job_quotas.h"
 #include "server/metrics.h"
 #include "server/worker_service.h"
+#include "scenario/job_cost.h"
 #include "storage/result_tables.h"
 #include "tests/server/test_server.h"
 
@@ -540,13 +541,14 @@ TEST_F(JobLifecycle, AnIdenticalJobIsServedFromTheCacheOfItsOwnTenantOnly) {
 
 class QuotaServer {
  public:
-  explicit QuotaServer(int64_t max_queued, int64_t max_running = 0) {
+  explicit QuotaServer(int64_t max_queued, int64_t max_running = 0, int64_t max_stored_bytes = 0) {
     v1::AuthConfig proto;
     v1::TenantConfig* t = proto.add_tenants();
     t->set_name("tight");
     t->add_token_sha256(Sha256Hex("tight-secret"));
     t->mutable_quotas()->set_max_queued_jobs(max_queued);
     t->mutable_quotas()->set_max_running_jobs(max_running);
+    t->mutable_quotas()->set_max_stored_bytes(max_stored_bytes);
     v1::TenantConfig* free = proto.add_tenants();
     free->set_name("free");
     free->add_token_sha256(Sha256Hex("free-secret"));
@@ -634,6 +636,140 @@ TEST_F(JobLifecycle, MaxRunningJobsHoldsQueuedWorkBackAtLeaseTime) {
   const Leased third = Lease(q.server(), "worker-secret");
   ASSERT_TRUE(third.leased);
   EXPECT_EQ(third.job.id(), b.id());
+}
+
+// ---- retention -----------------------------------------------------------------------
+
+grpc::Status GetResults(TestServer& server, const std::string& id, const std::string& token = "") {
+  grpc::ClientContext ctx;
+  WithToken(&ctx, token);
+  v1::GetResultsRequest req;
+  req.set_id(id);
+  v1::Results results;
+  return server.sorter().GetResults(&ctx, req, &results);
+}
+
+grpc::Status DeleteResults(TestServer& server, const std::string& id, v1::Job* job, const std::string& token = "") {
+  grpc::ClientContext ctx;
+  WithToken(&ctx, token);
+  v1::DeleteResultsRequest req;
+  req.set_id(id);
+  return server.sorter().DeleteResults(&ctx, req, job);
+}
+
+bool HasResultFile(TestServer& server, const std::string& name) {
+  return std::filesystem::exists(server.results_dir() + "/" + name);
+}
+
+int64_t MicrosOf(const google::protobuf::Timestamp& t) { return t.seconds() * 1'000'000 + t.nanos() / 1000; }
+
+TEST_F(JobLifecycle, RetentionRemovesResultsOfJobsEndedBeforeTheTtlAndKeepsTheRecord) {
+  constexpr int64_t kHour = 3'600'000'000;
+  TestServerOptions options;
+  options.result_ttl_us = kHour;
+  TestServer server(options);
+  v1::Job created;
+  ASSERT_GRPC_OK(Create(server, MinimalSpec(), &created));
+  const Leased l = Lease(server);
+  ASSERT_GRPC_OK(Complete(server, l));
+  const v1::Job done = GetJob(server, created.id());
+  ASSERT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED);
+  ASSERT_TRUE(HasResultFile(server, done.result_file()));
+  // A cache hit shares the file: it keeps the file alive until it is as old itself.
+  v1::Job hit;
+  ASSERT_GRPC_OK(Create(server, MinimalSpec(), &hit));
+  ASSERT_EQ(hit.cached_from(), created.name());
+  const int64_t ended = MicrosOf(GetJob(server, hit.id()).end_time());
+
+  EXPECT_EQ(server.retention().RunOnce(ended + kHour - 1), 0) << "younger than the TTL";
+  EXPECT_TRUE(HasResultFile(server, done.result_file()));
+  EXPECT_GT(server.stored().ResultBytes("local"), 0);
+
+  EXPECT_EQ(server.retention().RunOnce(ended + kHour + 1), 1);
+  EXPECT_FALSE(HasResultFile(server, done.result_file()));
+  EXPECT_EQ(server.stored().ResultBytes("local"), 0);
+  for (const std::string& id : {created.id(), hit.id()}) {
+    const v1::Job after = GetJob(server, id);
+    EXPECT_EQ(after.state(), v1::JOB_STATE_SUCCEEDED) << "the record stays";
+    EXPECT_EQ(MicrosOf(after.results_remove_time()), ended + kHour + 1);
+    const grpc::Status s = GetResults(server, id);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+    EXPECT_NE(s.error_message().find("were removed at"), std::string::npos) << s.error_message();
+  }
+  // The cache forgets a removed file: the same scenario runs again.
+  v1::Job again;
+  ASSERT_GRPC_OK(Create(server, MinimalSpec(), &again));
+  EXPECT_EQ(again.state(), v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(again.cached_from(), "");
+  EXPECT_EQ(server.retention().RunOnce(ended + 10 * kHour), 0) << "a removed file is not listed again";
+}
+
+TEST_F(JobLifecycle, DeleteResultsRemovesAnEndedJobsFilesAndRefusesARunningOne) {
+  TestServer server;
+  v1::Job created;
+  ASSERT_GRPC_OK(Create(server, MinimalSpec(), &created));
+  const Leased l = Lease(server);
+  v1::Job job;
+  grpc::Status s = DeleteResults(server, created.id(), &job);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_NE(s.error_message().find("is JOB_STATE_RUNNING"), std::string::npos) << s.error_message();
+  ASSERT_GRPC_OK(Complete(server, l));
+  const v1::Job done = GetJob(server, created.id());
+  ASSERT_TRUE(HasResultFile(server, done.result_file()));
+  ASSERT_GRPC_OK(DeleteResults(server, created.name(), &job));
+  EXPECT_TRUE(job.has_results_remove_time());
+  EXPECT_FALSE(HasResultFile(server, done.result_file()));
+  EXPECT_EQ(GetResults(server, created.id()).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  ASSERT_GRPC_OK(DeleteResults(server, created.id(), &job));  // repeating it is harmless
+  EXPECT_EQ(DeleteResults(server, "j0000000000000000", &job).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(JobLifecycle, RemoveUnreferencedDeletesOnlyResultFilesNoStoredJobNames) {
+  TestServer server;
+  v1::Job created;
+  ASSERT_GRPC_OK(Create(server, MinimalSpec(), &created));
+  ASSERT_GRPC_OK(Complete(server, Lease(server)));
+  const v1::Job done = GetJob(server, created.id());
+  // What a crash between a removal's record and its deletion leaves, and files that are
+  // not results of ours.
+  for (const char* name : {"jdeadbeefdeadbeef-a1.h5", "jdeadbeefdeadbeef-a1.particles.xdmf", "notes.txt"}) {
+    std::ofstream(server.results_dir() + "/" + name) << "x";
+  }
+  EXPECT_EQ(server.retention().RemoveUnreferenced(), 2);
+  EXPECT_TRUE(HasResultFile(server, done.result_file()));
+  EXPECT_TRUE(HasResultFile(server, "notes.txt"));
+  EXPECT_FALSE(HasResultFile(server, "jdeadbeefdeadbeef-a1.h5"));
+}
+
+TEST_F(JobLifecycle, MaxStoredBytesRefusesNewJobsOnceTheTenantsResultsFillItAndDeleteResultsFreesIt) {
+  // Room for one job's expected output and 1 kB more: the first job is accepted, and once
+  // its result file (several kB of HDF5) is held the next one is not.
+  scenario::JobCost cost;
+  ASSERT_OK(scenario::EstimateJobCost(SpecNamed("b").scenario(), &cost));
+  const int64_t limit = cost.output_bytes + 1000;
+  QuotaServer q(0, 0, limit);
+  v1::Job first;
+  ASSERT_GRPC_OK(Create(q.server(), MinimalSpec(), &first, "", false, "tight-secret"));
+  ASSERT_GRPC_OK(Complete(q.server(), Lease(q.server(), "worker-secret"), "worker-secret"));
+  const int64_t held = q.server().stored().ResultBytes("tight");
+  ASSERT_GT(held, 1000);
+  v1::Job refused;
+  const grpc::Status s = Create(q.server(), SpecNamed("b"), &refused, "", false, "tight-secret");
+  ASSERT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+  EXPECT_EQ(s.error_message().rfind("quota max_stored_bytes of tenant tight: limit " + MegaBytes(limit) +
+                                        " stored, in use " + MegaBytes(held) + " (results " + MegaBytes(held) +
+                                        ", assets 0 MB), this job's expected output adds " +
+                                        MegaBytes(cost.output_bytes),
+                                    0),
+            0u)
+      << s.error_message();
+  EXPECT_NE(s.error_message().find("sorterctl delete-results ID"), std::string::npos);
+  v1::Job other;
+  ASSERT_GRPC_OK(Create(q.server(), SpecNamed("b"), &other, "", false, "free-secret"));  // another tenant is not held
+  v1::Job job;
+  ASSERT_GRPC_OK(DeleteResults(q.server(), first.id(), &job, "tight-secret"));
+  EXPECT_EQ(q.server().stored().ResultBytes("tight"), 0);
+  ASSERT_GRPC_OK(Create(q.server(), SpecNamed("b"), &refused, "", false, "tight-secret"));
 }
 
 }  // namespace

@@ -18,8 +18,10 @@
 
 #include "server/job_events.h"
 #include "server/lease_reaper.h"
+#include "server/result_retention.h"
 #include "server/server_setup.h"
 #include "server/sorter_service.h"
+#include "server/stored_bytes.h"
 #include "server/sweep_jobs.h"
 #include "server/worker_service.h"
 #include "sorter/v1/sorter_service.grpc.pb.h"
@@ -81,6 +83,7 @@ struct TestServerOptions {
   int64_t default_max_wall_us = 0;            // sorterd --max-job-wall-seconds
   const AuthConfig* auth = nullptr;           // tenants; null = auth off (tenant "local")
   storage::LeaseLimits lease_limits;          // tenants' max_running_jobs
+  int64_t result_ttl_us = 0;                  // sorterd --result-retention-days (passes: retention().RunOnce)
 };
 
 class TestServer {
@@ -96,7 +99,16 @@ class TestServer {
     sweep_options.results_dir = results_dir_;
     sweep_options.max_points = options.max_sweep_points;
     sweeps_ = std::make_unique<SweepJobs>(store_.get(), &events_, sweep_options);
-    auto on_job_finished = [this](const std::string& job_id) { sweeps_->OnJobFinished(job_id); };
+    stored_ = std::make_unique<StoredBytes>(results_dir_, nullptr);
+    ResultRetentionOptions retention_options;
+    retention_options.results_dir = results_dir_;
+    retention_options.result_ttl_us = options.result_ttl_us;
+    retention_ = std::make_unique<ResultRetention>(store_.get(), stored_.get(), &events_, nullptr, retention_options);
+    auto on_job_finished = [this](const std::string& job_id) {
+      sweeps_->OnJobFinished(job_id);
+      storage::JobRecord record;
+      if (store_->GetById(job_id, &record).ok() && storage::IsTerminal(record.state)) stored_->AddJob(record);
+    };
 
     SorterServiceOptions sorter_options;
     sorter_options.results_dir = results_dir_;
@@ -104,6 +116,8 @@ class TestServer {
     sorter_options.watch_poll = options.watch_poll;
     sorter_options.sweeps = sweeps_.get();
     sorter_options.auth = options.auth;
+    sorter_options.stored = stored_.get();
+    sorter_options.retention = retention_.get();
     sorter_service_ = std::make_unique<SorterServiceImpl>(store_.get(), &events_, sorter_options);
     WorkerServiceOptions worker_options;
     worker_options.results_dir = results_dir_;
@@ -150,6 +164,8 @@ class TestServer {
   storage::JobStore* store() { return store_.get(); }
   SweepJobs& sweeps() { return *sweeps_; }
   LeaseReaper& reaper() { return *reaper_; }
+  ResultRetention& retention() { return *retention_; }
+  StoredBytes& stored() { return *stored_; }
   const std::string& results_dir() const { return results_dir_; }
   const TempDir& dir() const { return dir_; }
 
@@ -206,6 +222,8 @@ class TestServer {
   std::unique_ptr<storage::JobStore> store_;
   JobEvents events_;
   std::unique_ptr<SweepJobs> sweeps_;
+  std::unique_ptr<StoredBytes> stored_;
+  std::unique_ptr<ResultRetention> retention_;
   std::unique_ptr<SorterServiceImpl> sorter_service_;
   std::unique_ptr<WorkerServiceImpl> worker_service_;
   std::unique_ptr<LeaseReaper> reaper_;

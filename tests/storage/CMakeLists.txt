@@ -49,3 +49,10 @@ gtest_discover_tests(checkpoint_file_tests DISCOVERY_TIMEOUT 30)
 add_executable(crash_consistency_tests crash_consistency_test.cc power_cut_vfs.cc)
 target_link_libraries(crash_consistency_tests PRIVATE sorter_storage SQLite::SQLite3 GTest::gtest_main Threads::Threads)
 gtest_discover_tests(crash_consistency_tests DISCOVERY_TIMEOUT 30)
+
+# The job lifecycle over a repository that fails on purpose (fault_injecting_job_repository.h):
+# every mutating call failed at each write, at its commit and at each repository call must
+# return the error and leave every job as it was.
+add_executable(job_lifecycle_fault_tests job_lifecycle_fault_test.cc fault_injecting_job_repository.cc)
+target_link_libraries(job_lifecycle_fault_tests PRIVATE sorter_storage GTest::gtest_main Threads::Threads)
+gtest_discover_tests(job_lifecycle_fault_tests DISCOVERY_TIMEOUT 30)

@@ -1,4 +1,4 @@
-// The store's group commit (storage/sqlite_job_store.cc, Create): concurrent creates share
+// The store's group commit (storage/sqlite_job_repository.cc, InTransaction): concurrent creates share
 // one transaction and one fsync. What must hold is that a batch behaves exactly like the
 // same creates one after another: each acknowledged job is stored once, a repeated
 // request_id inside or across batches returns the first job, a create refused inside a

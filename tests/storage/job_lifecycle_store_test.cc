@@ -834,8 +834,8 @@ TEST(LifecycleMigrationTest, MigratesAVersion2FileAndKeepsEveryJob) {
   ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT MAX(version), COUNT(*) FROM schema_migrations", -1, &st, nullptr),
             SQLITE_OK);
   ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
-  EXPECT_EQ(sqlite3_column_int(st, 0), 3);
-  EXPECT_EQ(sqlite3_column_int(st, 1), 3);
+  EXPECT_EQ(sqlite3_column_int(st, 0), 4);  // through version 4 (retention)
+  EXPECT_EQ(sqlite3_column_int(st, 1), 4);
   sqlite3_finalize(st);
   std::set<std::string> indexes;
   ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT name FROM sqlite_master WHERE type = 'index' AND tbl_name = 'jobs'", -1,

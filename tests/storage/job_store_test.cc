@@ -626,8 +626,8 @@ TEST_F(JobStoreTest, ReopenDoesNotRerunMigrations) {
   int count = 0, version = 0;
   std::string journal;
   ReadMigrations(db_path(), &count, &version, &journal);
-  EXPECT_EQ(count, 3);  // 1: jobs, 2: sweeps, 3: the job lifecycle
-  EXPECT_EQ(version, 3);
+  EXPECT_EQ(count, 4);  // 1: jobs, 2: sweeps, 3: the job lifecycle, 4: retention
+  EXPECT_EQ(version, 4);
   EXPECT_EQ(journal, "wal");
 }
 
@@ -673,7 +673,7 @@ TEST(JobStoreOpenTest, InMemoryStoreWorks) {
   EXPECT_TRUE(created);
 }
 
-// Ids and lease tokens come from getrandom(2) (RandomHex in sqlite_job_store.cc) and keep
+// Ids and lease tokens come from getrandom(2) (RandomHex in job_lifecycle.cc) and keep
 // the formats they had with the seeded PRNG: "j" + 16 and 32 lowercase hex digits. Every
 // digit showing up at every position catches an encoder that loses a nibble; with 10,000
 // uniform draws a digit is missing from a position with probability ~16 * (15/16)^10000.

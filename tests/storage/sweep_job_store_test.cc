@@ -443,8 +443,8 @@ TEST(SweepStoreMigrationTest, MigratesAVersion1FileAndKeepsItsJobs) {
   ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT MAX(version), COUNT(*) FROM schema_migrations", -1, &st, nullptr),
             SQLITE_OK);
   ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
-  EXPECT_EQ(sqlite3_column_int(st, 0), 3);
-  EXPECT_EQ(sqlite3_column_int(st, 1), 3);
+  EXPECT_EQ(sqlite3_column_int(st, 0), 4);  // through version 4 (retention)
+  EXPECT_EQ(sqlite3_column_int(st, 1), 4);
   sqlite3_finalize(st);
   sqlite3_close(db);
 

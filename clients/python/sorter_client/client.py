@@ -164,6 +164,11 @@ class SorterClient:
         return self._stub.GetResults(sorter_service_pb2.GetResultsRequest(id=job_id), timeout=self._timeout,
                                      metadata=self._metadata)
 
+    def delete_results(self, job_id):
+        """Removes a finished job's result files (a sweep's with its points'); returns the Job."""
+        return self._stub.DeleteResults(sorter_service_pb2.DeleteResultsRequest(id=job_id), timeout=self._timeout,
+                                        metadata=self._metadata)
+
     def activations(self, job_id, nozzle=None, page_size=10000):
         """Every row of a sorting job's nozzle log (optionally one nozzle's), page by page."""
         token = ""
