@@ -123,10 +123,10 @@ endif()
 
 # Fault injection on real processes (docs/load-and-faults.md): sorterd killed with SIGKILL
 # during a burst of creates; a worker frozen with SIGSTOP past its lease; a results folder
-# the server cannot write.
+# the server cannot write; result retention by the server itself and its start-up cleanup.
 if(TARGET sorterd AND TARGET sorter-worker)
   add_executable(e2e_fault_tests server_process.cc e2e_server_crash_test.cc e2e_lease_fencing_test.cc
-                 e2e_results_folder_test.cc)
+                 e2e_results_folder_test.cc e2e_retention_test.cc)
   target_link_libraries(e2e_fault_tests PRIVATE sorter_proto SQLite::SQLite3 GTest::gtest_main)
   add_dependencies(e2e_fault_tests sorterd sorter-worker)
   target_compile_definitions(e2e_fault_tests PRIVATE

@@ -28,18 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-v1::CreateJobRequest AdjustmentJob(const std::string& request_id, uint64_t seed) {
-  std::ifstream in(std::string(SORTER_SCENARIO_DIR) + "/small_adjustment.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  v1::CreateJobRequest req;
-  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(text.str(), req.mutable_spec()->mutable_scenario()).ok());
-  // A seed per job: no result cache may answer one job with another's result.
-  req.mutable_spec()->mutable_scenario()->set_seed(seed);
-  req.set_request_id(request_id);
-  return req;
-}
-
 bool Terminal(v1::JobState s) { return s >= v1::JOB_STATE_SUCCEEDED; }
 
 // Watches the job to a terminal state (or the deadline); returns the last update.
@@ -66,7 +54,7 @@ TEST(ResultsFolder, AnUnwritableResultsFolderFailsTheJobClearlyAndTheServerKeeps
 
   // A job finished before the fault.
   v1::Job before, before_last;
-  CreateAndWatchToSuccess(stub.get(), AdjustmentJob("folder-before", 101), 120, &before, &before_last);
+  CreateAndWatchToSuccess(stub.get(), SmallAdjustmentJob("folder-before", 101), 120, &before, &before_last);
   if (HasFatalFailure()) return;
 
   // The fault: results/ replaced by a regular file.
@@ -77,7 +65,7 @@ TEST(ResultsFolder, AnUnwritableResultsFolderFailsTheJobClearlyAndTheServerKeeps
   v1::Job broken;
   {
     grpc::ClientContext ctx;
-    const grpc::Status s = stub->CreateJob(&ctx, AdjustmentJob("folder-broken", 102), &broken);
+    const grpc::Status s = stub->CreateJob(&ctx, SmallAdjustmentJob("folder-broken", 102), &broken);
     ASSERT_TRUE(s.ok()) << s.error_message();
   }
   const v1::Job ended = WatchToEnd(stub.get(), broken.id(), 240);
@@ -107,7 +95,7 @@ TEST(ResultsFolder, AnUnwritableResultsFolderFailsTheJobClearlyAndTheServerKeeps
     EXPECT_EQ(name.find(".tmp"), std::string::npos) << "partial upload left over: " << name;
   }
   v1::Job after, after_last;
-  CreateAndWatchToSuccess(stub.get(), AdjustmentJob("folder-after", 103), 120, &after, &after_last);
+  CreateAndWatchToSuccess(stub.get(), SmallAdjustmentJob("folder-after", 103), 120, &after, &after_last);
   if (HasFatalFailure()) return;
   v1::Results r1, r3;
   GetJobResults(stub.get(), before.id(), &r1);

@@ -6,13 +6,30 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <google/protobuf/util/json_util.h>
+
 #include <chrono>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 #include "sorter/v1/sorter_service.grpc.pb.h"
 
 namespace sorter::testing {
+
+// scenarios/small_adjustment.json as a create request, with its own seed (so that no result
+// cache answers one job with another's result) and request id.
+inline v1::CreateJobRequest SmallAdjustmentJob(const std::string& request_id, uint64_t seed) {
+  std::ifstream in(std::string(SORTER_SCENARIO_DIR) + "/small_adjustment.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  v1::CreateJobRequest req;
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(text.str(), req.mutable_spec()->mutable_scenario()).ok());
+  req.mutable_spec()->mutable_scenario()->set_seed(seed);
+  req.set_request_id(request_id);
+  return req;
+}
 
 // Creates the job (*job) and reads WatchJob until the job ends (*last, which must have
 // SUCCEEDED); on_update sees every update.
