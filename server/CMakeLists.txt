@@ -26,7 +26,7 @@ target_link_libraries(sorter_server_lib
          gRPC::grpc++ gRPC::grpc++_reflection Threads::Threads)
 # Auth (tenant.h, auth_config.h): token hashes are SHA-256 from OpenSSL's libcrypto.
 find_package(OpenSSL REQUIRED)
-target_link_libraries(sorter_server_lib PUBLIC OpenSSL::Crypto sorter_rpc_client sorter_structured_log)
+target_link_libraries(sorter_server_lib PUBLIC OpenSSL::Crypto sorter_rpc_client sorter_structured_log sorter_file_digest)
 # ListActivations pages the nozzle log of result files. Validation, the cost estimate and
 # the run kinds come from the scenario compiler (scenario/CMakeLists.txt), which links only
 # the engine's config-level code into sorterd (no DEM solver: scripts/check_server_links.sh).

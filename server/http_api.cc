@@ -14,7 +14,10 @@ namespace {
 
 HttpResponse Error(grpc::StatusCode code, const std::string& message) {
   const grpc::Status status(code, message);
-  return HttpResponse{HttpStatusOf(code), "application/json", ErrorJson(status)};
+  HttpResponse r;
+  r.status = HttpStatusOf(code);
+  r.body = ErrorJson(status);
+  return r;
 }
 
 HttpResponse Json(const google::protobuf::Message& message) {
@@ -111,6 +114,10 @@ HttpResponse HttpApi::Handle(const HttpRequest& request) const {
     const size_t slash = path.find('/');
     const std::string id(path.substr(0, slash));
     const std::string view(slash == std::string_view::npos ? "" : path.substr(slash + 1));
+    constexpr std::string_view kFiles = "files/";
+    if (!id.empty() && view.rfind(kFiles, 0) == 0 && view.size() > kFiles.size()) {
+      return FileRoute(request, id, view.substr(kFiles.size()));
+    }
     if (!id.empty() && view.find('/') == std::string::npos) return JobRoute(request, id, view);
   }
   return Error(grpc::StatusCode::NOT_FOUND, "no such API route: " + request.path);
@@ -130,6 +137,33 @@ HttpResponse HttpApi::ListJobs(const HttpRequest& request) const {
   v1::ListJobsResponse resp;
   auto ctx = CallContext(request);
   return FromCall(stub_->ListJobs(ctx.get(), req, &resp), resp);
+}
+
+HttpResponse HttpApi::FileRoute(const HttpRequest& request, const std::string& id, const std::string& name) const {
+  HttpResponse error;
+  if (!CheckQuery(request, {}, &error)) return error;
+  v1::GetResultFileRequest req;
+  req.set_id(id);
+  req.set_name(name);
+  auto ctx = CallContext(request);
+  auto reader = stub_->GetResultFile(ctx.get(), req);
+  HttpResponse r;
+  v1::ResultFileHeader header;
+  for (v1::ResultFileChunk chunk; reader->Read(&chunk);) {
+    if (chunk.has_header()) {
+      header = chunk.header();
+      r.body.reserve(static_cast<size_t>(header.size()));
+    }
+    r.body += chunk.data();
+  }
+  if (const grpc::Status status = reader->Finish(); !status.ok()) return Error(status.error_code(), status.error_message());
+  const bool xdmf = name.size() > 5 && name.compare(name.size() - 5, 5, ".xdmf") == 0;
+  r.content_type = xdmf ? "application/xml" : "application/x-hdf5";
+  r.etag = "\"" + header.sha256() + "\"";
+  r.headers.emplace_back("Accept-Ranges", "bytes");
+  r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + header.name() + "\"");
+  r.ranges = true;
+  return r;
 }
 
 HttpResponse HttpApi::JobRoute(const HttpRequest& request, const std::string& id, const std::string& view) const {

@@ -18,6 +18,12 @@
 //                                         -> sorter.v1.ListActivationsResponse
 //   /api/v1/jobs/{id}/rate_series         -> sorter.v1.SortingResult, only rate_series
 //   /api/v1/jobs/{id}/sweep_table         -> sorter.v1.SweepResult
+//   /api/v1/jobs/{id}/files/{name}        -> the bytes of the job's file {name} (its
+//                                            result_file, or a companion): GetResultFile
+//                                            read whole, application/x-hdf5 (or XML for
+//                                            .xdmf), ETag = "<sha256>", Accept-Ranges; a
+//                                            Range request is answered 206 by the HTTP
+//                                            server. Large files: sorterctl download streams.
 // Query parameters carry the request message's proto field names; an unknown or repeated
 // parameter, or a number that does not parse, is 400 naming it (a misspelt `pageSize`
 // would otherwise silently give the default page). Bodies are protobuf's JSON mapping
@@ -28,6 +34,8 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sorter/v1/sorter_service.grpc.pb.h"
 
@@ -44,6 +52,11 @@ struct HttpResponse {
   int status = 200;
   std::string content_type = "application/json";
   std::string body;
+  std::vector<std::pair<std::string, std::string>> headers;  // extra response headers
+  // A whole file: Range requests may select from it, and its ETag ("<sha256>") answers
+  // If-None-Match with 304.
+  bool ranges = false;
+  std::string etag;
 };
 
 // Each call's deadline: the dashboard's requests are all single reads.
@@ -59,6 +72,7 @@ class HttpApi {
 
  private:
   HttpResponse ListJobs(const HttpRequest& request) const;
+  HttpResponse FileRoute(const HttpRequest& request, const std::string& id, const std::string& name) const;
   HttpResponse JobRoute(const HttpRequest& request, const std::string& id, const std::string& view) const;
 
   v1::SorterService::StubInterface* const stub_;

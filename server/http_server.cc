@@ -86,6 +86,17 @@ Status HttpServer::Start(int* bound_port) {
         rpc::Log(rpc::LogLevel::kWarn, "http_error",
                  {{"method", req.method}, {"path", req.path}, {"status", std::to_string(r.status)}});
       }
+      for (const auto& [name, value] : r.headers) res.set_header(name, value);
+      // A file's body is whole: the HTTP server cuts the requested range from it and
+      // sets Content-Range; the status says so.
+      if (r.ranges && r.status == 200 && !req.ranges.empty()) res.status = 206;
+      if (!r.etag.empty()) {
+        res.set_header("ETag", r.etag);
+        if (req.get_header_value("If-None-Match") == r.etag) {
+          res.status = 304;
+          return;
+        }
+      }
       res.set_content(std::move(r.body), r.content_type.c_str());
       return;
     }

@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <utility>
 
+#include "rpc/file_digest.h"
 #include "rpc/structured_log.h"
 #include "server/activation_paging.h"
 #include "server/clock.h"
@@ -72,6 +74,32 @@ grpc::Status ResultsRemoved(const std::string& id, int64_t removed_us) {
   return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
                       "the results of job " + id + " were removed at " + when +
                           " (the server's result retention or DeleteResults); the job record stays");
+}
+
+// GetResults and GetResultFile: the job has a result file to read.
+grpc::Status CheckResultsReadable(const std::string& id, const storage::JobRecord& record) {
+  // A sweep keeps its table when some points failed or it was cancelled.
+  const bool ended_sweep_with_table =
+      record.child_count > 0 && storage::IsTerminal(record.state) && !record.result_file.empty();
+  if (record.state != storage::JobState::kSucceeded && !ended_sweep_with_table) {
+    const auto state = static_cast<v1::JobState>(static_cast<int>(record.state));
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                        "job " + id + " is " + v1::JobState_Name(state) + "; results exist once it SUCCEEDED");
+  }
+  if (record.results_removed_us != 0) return ResultsRemoved(id, record.results_removed_us);
+  if (!IsPlainFileName(record.result_file)) {
+    return grpc::Status(grpc::StatusCode::INTERNAL,
+                        "job " + id + " records an unusable result file name; refusing to read it");
+  }
+  return grpc::Status::OK;
+}
+
+// The files of a job GetResultFile may send: its result file and the snapshot companions
+// of the same stem (worker/snapshot_output.h).
+bool IsFileOfJob(const std::string& result_file, const std::string& name) {
+  if (name == result_file) return true;
+  const std::string stem = result_file.size() > 3 ? result_file.substr(0, result_file.size() - 3) : result_file;
+  return name == stem + ".particles.h5" || name == stem + ".particles.xdmf";
 }
 
 std::string AbsolutePath(const std::string& dir) {
@@ -326,19 +354,7 @@ grpc::Status SorterServiceImpl::GetResults(grpc::ServerContext* ctx, const v1::G
   Tenant tenant;
   if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
   if (Status s = store_->Get(tenant.name, id, &record); !s.ok()) return ToGrpcStatus(s);
-  // A sweep keeps its table when some points failed or it was cancelled.
-  const bool ended_sweep_with_table =
-      record.child_count > 0 && storage::IsTerminal(record.state) && !record.result_file.empty();
-  if (record.state != storage::JobState::kSucceeded && !ended_sweep_with_table) {
-    const auto state = static_cast<v1::JobState>(static_cast<int>(record.state));
-    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
-                        "job " + id + " is " + v1::JobState_Name(state) + "; results exist once it SUCCEEDED");
-  }
-  if (record.results_removed_us != 0) return ResultsRemoved(id, record.results_removed_us);
-  if (!IsPlainFileName(record.result_file)) {
-    return grpc::Status(grpc::StatusCode::INTERNAL,
-                        "job " + id + " records an unusable result file name; refusing to read it");
-  }
+  if (grpc::Status s = CheckResultsReadable(id, record); !s.ok()) return s;
   const std::string path = options_.results_dir + "/" + record.result_file;
   try {
     if (Status s = storage::ReadResultFile(path, resp); !s.ok()) {
@@ -507,6 +523,62 @@ grpc::Status SorterServiceImpl::DeleteResults(grpc::ServerContext* ctx, const v1
            {{"job", id}, {"tenant", tenant.name}, {"files", std::to_string(files.size())}});
   if (Status s = store_->Get(tenant.name, id, &record); !s.ok()) return ToGrpcStatus(s);
   return ToGrpcStatus(ApiJob(record, resp));
+}
+
+grpc::Status SorterServiceImpl::GetResultFile(grpc::ServerContext* ctx, const v1::GetResultFileRequest* req,
+                                              grpc::ServerWriter<v1::ResultFileChunk>* writer) {
+  const std::string id = JobIdFromName(req->id());
+  if (id.empty()) return InvalidId();
+  Tenant tenant;
+  if (grpc::Status s = TenantOf(options_.auth, *ctx, &tenant); !s.ok()) return s;
+  storage::JobRecord record;
+  if (Status s = store_->Get(tenant.name, id, &record); !s.ok()) return ToGrpcStatus(s);
+  if (grpc::Status s = CheckResultsReadable(id, record); !s.ok()) return s;
+  const std::string name = req->name().empty() ? record.result_file : req->name();
+  if (!IsPlainFileName(name)) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "name: must be a plain file name of the job");
+  }
+  const std::string path = options_.results_dir + "/" + name;
+  std::error_code ec;
+  if (!IsFileOfJob(record.result_file, name) || !std::filesystem::is_regular_file(path, ec)) {
+    return grpc::Status(grpc::StatusCode::NOT_FOUND, "job " + id + " has no file " + name);
+  }
+  v1::ResultFileChunk first;
+  v1::ResultFileHeader* header = first.mutable_header();
+  header->set_name(name);
+  std::string sha;
+  int64_t size = 0;
+  if (Status s = rpc::FileSha256Hex(path, &sha, &size); !s.ok()) {
+    return grpc::Status(grpc::StatusCode::INTERNAL, "result file of job " + id + ": " + s.message());
+  }
+  header->set_size(size);
+  header->set_sha256(sha);
+  if (req->offset() < 0 || req->offset() > size) {
+    return grpc::Status(grpc::StatusCode::OUT_OF_RANGE, "offset: must be in [0, " + std::to_string(size) +
+                                                            "] (the file's size), got " + std::to_string(req->offset()));
+  }
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(req->offset());
+  constexpr size_t kChunkBytes = size_t{1} << 20;
+  std::string block(kChunkBytes, '\0');
+  int64_t offset = req->offset();
+  first.set_offset(offset);
+  v1::ResultFileChunk chunk = std::move(first);  // the header rides on the first chunk
+  do {
+    in.read(block.data(), static_cast<std::streamsize>(std::min<int64_t>(kChunkBytes, size - offset)));
+    const std::streamsize n = in.gcount();
+    chunk.set_offset(offset);
+    chunk.set_data(block.data(), static_cast<size_t>(std::max<std::streamsize>(n, 0)));
+    if (!writer->Write(chunk)) return grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
+    offset += std::max<std::streamsize>(n, 0);
+    chunk.Clear();
+    if (n <= 0) break;
+  } while (offset < size);
+  if (offset != size) {
+    return grpc::Status(grpc::StatusCode::INTERNAL, "result file of job " + id + ": short read at byte " +
+                                                        std::to_string(offset) + " of " + std::to_string(size));
+  }
+  return grpc::Status::OK;
 }
 
 }  // namespace sorter::server

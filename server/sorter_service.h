@@ -79,6 +79,9 @@ class SorterServiceImpl final : public v1::SorterService::Service {
                            v1::Asset* resp) override;
   // Removes a finished job's result files, a sweep's with its points' (result_retention.h).
   grpc::Status DeleteResults(grpc::ServerContext* ctx, const v1::DeleteResultsRequest* req, v1::Job* resp) override;
+  // Streams one file of a finished job from an offset (header with size and SHA-256 first).
+  grpc::Status GetResultFile(grpc::ServerContext* ctx, const v1::GetResultFileRequest* req,
+                             grpc::ServerWriter<v1::ResultFileChunk>* writer) override;
 
  private:
   // ToApiJob of the record with a sweep point's whole spec filled in (child_specs.h).

@@ -15,12 +15,13 @@ add_library(sorterctl_lib STATIC
   calibration_format.cc
   convergence_format.cc
   activations_command.cc
+  download_command.cc
   terminal.cc
   text_table.cc
   text_width.cc
   watch_job.cc)
 target_include_directories(sorterctl_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorterctl_lib PUBLIC sorter_proto sorter_rpc_client)
+target_link_libraries(sorterctl_lib PUBLIC sorter_proto sorter_rpc_client sorter_file_digest)
 
 # CLI11 is header-only and slow to compile: only main.cc includes it.
 add_executable(sorterctl main.cc)

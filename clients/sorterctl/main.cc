@@ -8,6 +8,7 @@
 #include <string>
 
 #include "clients/sorterctl/activations_command.h"
+#include "clients/sorterctl/download_command.h"
 #include "clients/sorterctl/channel.h"
 #include "clients/sorterctl/commands.h"
 #include "clients/sorterctl/rpc_error.h"
@@ -88,6 +89,14 @@ int main(int argc, char** argv) {
   CLI::App* cancel_cmd = app.add_subcommand("cancel", "Cancel a job");
   cancel_cmd->add_option("id", id, "Job id")->required();
   cancel_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunCancel(stub, global, id, console); }; });
+
+  cli::DownloadOptions download;
+  CLI::App* download_cmd = app.add_subcommand(
+      "download", "Download a finished job's result file (or --name another of its files), checksum checked, resumable");
+  download_cmd->add_option("id", download.job, "Job id")->required();
+  download_cmd->add_option("--out", download.out_dir, "Folder to write into")->capture_default_str();
+  download_cmd->add_option("--name", download.name, "A file of the job other than its result file");
+  download_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunDownload(stub, download, console); }; });
 
   CLI::App* delete_cmd = app.add_subcommand(
       "delete-results", "Remove the result files of a finished job (a sweep: with its points'); the job record stays");

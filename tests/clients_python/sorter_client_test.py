@@ -92,6 +92,33 @@ class SorterClientTest(unittest.TestCase):
         self.assertIn(self.job.id, ids)
         self.assertEqual([j.id for j in self.client.list(filter="state=FAILED")], [])
 
+    def test_download_equals_the_servers_file_and_resumes_a_part(self):
+        out = tempfile.mkdtemp(prefix="sorter-pyclient-download-")
+        try:
+            path = self.client.download(self.job.id, out)
+            server_file = os.path.join(self.data, "results", self.job.result_file if self.job.result_file
+                                       else self.client.get(self.job.id).result_file)
+            with open(path, "rb") as a, open(server_file, "rb") as b:
+                whole = b.read()
+                self.assertEqual(a.read(), whole)
+            # A part holding the first bytes is resumed, not started over.
+            os.remove(path)
+            with open(path + ".part", "wb") as part:
+                part.write(whole[:1000])
+            self.assertEqual(self.client.download(self.job.id, path), path)
+            with open(path, "rb") as a:
+                self.assertEqual(a.read(), whole)
+            self.assertFalse(os.path.exists(path + ".part"))
+            # A part that is not the file's beginning fails the checksum and is removed.
+            os.remove(path)
+            with open(path + ".part", "wb") as part:
+                part.write(b"x" * 1000)
+            with self.assertRaises(ValueError):
+                self.client.download(self.job.id, path)
+            self.assertFalse(os.path.exists(path + ".part"))
+        finally:
+            shutil.rmtree(out, ignore_errors=True)
+
     # Named to run last (unittest orders by name): it removes the files the others read.
     def test_zz_delete_results_removes_the_files_and_keeps_the_record(self):
         job = self.client.delete_results(self.job.id)

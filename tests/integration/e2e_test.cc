@@ -7,10 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "scenario/run_kinds.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -187,6 +190,50 @@ TEST_F(EndToEnd, SorterctlSubmitsWatchesAndPrintsTheTable) {
   const int bad = RunCommand({SORTERCTL_PATH, "--server", server_->address(), "submit", bad_file}, &out);
   EXPECT_EQ(bad, 2) << out;
   EXPECT_NE(out.find("materials"), std::string::npos) << out;
+}
+
+// sorterctl download: the job's result file equals the server's bytes; a part left by an
+// interrupted download is resumed; a part that is not the file's beginning fails the
+// checksum and is removed.
+TEST_F(EndToEnd, SorterctlDownloadsTheResultFileChecksumCheckedAndResumes) {
+  v1::Scenario s = LoadScenario("small_adjustment.json");
+  s.set_seed(4242);  // its own run, not a cache hit
+  const v1::Job job = Create(s, "e2e-download");
+  ASSERT_EQ(WatchToEnd(job.id()).back().state(), v1::JOB_STATE_SUCCEEDED);
+  v1::Job done;
+  {
+    grpc::ClientContext ctx;
+    v1::GetJobRequest req;
+    req.set_id(job.id());
+    ASSERT_TRUE(stub_->GetJob(&ctx, req, &done).ok());
+  }
+  const auto read = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string server_bytes = read(data_ + "/results/" + done.result_file());
+  ASSERT_FALSE(server_bytes.empty());
+  const std::string out_dir = data_ + "/downloads";
+  const std::string file = out_dir + "/" + done.result_file();
+  std::string out;
+  const std::vector<std::string> download = {SORTERCTL_PATH, "--server", server_->address(), "download", job.id(),
+                                             "--out", out_dir};
+  ASSERT_EQ(RunCommand(download, &out), 0) << out;
+  EXPECT_NE(out.find("sha256 "), std::string::npos) << out;
+  EXPECT_EQ(read(file), server_bytes);
+
+  std::filesystem::remove(file);
+  std::ofstream(file + ".part", std::ios::binary) << server_bytes.substr(0, 2000);
+  ASSERT_EQ(RunCommand(download, &out), 0) << out;
+  EXPECT_EQ(read(file), server_bytes);
+  EXPECT_FALSE(std::filesystem::exists(file + ".part"));
+
+  std::filesystem::remove(file);
+  std::ofstream(file + ".part", std::ios::binary) << std::string(2000, 'x');
+  EXPECT_EQ(RunCommand(download, &out), 1) << out;
+  EXPECT_NE(out.find("are not the server's"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(file + ".part"));
+  EXPECT_FALSE(std::filesystem::exists(file));
 }
 
 TEST(EndToEndQueue, ListPagesThroughFiftyJobs) {

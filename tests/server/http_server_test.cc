@@ -4,6 +4,11 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <fstream>
+#include <optional>
+
+#include "server/auth_config.h"
+#include "server/clock.h"
 #include "server/http_dashboard.h"
 #include "server/http_server.h"
 #include "tests/server/test_server.h"
@@ -90,6 +95,47 @@ TEST_F(HttpServerTest, CorsIsOffByDefaultAndOnForTheConfiguredOrigin) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 204);
   EXPECT_EQ(r->get_header_value("Access-Control-Allow-Headers"), "Authorization");
+}
+
+// A job's file over HTTP: the bytes whole with their ETag, a Range request resumed (206 with
+// Content-Range), If-None-Match answered 304, and a name that is no file of the job 404.
+TEST_F(HttpServerTest, AJobsFileWithItsEtagAndARangeThatResumes) {
+  ASSERT_NO_FATAL_FAILURE(StartWith({}));
+  const v1::Job job = server_.Create(MinimalSpec());
+  std::optional<storage::JobRecord> leased;
+  ASSERT_OK(server_.store()->LeaseNext("w1", 60'000'000, NowMicros(), &leased));
+  ASSERT_TRUE(leased.has_value());
+  std::string bytes(3 * (1 << 20) + 123, '\0');  // several chunks of GetResultFile
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<char>((i * 7919) % 251);
+  const std::string name = job.id() + "-a1.h5";
+  std::ofstream(server_.results_dir() + "/" + name, std::ios::binary) << bytes;
+  ASSERT_OK(server_.store()->Complete(job.id(), leased->lease_token, name, NowMicros()));
+
+  const std::string route = "/api/v1/jobs/" + job.id() + "/files/" + name;
+  auto r = client_->Get(route);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->body, bytes);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/x-hdf5");
+  const std::string etag = r->get_header_value("ETag");
+  EXPECT_EQ(etag, "\"" + Sha256Hex(bytes) + "\"");
+  EXPECT_EQ(r->get_header_value("Accept-Ranges"), "bytes");
+
+  r = client_->Get(route, {{"Range", "bytes=1000000-"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 206);
+  EXPECT_EQ(r->body, bytes.substr(1000000));
+  EXPECT_EQ(r->get_header_value("Content-Range"),
+            "bytes 1000000-" + std::to_string(bytes.size() - 1) + "/" + std::to_string(bytes.size()));
+
+  r = client_->Get(route, {{"If-None-Match", etag}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 304);
+  EXPECT_EQ(r->body, "");
+
+  r = client_->Get("/api/v1/jobs/" + job.id() + "/files/elsewhere.h5");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
 }
 
 TEST(HttpServerStop, StopRightAfterStartReturns) {

@@ -772,5 +772,89 @@ TEST_F(JobLifecycle, MaxStoredBytesRefusesNewJobsOnceTheTenantsResultsFillItAndD
   ASSERT_GRPC_OK(Create(q.server(), SpecNamed("b"), &refused, "", false, "tight-secret"));
 }
 
+// ---- downloads -----------------------------------------------------------------------
+
+struct Download {
+  grpc::Status status;
+  v1::ResultFileHeader header;
+  std::string bytes;
+  int chunks = 0;
+};
+
+Download GetResultFile(TestServer& server, const std::string& id, const std::string& token, int64_t offset = 0,
+                       const std::string& name = "") {
+  grpc::ClientContext ctx;
+  WithToken(&ctx, token);
+  v1::GetResultFileRequest req;
+  req.set_id(id);
+  req.set_name(name);
+  req.set_offset(offset);
+  auto reader = server.sorter().GetResultFile(&ctx, req);
+  Download d;
+  int64_t expected = offset;
+  for (v1::ResultFileChunk chunk; reader->Read(&chunk);) {
+    if (chunk.has_header()) d.header = chunk.header();
+    EXPECT_EQ(chunk.offset(), expected) << "chunks in order, each with its offset";
+    expected += static_cast<int64_t>(chunk.data().size());
+    d.bytes += chunk.data();
+    ++d.chunks;
+  }
+  d.status = reader->Finish();
+  return d;
+}
+
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST_F(JobLifecycle, GetResultFileStreamsTheServersBytesWithTheirChecksumAndResumesAtAnOffset) {
+  QuotaServer q(0);
+  v1::Job job;
+  ASSERT_GRPC_OK(Create(q.server(), MinimalSpec(), &job, "", false, "tight-secret"));
+  ASSERT_GRPC_OK(Complete(q.server(), Lease(q.server(), "worker-secret"), "worker-secret"));
+  const v1::Job done = GetJob(q.server(), job.id(), "tight-secret");
+  const std::string stored = FileBytes(q.server().results_dir() + "/" + done.result_file());
+  ASSERT_FALSE(stored.empty());
+
+  const Download whole = GetResultFile(q.server(), job.name(), "tight-secret");
+  ASSERT_GRPC_OK(whole.status);
+  EXPECT_EQ(whole.bytes, stored);
+  EXPECT_EQ(whole.header.name(), done.result_file());
+  EXPECT_EQ(whole.header.size(), static_cast<int64_t>(stored.size()));
+  EXPECT_EQ(whole.header.sha256(), Sha256Hex(stored));
+  const Download rest = GetResultFile(q.server(), job.id(), "tight-secret", 1000);
+  ASSERT_GRPC_OK(rest.status);
+  EXPECT_EQ(rest.bytes, stored.substr(1000));
+  EXPECT_EQ(rest.header.sha256(), whole.header.sha256()) << "the checksum is of the whole file";
+  const Download none = GetResultFile(q.server(), job.id(), "tight-secret", static_cast<int64_t>(stored.size()));
+  ASSERT_GRPC_OK(none.status);
+  EXPECT_EQ(none.bytes, "");
+  EXPECT_EQ(none.chunks, 1) << "the header alone";
+
+  EXPECT_EQ(GetResultFile(q.server(), job.id(), "free-secret").status.error_code(), grpc::StatusCode::NOT_FOUND)
+      << "another tenant's job is not found";
+  EXPECT_EQ(GetResultFile(q.server(), job.id(), "tight-secret", static_cast<int64_t>(stored.size()) + 1)
+                .status.error_code(),
+            grpc::StatusCode::OUT_OF_RANGE);
+  EXPECT_EQ(GetResultFile(q.server(), job.id(), "tight-secret", 0, "../jobs.db").status.error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(GetResultFile(q.server(), job.id(), "tight-secret", 0, "other.h5").status.error_code(),
+            grpc::StatusCode::NOT_FOUND);
+  const std::string stem = done.result_file().substr(0, done.result_file().size() - 3);
+  EXPECT_EQ(GetResultFile(q.server(), job.id(), "tight-secret", 0, stem + ".particles.xdmf").status.error_code(),
+            grpc::StatusCode::NOT_FOUND)
+      << "a companion the run did not write";
+  v1::Job queued;
+  ASSERT_GRPC_OK(Create(q.server(), SpecNamed("q"), &queued, "", false, "tight-secret"));
+  EXPECT_EQ(GetResultFile(q.server(), queued.id(), "tight-secret").status.error_code(),
+            grpc::StatusCode::FAILED_PRECONDITION);
+  v1::Job removed;
+  ASSERT_GRPC_OK(DeleteResults(q.server(), job.id(), &removed, "tight-secret"));
+  const Download gone = GetResultFile(q.server(), job.id(), "tight-secret");
+  EXPECT_EQ(gone.status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_NE(gone.status.error_message().find("were removed at"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace sorter::server

@@ -1,4 +1,4 @@
-"""SorterClient: submit, get, watch, wait, results and the paged nozzle log.
+"""SorterClient: submit, get, watch, wait, results, download and the paged nozzle log.
 
 Errors are grpc.RpcError as the server sends them (INVALID_ARGUMENT names the field,
 NOT_FOUND also for another tenant's job, UNAUTHENTICATED without a valid token). A bearer
@@ -12,6 +12,7 @@ Like sorterctl, the client reads its defaults from the environment:
 An argument given to SorterClient wins over the environment; token="" sends no token even
 when SORTER_TOKEN is set.
 """
+import hashlib
 import json
 import os
 
@@ -168,6 +169,40 @@ class SorterClient:
         """Removes a finished job's result files (a sweep's with its points'); returns the Job."""
         return self._stub.DeleteResults(sorter_service_pb2.DeleteResultsRequest(id=job_id), timeout=self._timeout,
                                         metadata=self._metadata)
+
+    def download(self, job_id, path, name=""):
+        """Writes a finished job's result file (or its file `name`) to `path`, checked.
+
+        `path` is a file, or a folder to write the server's file name into. The bytes go to
+        <path>.part first, a part left by an interrupted call is resumed from its size, and
+        the file gets its name only when its SHA-256 equals the one the server announced
+        (else the part is removed and ValueError raised). Returns the path written.
+        """
+        if os.path.isdir(path):
+            if not name:
+                name = self.get(job_id).result_file
+            path = os.path.join(path, name)
+        part = path + ".part"
+        offset = os.path.getsize(part) if os.path.exists(part) else 0
+        request = sorter_service_pb2.GetResultFileRequest(id=job_id, name=name, offset=offset)
+        header = None
+        with open(part, "ab") as out:
+            for chunk in self._stub.GetResultFile(request, metadata=self._metadata):
+                if chunk.HasField("header"):
+                    header = chunk.header
+                if chunk.offset != offset:
+                    raise ValueError(f"the server sent byte {chunk.offset} where {offset} was due")
+                out.write(chunk.data)
+                offset += len(chunk.data)
+        digest = hashlib.sha256()
+        with open(part, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                digest.update(block)
+        if header is None or digest.hexdigest() != header.sha256 or offset != header.size:
+            os.remove(part)
+            raise ValueError(f"{path}: the bytes received are not the server's file (sha256 {digest.hexdigest()})")
+        os.replace(part, path)
+        return path
 
     def activations(self, job_id, nozzle=None, page_size=10000):
         """Every row of a sorting job's nozzle log (optionally one nozzle's), page by page."""
