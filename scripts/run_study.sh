@@ -13,7 +13,9 @@ DATA=${DATA:-data}
 WORKERS=${WORKERS:-1}
 
 bash scripts/bootstrap.sh
-bash scripts/build.sh >/dev/null
+# Only what the main job runs (the tests are scripts/test.sh's), with its progress shown.
+echo "building sorterd, sorter-worker and sorterctl (first time: several minutes; ccache makes it seconds after)"
+TARGETS="sorterd sorter-worker sorterctl" bash scripts/build.sh
 BIN=build/bin
 
 mkdir -p "$DATA"
