@@ -162,7 +162,7 @@ grpc::Status SorterServiceImpl::CreateJob(grpc::ServerContext* ctx, const v1::Cr
     return quota;
   }
   // Stored bytes after the cost: the job's expected output is what it would add.
-  if (grpc::Status quota = CheckStorageQuota(tenant, StoredUseOf(tenant.name), cost.output_bytes,
+  if (grpc::Status quota = CheckStorageQuota(tenant, StoredUseOf(tenant), cost.output_bytes,
                                              "this job's expected output adds");
       !quota.ok()) {
     return quota;
@@ -440,7 +440,7 @@ grpc::Status SorterServiceImpl::UploadAsset(grpc::ServerContext* ctx, grpc::Serv
                                                                   std::to_string(header.size()));
   }
   // Before reading the bytes: the declared size is what the upload would add.
-  if (grpc::Status quota = CheckStorageQuota(tenant, StoredUseOf(tenant.name), static_cast<int64_t>(header.size()),
+  if (grpc::Status quota = CheckStorageQuota(tenant, StoredUseOf(tenant), static_cast<int64_t>(header.size()),
                                              "this upload adds");
       !quota.ok()) {
     return quota;
@@ -478,11 +478,13 @@ grpc::Status SorterServiceImpl::UploadAsset(grpc::ServerContext* ctx, grpc::Serv
   return grpc::Status::OK;
 }
 
-StoredUse SorterServiceImpl::StoredUseOf(const std::string& tenant) const {
+StoredUse SorterServiceImpl::StoredUseOf(const Tenant& tenant) const {
   StoredUse use;
-  if (options_.stored != nullptr) {
-    use.result_bytes = options_.stored->ResultBytes(tenant);
-    use.asset_bytes = options_.stored->AssetBytes(tenant);
+  // Only a tenant with the quota pays for the count: the asset sum walks a folder, and
+  // CreateJob is the service's hottest call.
+  if (options_.stored != nullptr && tenant.quotas.max_stored_bytes() > 0) {
+    use.result_bytes = options_.stored->ResultBytes(tenant.name);
+    use.asset_bytes = options_.stored->AssetBytes(tenant.name);
   }
   return use;
 }

@@ -86,8 +86,9 @@ class SorterServiceImpl final : public v1::SorterService::Service {
  private:
   // ToApiJob of the record with a sweep point's whole spec filled in (child_specs.h).
   Status ApiJob(storage::JobRecord record, v1::Job* out);
-  // What the tenant keeps now (zeros without options_.stored).
-  StoredUse StoredUseOf(const std::string& tenant) const;
+  // What the tenant keeps now, for its max_stored_bytes (zeros without options_.stored or
+  // without that quota).
+  StoredUse StoredUseOf(const Tenant& tenant) const;
 
   storage::JobStore* const store_;
   JobEvents* const events_;
