@@ -2,6 +2,7 @@
 # or HDF5 (DESIGN.md §1); the worker maps service types onto these config structs.
 add_library(sorter_engine STATIC
   core/run_observer.cc
+  fluid/jet_source.cc
   fluid/twin_jet.cc
   adjust/integrators.cc
   adjust/sorter_geometry_2d.cc

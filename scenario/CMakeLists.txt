@@ -11,6 +11,7 @@ add_library(sorter_scenario STATIC
   dem_settings_validation.cc
   transport_validation.cc
   sorting_validation.cc
+  lift_validation.cc
   sweep_validation.cc
   sweep_expansion.cc
   scene_validation.cc

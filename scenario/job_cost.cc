@@ -30,6 +30,9 @@ constexpr double kBeltTimeFactor = 2.0;
 constexpr double kFileOverheadBytes = 64 << 10;
 constexpr double kFateRowBytes = 96;
 constexpr double kNozzleLogRowBytes = 72;
+// A shadow prediction row (SortingPredictionRow: 8 numbers, 2 short texts); three per
+// detected particle, one per model.
+constexpr double kPredictionRowBytes = 112;
 constexpr double kTimeSeriesRowBytes = 80;
 constexpr double kParticleRowBytes = 120;  // a final state or snapshot row
 constexpr double kTableRowBytes = 200;     // adjustment, rates, histogram rows
@@ -203,7 +206,8 @@ JobCost SortingCost(const engine::sorting::SortingRunConfig& s) {
   for (const auto& m : s.materials) reject_share += m.reject ? m.mass_fraction : 0.0;
   c.output_bytes = Count(kFileOverheadBytes + kFateRowBytes * fed +
                                         kNozzleLogRowBytes * 2.0 * fed * std::max(reject_share, 0.5) +
-                                        kTableRowBytes * std::ceil(s.duration / s.rate_sample_interval));
+                                        kTableRowBytes * std::ceil(s.duration / s.rate_sample_interval) +
+                                        (s.shadow_predictions ? 3.0 * kPredictionRowBytes * fed : 0.0));
   return c;
 }
 

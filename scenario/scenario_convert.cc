@@ -27,12 +27,41 @@ v1::Integrator FromIntegrator(engine::Integrator i) {
   return v1::INTEGRATOR_UNSPECIFIED;
 }
 
+engine::JetSourceModel ToJetSource(v1::JetSource j) {
+  switch (j) {
+    case v1::JET_SOURCE_SONIC_AT_AMBIENT_DENSITY: return engine::JetSourceModel::kSonicAtAmbientDensity;
+    case v1::JET_SOURCE_INCOMPRESSIBLE_GAUGE: return engine::JetSourceModel::kIncompressibleGauge;
+    case v1::JET_SOURCE_INCOMPRESSIBLE_ABSOLUTE: return engine::JetSourceModel::kIncompressibleAbsolute;
+    default: return engine::JetSourceModel::kChokedMomentum;
+  }
+}
+
+v1::JetSource FromJetSource(engine::JetSourceModel j) {
+  switch (j) {
+    case engine::JetSourceModel::kChokedMomentum: return v1::JET_SOURCE_CHOKED_MOMENTUM;
+    case engine::JetSourceModel::kSonicAtAmbientDensity: return v1::JET_SOURCE_SONIC_AT_AMBIENT_DENSITY;
+    case engine::JetSourceModel::kIncompressibleGauge: return v1::JET_SOURCE_INCOMPRESSIBLE_GAUGE;
+    case engine::JetSourceModel::kIncompressibleAbsolute: return v1::JET_SOURCE_INCOMPRESSIBLE_ABSOLUTE;
+  }
+  return v1::JET_SOURCE_UNSPECIFIED;
+}
+
 void SetRange(v1::Range* r, engine::Range v) {
   r->set_min(v.lo);
   r->set_max(v.hi);
 }
 
 }  // namespace
+
+engine::RepresentativePairing ToPairing(v1::RepresentativePairing p) {
+  return p == v1::REPRESENTATIVE_PAIRING_PHYSICAL ? engine::RepresentativePairing::kPhysical
+                                                  : engine::RepresentativePairing::kEnvelope;
+}
+
+v1::RepresentativePairing FromPairing(engine::RepresentativePairing p) {
+  return p == engine::RepresentativePairing::kPhysical ? v1::REPRESENTATIVE_PAIRING_PHYSICAL
+                                                       : v1::REPRESENTATIVE_PAIRING_ENVELOPE;
+}
 
 #define SORTER_OR(msg, field, fallback) ((msg).has_##field() ? (msg).field() : (fallback))
 
@@ -76,6 +105,7 @@ bool ToAdjustmentStudyConfig(const v1::Scenario& s, engine::AdjustmentStudyConfi
   c.jet.virtual_origin = SORTER_OR(j, virtual_origin, c.jet.virtual_origin);
   c.jet.field_length = SORTER_OR(j, field_length, c.jet.field_length);
   c.jet.cutoff_fraction = SORTER_OR(j, cutoff_fraction, c.jet.cutoff_fraction);
+  c.jet.source = ToJetSource(j.source());
 
   c.materials.clear();
   for (const v1::Material& m : s.materials()) {
@@ -89,6 +119,7 @@ bool ToAdjustmentStudyConfig(const v1::Scenario& s, engine::AdjustmentStudyConfi
     spec.projection_area_max = m.projection_area_max();
     spec.area_orientation_ratio = SORTER_OR(m, area_orientation_ratio, spec.area_orientation_ratio);
     spec.mass_count = static_cast<int>(SORTER_OR(m, representative_mass_count, static_cast<uint32_t>(spec.mass_count)));
+    spec.pairing = ToPairing(s.adjustment().representative_pairing());
     for (const auto& r : m.representatives()) {
       spec.representatives.push_back({r.mass(), r.projection_area_min(), r.projection_area_max()});
     }
@@ -134,6 +165,9 @@ bool ToAdjustmentStudyConfig(const v1::Scenario& s, engine::AdjustmentStudyConfi
   if (!wp.material().empty()) c.work_precision.material = wp.material();
   if (wp.time_steps_size() > 0) c.work_precision.time_steps.assign(wp.time_steps().begin(), wp.time_steps().end());
   if (wp.tolerances_size() > 0) c.work_precision.tolerances.assign(wp.tolerances().begin(), wp.tolerances().end());
+  // No step given: 1 ms, or less where the particles need it (the effective scenario then
+  // spells the step out).
+  if (!in.has_time_step()) c = engine::WithDefaultTimeStep(std::move(c));
   *out = std::move(c);
   return true;
 }
@@ -144,9 +178,10 @@ void SetAnalyticTwinJet(const engine::TwinJetConfig& jet, v1::AnalyticTwinJet* j
   j->set_supply_pressure_gauge(jet.supply_pressure_gauge);
   j->set_ambient_pressure(jet.ambient_pressure);
   j->set_supply_temperature(jet.supply_temperature);
-  j->set_exit_velocity(jet.exit_velocity > 0.0 ? jet.exit_velocity
-                                               : engine::OutletExitVelocity(jet.supply_pressure_gauge,
-                                                                            jet.ambient_pressure, jet.supply_temperature));
+  // A derived exit velocity is not spelled out: given, it would override the source (and its
+  // equivalent diameter); the resolved numbers are in the results' provenance.
+  if (jet.exit_velocity > 0.0) j->set_exit_velocity(jet.exit_velocity);
+  j->set_source(FromJetSource(jet.source));
   j->set_decay_constant(jet.decay_constant);
   j->set_spread_rate(jet.spread_rate);
   j->set_virtual_origin(jet.virtual_origin);
@@ -213,6 +248,8 @@ v1::Scenario FromAdjustmentStudyConfig(const engine::AdjustmentStudyConfig& c, c
   }
 
   v1::AdjustmentRun* a = s.mutable_adjustment();
+  a->set_representative_pairing(FromPairing(c.materials.empty() ? engine::RepresentativePairing::kEnvelope
+                                                                : c.materials.front().pairing));
   for (double v : c.belt_velocities) a->add_belt_velocities(v);
   a->mutable_integration()->set_integrator(FromIntegrator(c.integration.integrator));
   a->mutable_integration()->set_time_step(c.integration.time_step);

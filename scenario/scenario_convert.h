@@ -18,8 +18,12 @@ namespace sorter::scenario {
 // Returns false with *error set when the scenario's run kind is not an adjustment run.
 bool ToAdjustmentStudyConfig(const v1::Scenario& scenario, engine::AdjustmentStudyConfig* out, std::string* error);
 
+// The representative pairing of an AdjustmentRun or AdjustmentRunRef (UNSPECIFIED = envelope).
+engine::RepresentativePairing ToPairing(v1::RepresentativePairing pairing);
+v1::RepresentativePairing FromPairing(engine::RepresentativePairing pairing);
+
 // The scenario that describes `config` completely (all optional fields present).
-// The jet as the scenario spells it (the exit velocity written out even when derived).
+// The jet as the scenario spells it (its source named; the exit velocity only when given).
 void SetAnalyticTwinJet(const engine::TwinJetConfig& jet, v1::AnalyticTwinJet* out);
 
 v1::Scenario FromAdjustmentStudyConfig(const engine::AdjustmentStudyConfig& config, const v1::Scenario& original);

@@ -5,6 +5,7 @@
 #include "scenario/calibration_validation.h"
 #include "scenario/run_kinds.h"
 #include "scenario/convergence_validation.h"
+#include "scenario/lift_validation.h"
 #include "scenario/scene_validation.h"
 #include "scenario/sorting_validation.h"
 #include "scenario/sweep_validation.h"
@@ -26,11 +27,7 @@ namespace {
 namespace pb = google::protobuf;
 
 // Defaults that other fields' ranges depend on (scenario.proto).
-// The engine's defaults (RejectContainer.opening_length, m; GeneticAlgorithm.min_generations).
-double DefaultOpeningLength() {  // m, the engine's RejectContainer.opening_length
-  static const double v = engine::RejectContainerPlacement{}.opening_length;
-  return v;
-}
+// The engine's default GeneticAlgorithm.min_generations.
 uint32_t DefaultMinGenerations() {  // the engine's GeneticAlgorithm.min_generations
   static const uint32_t v = static_cast<uint32_t>(engine::GaConfig{}.min_generations);
   return v;
@@ -117,6 +114,16 @@ void CheckJet(Checker& c, const std::string& p, const v1::JetField& jet, const v
   if (t.has_virtual_origin()) c.Real(Field(j, "virtual_origin"), t.virtual_origin(), CC(-0.05, 0.05), "m");
   if (t.has_field_length()) c.Real(Field(j, "field_length"), t.field_length(), OC(0, 1), "m");
   if (t.has_cutoff_fraction()) c.Real(Field(j, "cutoff_fraction"), t.cutoff_fraction(), OC(0, 0.5), "");
+  c.Enum(Field(j, "source"), t.source(), v1::JetSource_descriptor(), false);
+  if (t.source() == v1::JET_SOURCE_INCOMPRESSIBLE_ABSOLUTE && !t.has_exit_velocity()) {
+    const double supply = t.has_supply_pressure_gauge() ? t.supply_pressure_gauge() : 1.5e5;
+    const double ambient = t.has_ambient_pressure() ? t.ambient_pressure() : 101325.0;
+    if (!(supply > ambient)) {
+      c.Fail(Field(j, "supply_pressure_gauge"),
+             "JET_SOURCE_INCOMPRESSIBLE_ABSOLUTE reads it as the absolute supply pressure: " + Num(supply) +
+                 " Pa must exceed ambient_pressure (" + Num(ambient) + " Pa)");
+    }
+  }
 }
 
 void CheckAir(Checker& c, const std::string& p, const v1::Air& air) {
@@ -187,6 +194,7 @@ void CheckSorting(Checker& c, const std::string& p, const v1::SortingSettings& s
   c.Enum(Field(p, "valve_mode"), s.valve_mode(), v1::ValveMode_descriptor(), false);
   if (s.has_open_lag()) c.Real(Field(p, "open_lag"), s.open_lag(), CC(0, 0.1), "s");
   if (s.has_close_lag()) c.Real(Field(p, "close_lag"), s.close_lag(), CC(0, 0.1), "s");
+  c.Enum(Field(p, "lagged_overlap"), s.lagged_overlap(), v1::LaggedOverlap_descriptor(), false);
 }
 
 // Search ranges of the optimiser. scenario.proto documents only their defaults; the
@@ -242,15 +250,9 @@ void CheckAdjustment(Checker& c, const std::string& p, const v1::AdjustmentRun& 
   if (a.has_target_outlet_distance()) {
     c.Real(Field(p, "target_outlet_distance"), a.target_outlet_distance(), OC(0, 0.5), "m");
   }
-  if (a.has_clearance()) c.Real(Field(p, "clearance"), a.clearance(), CC(0, 0.1), "m");
-  if (a.has_opening_margin()) {
-    // [0, l_c/2): the margin is taken off both ends of the reject opening.
-    const v1::RejectContainer& rc = scenario.sorter().reject_container();
-    double lc = DefaultOpeningLength();
-    if (rc.has_opening_length() && OC(0, 1).Contains(rc.opening_length())) lc = rc.opening_length();
-    Interval iv = CO(0, lc / 2);
-    c.Real(Field(p, "opening_margin"), a.opening_margin(), iv, "m (below reject_container.opening_length / 2)");
-  }
+  if (a.has_clearance()) CheckClearance(c, Field(p, "clearance"), a.clearance());
+  if (a.has_opening_margin()) CheckOpeningMargin(c, Field(p, "opening_margin"), a.opening_margin(), scenario);
+  c.Enum(Field(p, "representative_pairing"), a.representative_pairing(), v1::RepresentativePairing_descriptor(), false);
   if (a.has_drag_coefficient()) c.Real(Field(p, "drag_coefficient"), a.drag_coefficient(), OC(0, 10), "");
   if (a.has_delta_alpha_deg()) CheckRange(c, Field(p, "delta_alpha_deg"), a.delta_alpha_deg(), CC(-180, 180), "deg");
   if (a.has_delta_beta_deg()) CheckRange(c, Field(p, "delta_beta_deg"), a.delta_beta_deg(), CC(-180, 180), "deg");

@@ -77,6 +77,8 @@ bool AdjustmentOf(const v1::Scenario& s, engine::AdjustmentStudyConfig* out, std
   v1::GeneticAlgorithm* ga = a->mutable_genetic_algorithm();
   if (ref.has_population()) ga->set_population(ref.population());
   if (ref.has_max_generations()) ga->set_max_generations(ref.max_generations());
+  if (ref.has_clearance()) a->set_clearance(ref.clearance());
+  if (ref.has_opening_margin()) a->set_opening_margin(ref.opening_margin());
   a->mutable_work_precision()->set_enabled(false);
   if (!ToAdjustmentStudyConfig(view, out, error)) return false;
   out->ga.min_generations = std::min(out->ga.min_generations, out->ga.max_generations);
@@ -171,6 +173,7 @@ bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::s
   }
 
   if (!AdjustmentOf(s, &c.adjustment, error)) return false;
+  c.representative_pairing = ToPairing(s.sorting_run().adjustment().representative_pairing());
   c.jet = c.adjustment.jet;
   const v1::NozzleBar& nb = s.sorter().nozzle_bar();
   c.nozzle_count = static_cast<int>(SORTER_OR(nb, nozzle_count, static_cast<uint32_t>(c.nozzle_count)));
@@ -216,6 +219,8 @@ bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::s
   c.valves.mode = so.valve_mode() == v1::VALVE_MODE_LAGGED ? es::ValveMode::kLagged : es::ValveMode::kInstantaneous;
   c.valves.open_lag = SORTER_OR(so, open_lag, c.valves.open_lag);
   c.valves.close_lag = SORTER_OR(so, close_lag, c.valves.close_lag);
+  c.valves.lagged_overlap =
+      so.lagged_overlap() == v1::LAGGED_OVERLAP_MERGE ? es::LaggedOverlap::kMerge : es::LaggedOverlap::kNarrow;
   c.valves.permanently_open = SORTER_OR(r, permanently_open, c.valves.permanently_open);
 
   c.duration = SORTER_OR(r, duration, c.duration);
@@ -223,6 +228,9 @@ bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::s
   c.rate_sample_interval = SORTER_OR(r, rate_sample_interval, c.rate_sample_interval);
   c.target_interval_width = SORTER_OR(r, target_interval_width, c.target_interval_width);
   c.recheck_sample = static_cast<int>(SORTER_OR(r, recheck_sample, static_cast<uint32_t>(c.recheck_sample)));
+  c.shadow_predictions = SORTER_OR(r, shadow_predictions, c.shadow_predictions);
+  c.containers = r.containers() == v1::CONTAINER_MODEL_WALLED ? es::ContainerModel::kWalled
+                                                              : es::ContainerModel::kCapturePlanes;
   // A run that can never fire a valve never reads its air field (PHYSICS.md §7), so a
   // large imported grid costs it nothing.
   const bool gridded = !s.jet().grid_file().empty() || !s.jet().grid_asset().empty();
@@ -282,6 +290,8 @@ v1::Scenario FromSortingRunConfig(const es::SortingRunConfig& c, const v1::Scena
   so->set_valve_mode(c.valves.mode == es::ValveMode::kLagged ? v1::VALVE_MODE_LAGGED : v1::VALVE_MODE_INSTANTANEOUS);
   so->set_open_lag(c.valves.open_lag);
   so->set_close_lag(c.valves.close_lag);
+  so->set_lagged_overlap(c.valves.lagged_overlap == es::LaggedOverlap::kMerge ? v1::LAGGED_OVERLAP_MERGE
+                                                                              : v1::LAGGED_OVERLAP_NARROW);
 
   v1::SortingRun* r = s.mutable_sorting_run();
   r->set_belt_velocity(g.belt_velocity);
@@ -308,6 +318,9 @@ v1::Scenario FromSortingRunConfig(const es::SortingRunConfig& c, const v1::Scena
     r->set_arrangement(v1::ARRANGEMENT_MODE_OPTIMISE);
     r->mutable_adjustment()->set_population(static_cast<uint32_t>(adj.ga.population));
     r->mutable_adjustment()->set_max_generations(static_cast<uint32_t>(adj.ga.max_generations));
+    r->mutable_adjustment()->set_representative_pairing(FromPairing(c.representative_pairing));
+    r->mutable_adjustment()->set_clearance(adj.clearance);
+    r->mutable_adjustment()->set_opening_margin(adj.opening_margin);
   }
   const es::DetectionSettings& d = c.detection;
   v1::Detection* det = r->mutable_detection();
@@ -325,6 +338,9 @@ v1::Scenario FromSortingRunConfig(const es::SortingRunConfig& c, const v1::Scena
   r->set_rate_sample_interval(c.rate_sample_interval);
   r->set_target_interval_width(c.target_interval_width);
   r->set_recheck_sample(static_cast<uint32_t>(c.recheck_sample));
+  r->set_shadow_predictions(c.shadow_predictions);
+  r->set_containers(c.containers == es::ContainerModel::kWalled ? v1::CONTAINER_MODEL_WALLED
+                                                                : v1::CONTAINER_MODEL_CAPTURE_PLANES);
   for (const es::SortingParticle& p : c.particles) {
     v1::SortingParticle* q = r->add_particles();
     q->set_material(c.materials[static_cast<size_t>(p.material)].name);

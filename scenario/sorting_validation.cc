@@ -8,6 +8,7 @@
 
 #include "engine/adjust/sorter_geometry_2d.h"
 #include "engine/sorting/run/sorting_config.h"
+#include "scenario/lift_validation.h"
 #include "scenario/transport_validation.h"
 
 namespace sorter::scenario {
@@ -99,6 +100,11 @@ void CheckScalars(Checker& c, const std::string& p, const v1::SortingRun& run, d
   }
   c.Enum(Field(p, "arrangement"), run.arrangement(), v1::ArrangementMode_descriptor(), false);
   c.Enum(Field(p, "drag_area"), run.drag_area(), v1::DragArea_descriptor(), false);
+  c.Enum(Field(p, "containers"), run.containers(), v1::ContainerModel_descriptor(), false);
+  if (run.containers() == v1::CONTAINER_MODEL_WALLED && run.arrangement() != v1::ARRANGEMENT_MODE_EXPLICIT) {
+    c.Fail(Field(p, "containers"), "CONTAINER_MODEL_WALLED needs arrangement ARRANGEMENT_MODE_EXPLICIT: the walls are "
+                                   "built before the warm-up that an optimised arrangement waits for");
+  }
 }
 
 // Model and valve mode: required here (a sorting run's result depends on both too much for
@@ -202,6 +208,12 @@ void CheckArrangementMode(Checker& c, const std::string& p, const std::string& s
     if (run.adjustment().has_population()) c.Int(Field(ap, "population"), run.adjustment().population(), 4, 10000);
     if (run.adjustment().has_max_generations()) {
       c.Int(Field(ap, "max_generations"), run.adjustment().max_generations(), 1, 10000);
+    }
+    c.Enum(Field(ap, "representative_pairing"), run.adjustment().representative_pairing(),
+           v1::RepresentativePairing_descriptor(), false);
+    if (run.adjustment().has_clearance()) CheckClearance(c, Field(ap, "clearance"), run.adjustment().clearance());
+    if (run.adjustment().has_opening_margin()) {
+      CheckOpeningMargin(c, Field(ap, "opening_margin"), run.adjustment().opening_margin(), s);
     }
   }
   // The initial arrangement of scenario.sorter, which the optimiser moves.

@@ -46,6 +46,12 @@ const std::map<std::string, std::string>& Units() {
       {"reject_z", "m"},              {"opening_angle_deg", "deg"},   {"edge_velocity", "m/s"},
       {"jets_built_at", "s"},         {"fluid_seconds", "s"},         {"mean_crossing_shift", "m"},
       {"max_crossing_shift", "m"},
+      // sorting shadow predictions (SortingPredictionRow, SortingPredictionSummaryRow)
+      {"detect_time", "s"},           {"predicted_time", "s"},        {"predicted_y", "m"},
+      {"true_time", "s"},             {"true_y", "m"},                {"time_error", "s"},
+      {"y_error", "m"},               {"mean_abs_time_error_ms", "ms"}, {"rms_time_error_ms", "ms"},
+      {"p95_abs_time_error_ms", "ms"}, {"mean_abs_y_error_mm", "mm"}, {"rms_y_error_mm", "mm"},
+      {"p95_abs_y_error_mm", "mm"},
       // calibration kinds (calibration.proto); "simulated_time" is above
       {"angle_deg", "deg"},           {"mean_angle_deg", "deg"},      {"std_angle_deg", "deg"},
       {"angle_std_deg", "deg"},       {"centroid_angle_deg", "deg"},  {"mean_centroid_angle_deg", "deg"},
@@ -166,6 +172,13 @@ Status WriteResultFile(const std::string& final_path, const std::string& job_id,
   RETURN_IF_ERROR(w.SetNumberAttribute("/provenance", "wall_time_seconds", p.wall_time_seconds()));
   RETURN_IF_ERROR(w.SetStringAttribute("/provenance", "created_utc", p.created_utc()));
   RETURN_IF_ERROR(w.SetStringAttribute("/provenance", "host", p.host()));
+  if (!p.jet_source().empty()) {  // runs with a jet only
+    RETURN_IF_ERROR(w.SetStringAttribute("/provenance", "jet_source", p.jet_source()));
+    RETURN_IF_ERROR(w.SetNumberAttribute("/provenance", "jet_exit_velocity", p.jet_exit_velocity()));
+    RETURN_IF_ERROR(w.SetNumberAttribute("/provenance", "jet_source_diameter", p.jet_source_diameter()));
+    RETURN_IF_ERROR(
+        w.SetNumberAttribute("/provenance", "jet_momentum_flux_per_outlet", p.jet_momentum_flux_per_outlet()));
+  }
 
   if (results.has_adjustment()) {
     const v1::AdjustmentResult& a = results.adjustment();
@@ -218,6 +231,12 @@ Status WriteResultFile(const std::string& final_path, const std::string& job_id,
       warnings.text.push_back({"warning", "a condition the run completed under", {}});
       for (const std::string& text : so.warnings()) warnings.text.back().values.push_back(text);
       RETURN_IF_ERROR(w.WriteTable("/sorting/warnings", warnings));
+    }
+    if (!so.prediction_summary().empty()) {
+      RETURN_IF_ERROR(w.WriteTable("/sorting/prediction_summary", RowsToTable(v1::SortingPredictionSummaryRow::descriptor(),
+                                                                               so.prediction_summary())));
+      RETURN_IF_ERROR(
+          w.WriteTable("/sorting/predictions", RowsToTable(v1::SortingPredictionRow::descriptor(), so.predictions())));
     }
   }
   if (results.has_sweep()) {
@@ -308,6 +327,16 @@ Status ReadResultFile(const std::string& path, v1::Results* out, std::string* sc
   p->set_threads(static_cast<int32_t>(number));
   RETURN_IF_ERROR(r.ReadNumberAttribute("/provenance", "wall_time_seconds", &number));
   p->set_wall_time_seconds(number);
+  // The jet's attributes exist only for runs with a jet (and files written since they do).
+  if (r.ReadStringAttribute("/provenance", "jet_source", &text).ok()) {
+    p->set_jet_source(text);
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/provenance", "jet_exit_velocity", &number));
+    p->set_jet_exit_velocity(number);
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/provenance", "jet_source_diameter", &number));
+    p->set_jet_source_diameter(number);
+    RETURN_IF_ERROR(r.ReadNumberAttribute("/provenance", "jet_momentum_flux_per_outlet", &number));
+    p->set_jet_momentum_flux_per_outlet(number);
+  }
   RETURN_IF_ERROR(r.ReadStringAttribute("/provenance", "created_utc", &text));
   p->set_created_utc(text);
   RETURN_IF_ERROR(r.ReadStringAttribute("/provenance", "host", &text));
@@ -388,6 +417,13 @@ Status ReadResultFile(const std::string& path, v1::Results* out, std::string* sc
       if (const TextColumn* w = table.FindText("warning")) {
         for (const std::string& text : w->values) so->add_warnings(text);
       }
+    }
+    // Shadow predictions: absent when the run had them off (or the file predates them).
+    if (has("prediction_summary")) {
+      RETURN_IF_ERROR(r.ReadTable("/sorting/prediction_summary", &table));
+      RETURN_IF_ERROR(TableToRows(table, so->mutable_prediction_summary()));
+      RETURN_IF_ERROR(r.ReadTable("/sorting/predictions", &table));
+      RETURN_IF_ERROR(TableToRows(table, so->mutable_predictions()));
     }
   } else if (kind == "sweep") {
     Table table;

@@ -55,6 +55,14 @@ void FillProvenance(uint64_t seed, int threads, double wall_time_seconds, v1::Pr
   p->set_host(HostName());
 }
 
+void FillJetProvenance(const engine::TwinJetConfig& jet, const std::string& grid_name, v1::Provenance* p) {
+  const engine::JetSource source = engine::ResolveTwinJetSource(jet);
+  p->set_jet_source(grid_name.empty() ? std::string(source.name) : "grid:" + grid_name);
+  p->set_jet_exit_velocity(source.exit_velocity);
+  p->set_jet_source_diameter(source.diameter);
+  p->set_jet_momentum_flux_per_outlet(source.momentum_flux);
+}
+
 Status WriteRunResults(const RunRequest& request, const std::string& run_kind, const v1::Scenario& effective,
                        v1::Results* results) {
   std::string json;

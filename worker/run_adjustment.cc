@@ -19,6 +19,7 @@ Status RunAdjustmentJob(RunConfig& compiled, const v1::Scenario& scenario, const
   v1::Results out;
   *out.mutable_adjustment() = ToAdjustmentResult(study);
   FillProvenance(config.seed, study.threads, study.wall_time_seconds, out.mutable_provenance());
+  FillJetProvenance(config.jet, "", out.mutable_provenance());
   // The file records the effective scenario: every default the run used is spelled out.
   if (Status s = WriteRunResults(request, "adjustment", FromAdjustmentStudyConfig(config, scenario), &out); !s.ok()) {
     return s;

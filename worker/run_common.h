@@ -7,6 +7,7 @@
 
 #include "engine/core/engine_error.h"
 #include "engine/core/run_observer.h"
+#include "engine/fluid/twin_jet.h"
 #include "sorter/v1/results.pb.h"
 #include "sorter/v1/scenario.pb.h"
 #include "scenario/run_config.h"
@@ -21,6 +22,10 @@ Status ToStatus(const engine::EngineError& e);
 
 // Fills provenance (engine version, commit, host, time) for a finished run.
 void FillProvenance(uint64_t seed, int threads, double wall_time_seconds, v1::Provenance* out);
+// The jet the run flew, as its source resolved it (engine/fluid/jet_source.h): name, exit
+// speed, starting diameter and momentum flux per outlet. `grid_name` non-empty: the run blew
+// that imported field, and the numbers are those of its analytic twin.
+void FillJetProvenance(const engine::TwinJetConfig& jet, const std::string& grid_name, v1::Provenance* out);
 
 // Writes `results` with the effective scenario (every default spelled out) to
 // request.output_path, then sets results->job and results->result_file.

@@ -75,6 +75,11 @@ Status RunSortingJob(RunConfig& compiled, const v1::Scenario& scenario, const Ru
   v1::Results out;
   *out.mutable_sorting() = ToSortingResult(run);
   FillProvenance(config.seed, run.threads, run.summary.wall_time_seconds, out.mutable_provenance());
+  {
+    const v1::JetField& jet = scenario.jet();
+    FillJetProvenance(config.jet, config.field ? (jet.grid_asset().empty() ? jet.grid_file() : jet.grid_asset()) : "",
+                      out.mutable_provenance());
+  }
   RunRequest staged = request;
   staged.output_path = request.output_path + ".staged";
   // The file records the effective scenario: every default the run used is spelled out.

@@ -102,6 +102,43 @@ v1::SortingResult ToSortingResult(const es::SortingRunResult& r) {
   q->set_interaction_changes(b.interaction_changes);
   q->set_wall_time_seconds(b.wall_time_seconds);
   for (const std::string& w : r.warnings) out.add_warnings(w);
+  for (const es::PredictionSummaryRow& e : r.prediction_summary) {
+    v1::SortingPredictionSummaryRow* q = out.add_prediction_summary();
+    q->set_model(e.model);
+    q->set_predictions(e.predictions);
+    q->set_with_truth(e.with_truth);
+    q->set_particles(e.particles);
+    q->set_mean_abs_time_error_ms(e.mean_abs_time_error_ms);
+    q->set_rms_time_error_ms(e.rms_time_error_ms);
+    q->set_p95_abs_time_error_ms(e.p95_abs_time_error_ms);
+    q->set_mean_abs_y_error_mm(e.mean_abs_y_error_mm);
+    q->set_rms_y_error_mm(e.rms_y_error_mm);
+    q->set_p95_abs_y_error_mm(e.p95_abs_y_error_mm);
+    q->set_y_error_over_half_pitch_share(e.y_error_over_half_pitch_share);
+    q->set_camera_particles(e.camera_particles);
+    q->set_tracks_started(e.tracks_started);
+    q->set_tracks_per_particle_mean(e.tracks_per_particle_mean);
+    q->set_tracks_per_particle_max(e.tracks_per_particle_max);
+    q->set_fragmented_particles(e.fragmented_particles);
+    q->set_gate_misses(e.gate_misses);
+    q->set_association_errors(e.association_errors);
+    q->set_never_tracked(e.never_tracked);
+  }
+  for (const es::PredictionRow& e : r.predictions) {
+    v1::SortingPredictionRow* q = out.add_predictions();
+    q->set_particle(e.particle);
+    q->set_material(e.material);
+    q->set_model(e.model);
+    q->set_fired(e.fired);
+    q->set_track_id(e.track_id);
+    q->set_detect_time(e.detect_time);
+    q->set_predicted_time(e.predicted_time);
+    q->set_predicted_y(e.predicted_y);
+    q->set_true_time(e.true_time);
+    q->set_true_y(e.true_y);
+    q->set_time_error(e.time_error);
+    q->set_y_error(e.y_error);
+  }
   return out;
 }
 

@@ -2,7 +2,7 @@
 # by Debian's protoc and grpc_python_plugin into <build>/python, so they always match the
 # protos of this build. Use with PYTHONPATH=<build>/python:clients/python.
 find_program(SORTER_GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
-set(SORTER_PY_PROTOS dem calibration transport scene sorting convergence scenario job results asset sorter_service worker_service)
+set(SORTER_PY_PROTOS dem representatives calibration transport scene sorting convergence scenario job results asset sorter_service worker_service)
 set(SORTER_PY_OUT ${CMAKE_BINARY_DIR}/python)
 set(_py_outputs "")
 set(_py_inputs "")

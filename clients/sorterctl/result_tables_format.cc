@@ -228,6 +228,13 @@ std::string FormatResultsText(const v1::Results& results) {
     std::snprintf(wall, sizeof wall, "%.1f", p.wall_time_seconds());
     out += ": engine " + p.engine_version() + " (" + p.git_commit() + "), seed " + std::to_string(p.seed()) + ", " +
            std::to_string(p.threads()) + " threads, " + wall + " s on " + p.host() + ", " + p.created_utc();
+    if (!p.jet_source().empty()) {
+      char jet[160];
+      std::snprintf(jet, sizeof jet, "\njet: %s, u0 %.0f m/s from %.2f mm, momentum flux %.3f N per outlet",
+                    p.jet_source().c_str(), p.jet_exit_velocity(), 1e3 * p.jet_source_diameter(),
+                    p.jet_momentum_flux_per_outlet());
+      out += jet;
+    }
   }
   out += "\n\n";
   if (results.has_adjustment()) {

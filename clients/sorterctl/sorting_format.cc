@@ -52,6 +52,39 @@ std::string CsvRows(const Rows& rows) {
 std::string Count(int64_t n) { return std::to_string(n); }
 std::string Millis(double seconds) { return Fixed(1e3 * seconds, 3); }
 
+// The shadow predictions' per-model table and the tracker's diagnostics line.
+std::string PredictionTables(const v1::SortingResult& result) {
+  const std::string fired = result.summary().empty() ? "" : result.summary(0).model();
+  TextTable table({{"model", Align::kLeft},
+                   {"n"},
+                   {"with truth"},
+                   {"|dt| mean [ms]"},
+                   {"rms [ms]"},
+                   {"p95 [ms]"},
+                   {"|dy| mean [mm]"},
+                   {"rms [mm]"},
+                   {"p95 [mm]"},
+                   {"|dy| > pitch/2 [%]"}});
+  for (const v1::SortingPredictionSummaryRow& p : result.prediction_summary()) {
+    table.AddRow({p.model() + (p.model() == fired ? " *" : ""), Count(p.predictions()), Count(p.with_truth()),
+                  Fixed(p.mean_abs_time_error_ms(), 3), Fixed(p.rms_time_error_ms(), 3),
+                  Fixed(p.p95_abs_time_error_ms(), 3), Fixed(p.mean_abs_y_error_mm(), 3),
+                  Fixed(p.rms_y_error_mm(), 3), Fixed(p.p95_abs_y_error_mm(), 3),
+                  std::isfinite(p.y_error_over_half_pitch_share()) ? Percent(p.y_error_over_half_pitch_share()) : "-"});
+  }
+  std::string out = "sorting predictions (every model on the same particles, errors at x_A; * fired the valves)\n" +
+                    table.Render();
+  for (const v1::SortingPredictionSummaryRow& p : result.prediction_summary()) {
+    if (p.model() != "tracking") continue;
+    out += "\ntracker: " + Count(p.camera_particles()) + " particles seen, " + Count(p.tracks_started()) +
+           " tracks started, " + Fixed(p.tracks_per_particle_mean(), 3) + " tracks per particle (max " +
+           Count(p.tracks_per_particle_max()) + "), " + Count(p.fragmented_particles()) + " fragmented, " +
+           Count(p.gate_misses()) + " gate misses, " + Count(p.association_errors()) + " association errors, " +
+           Count(p.never_tracked()) + " never tracked\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string FormatSortingTables(const v1::SortingResult& result) {
@@ -114,6 +147,10 @@ std::string FormatSortingTables(const v1::SortingResult& result) {
     }
     if (!out.empty()) out += "\n";
     out += "sorting rates\n" + table.Render();
+  }
+  if (!result.prediction_summary().empty()) {
+    if (!out.empty()) out += "\n";
+    out += PredictionTables(result);
   }
   if (const v1::SortingErrorBudget& b = result.error_budget(); b.sampled() > 0) {
     // The step's share of the error beside the rates' statistical one.

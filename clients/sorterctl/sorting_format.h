@@ -16,7 +16,10 @@ namespace sorter::cli {
 // time, nozzle log rows); then "sorting rates": class, rate (TNR for reject, TPR for
 // accept), n (with a fate), correct, wrong, lost, in flight, rate [%] with its Wilson
 // 95 % interval, wrong [%], lost [%], mass recovery [%], purity [%]. Numbers a class does
-// not have print as "-".
+// not have print as "-". With shadow predictions, "sorting predictions": per model n, with
+// truth, |time error| mean, rms, p95 [ms], |y error| mean, rms, p95 [mm], share with
+// |y error| > pitch/2 [%] (the firing model marked "*"), and a "tracker:" line of its
+// diagnostics.
 std::string FormatSortingTables(const v1::SortingResult& result);
 
 // The proto field names of SortingRateRow, then one line per rate row (SI units, shares

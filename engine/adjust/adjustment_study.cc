@@ -57,8 +57,9 @@ AdjustmentModel MakeAdjustmentModel(const AdjustmentStudyConfig& c, const Materi
                                     double belt_velocity) {
   AdjustmentModel m;
   m.jet = TwinJet(c.jet);
+  m.field = c.field;
   m.physics = c.physics;
-  m.integration = c.integration;
+  m.integration = WithDefaultTimeStep(c).integration;
   m.nozzle = c.nozzle;
   m.reject = c.reject;
   m.accept = c.accept;
@@ -99,44 +100,80 @@ EngineError ValidateAdjustmentStudy(const AdjustmentStudyConfig& c) {
   for (double v : c.belt_velocities) {
     if (!(v > 0.0 && Finite(v))) return EngineError::Invalid("belt_velocities: each must be > 0 and finite");
   }
-  if (!(c.integration.time_step > 0.0)) return EngineError::Invalid("integration.time_step must be > 0");
+  if (!(c.integration.time_step >= 0.0) || !Finite(c.integration.time_step))
+    return EngineError::Invalid("integration.time_step must be > 0 (or 0 for the default step)");
   if (c.ga.population < 4 || c.ga.max_generations < 1) return EngineError::Invalid("ga: population >= 4, generations >= 1");
   return EngineError::Ok();
 }
 
-EngineError CheckStepStability(const AdjustmentStudyConfig& c) {
-  // Real-axis stability limits of h*lambda for the explicit methods.
-  double limit = 0.0;
-  switch (c.integration.integrator) {
-    case Integrator::kForwardEuler: limit = 2.0; break;
-    case Integrator::kHeun: limit = 2.0; break;
-    case Integrator::kRungeKutta4: limit = 2.785; break;
-    case Integrator::kDormandPrince45: return EngineError::Ok();  // step control adapts
+namespace {
+
+// Real-axis stability limit of h*lambda of an explicit method; 0 for the adaptive one.
+double StabilityLimit(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::kForwardEuler: return 2.0;
+    case Integrator::kHeun: return 2.0;
+    case Integrator::kRungeKutta4: return 2.785;
+    case Integrator::kDormandPrince45: return 0.0;  // step control adapts
   }
-  const TwinJet jet(c.jet);
-  const double slip = std::numbers::sqrt2 * jet.exit_velocity();
+  return 0.0;
+}
+
+// The shortest drag relaxation time of any flight particle at the jet's largest slip speed.
+double ShortestRelaxationTime(const AdjustmentStudyConfig& c) {
+  const double slip = JetSlice2D(TwinJet(c.jet), JetPose::FromAngle(0.0, 0.0, 0.0), c.field).MaxSpeed();
   double shortest = std::numeric_limits<double>::infinity();
   for (const MaterialSpec& m : c.materials) {
     for (const Particle2D& p : FlightParticles(RepresentativeParticles(m))) {
+      if (!(p.mass > 0.0 && p.area > 0.0)) continue;  // not yet validated (a cost estimate); no step limit
       // d(k|w|w)/dw = 2k|w|: the relaxation rate of quadratic drag at slip speed |w|.
       const double rate = c.physics.air_density * c.physics.drag_coefficient * p.area * slip / p.mass;
       shortest = std::min(shortest, 1.0 / rate);
     }
   }
+  return shortest;
+}
+
+}  // namespace
+
+double StableTimeStep(const AdjustmentStudyConfig& c) {
+  const double limit = StabilityLimit(c.integration.integrator);
+  if (limit <= 0.0) return std::numeric_limits<double>::infinity();
   // A margin of 2 below the limit keeps the damping of the drag mode accurate, not just bounded.
-  const double safe = 0.5 * limit * shortest;
+  return 0.5 * limit * ShortestRelaxationTime(c);
+}
+
+double DefaultTimeStep(const AdjustmentStudyConfig& c) {
+  const double stable = StableTimeStep(c);
+  if (!(stable < kDefaultMaxTimeStep) || !(stable > 0.0)) return kDefaultMaxTimeStep;
+  // Round down to 1, 2 or 5 times a power of ten, so that the step reads well in a table.
+  const double decade = std::pow(10.0, std::floor(std::log10(stable)));
+  for (double mantissa : {5.0, 2.0, 1.0}) {
+    if (mantissa * decade <= stable) return mantissa * decade;
+  }
+  return decade;
+}
+
+EngineError CheckStepStability(const AdjustmentStudyConfig& c) {
+  const double safe = StableTimeStep(c);
   if (c.integration.time_step > safe) {
     return EngineError::Numerical(Format(
         "integration.time_step = %.3g s is unstable for %s: the lightest particle relaxes to the jet's speed "
         "in %.3g s; use a time step of at most %.3g s, or the adaptive integrator",
-        c.integration.time_step, IntegratorName(c.integration.integrator), shortest, safe));
+        c.integration.time_step, IntegratorName(c.integration.integrator), ShortestRelaxationTime(c), safe));
   }
   return EngineError::Ok();
 }
 
-EngineError RunAdjustmentStudy(const AdjustmentStudyConfig& config, RunObserver& observer,
+AdjustmentStudyConfig WithDefaultTimeStep(AdjustmentStudyConfig c) {
+  if (c.integration.time_step == 0.0) c.integration.time_step = DefaultTimeStep(c);
+  return c;
+}
+
+EngineError RunAdjustmentStudy(const AdjustmentStudyConfig& given, RunObserver& observer,
                                AdjustmentStudyResult* out) {
-  if (EngineError e = ValidateAdjustmentStudy(config); !e.ok()) return e;
+  if (EngineError e = ValidateAdjustmentStudy(given); !e.ok()) return e;
+  const AdjustmentStudyConfig config = WithDefaultTimeStep(given);
   if (EngineError e = CheckStepStability(config); !e.ok()) return e;
   const Clock::time_point start = Clock::now();
   const int threads = config.threads > 0 ? config.threads : omp_get_max_threads();
@@ -258,7 +295,8 @@ EngineError RunAdjustmentStudy(const AdjustmentStudyConfig& config, RunObserver&
   return EngineError::Ok();
 }
 
-WorkPrecisionResult RunWorkPrecision(const AdjustmentStudyConfig& config, const std::vector<AdjustmentRow>& rows) {
+WorkPrecisionResult RunWorkPrecision(const AdjustmentStudyConfig& given, const std::vector<AdjustmentRow>& rows) {
+  const AdjustmentStudyConfig config = WithDefaultTimeStep(given);  // the adaptive rows start from its step
   const WorkPrecisionConfig& wp = config.work_precision;
   const MaterialSpec* material = &config.materials.front();
   for (const auto& m : config.materials) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -47,10 +48,15 @@ struct WorkPrecisionConfig {
 
 struct AdjustmentStudyConfig {
   TwinJetConfig jet;
+  // The imported single-nozzle field a sorting run blows instead of the analytic jet; the 2D
+  // model then flies its y = 0 slice (twin_jet.h). Null = the analytic `jet`.
+  std::shared_ptr<const fluid::SingleNozzleField> field;
   FlightPhysics physics;
-  // RK4 at 1 ms by default: the work-precision study shows it 50x more accurate than the
-  // seed's forward Euler at 0.1 ms, at half the cost; the seed's setting stays available.
-  IntegrationSettings integration{Integrator::kRungeKutta4, 1e-3, 1e-6, 1e-9};
+  // RK4; time_step 0 = DefaultTimeStep: 1 ms, or the stable step when that is smaller (the
+  // service spells it out in the effective scenario). The work-precision study shows RK4 at
+  // 1 ms 50x more accurate than the seed's forward Euler at 0.1 ms, at half the cost, for
+  // particles that allow it; the seed's setting stays available.
+  IntegrationSettings integration{Integrator::kRungeKutta4, 0.0, 1e-6, 1e-9};
   NozzlePlacement nozzle;
   RejectContainerPlacement reject;
   AcceptContainerPlacement accept;
@@ -113,6 +119,15 @@ EngineError ValidateAdjustmentStudy(const AdjustmentStudyConfig& config);
 // about the slip speed u_max (the jet's exit speed on the axis). Returns kNumerical with
 // the safe step in the message.
 EngineError CheckStepStability(const AdjustmentStudyConfig& config);
+// The largest fixed step CheckStepStability accepts (s); +inf for the adaptive integrator.
+double StableTimeStep(const AdjustmentStudyConfig& config);
+// The step a scenario gets when it names none: kDefaultMaxTimeStep, or the stable step
+// rounded down to 1, 2 or 5 times a power of ten when that is smaller (the seed's envelope
+// puts its lightest mass with the largest area, which relaxes to the jet in ~0.2 ms).
+inline constexpr double kDefaultMaxTimeStep = 1e-3;  // s
+double DefaultTimeStep(const AdjustmentStudyConfig& config);
+// `config` with integration.time_step 0 replaced by DefaultTimeStep(config).
+AdjustmentStudyConfig WithDefaultTimeStep(AdjustmentStudyConfig config);
 
 EngineError RunAdjustmentStudy(const AdjustmentStudyConfig& config, RunObserver& observer,
                                AdjustmentStudyResult* result);

@@ -30,14 +30,7 @@ struct FlightRhs {
     Eigen::Vector2d a(0.0, -gravity);
     bool in_jet = false;
     Eigen::Vector2d u = Eigen::Vector2d::Zero();
-    if (jet_open) {
-      double s, n, speed = 0.0;
-      jet->Local(p, &s, &n);
-      if (jet->jet().MarginAndSpeed(s, n, &speed) > 0.0) {
-        in_jet = true;
-        u = speed * jet->pose().axis;
-      }
-    }
+    if (jet_open) in_jet = jet->MarginAndVelocity(p, &u) > 0.0;
     if (in_jet || drag_everywhere) {
       const Eigen::Vector2d w = u - v;
       a += drag_per_mass * w.norm() * w;
@@ -133,6 +126,12 @@ double FirstEntryIntoJet(const Parabola& path, const JetSlice2D& jet, double t_f
 FlightResult Fly(const Particle2D& particle, const FlightSetup& setup, const FlightPhysics& physics,
                  const IntegrationSettings& integration, std::vector<Eigen::Vector2d>* path) {
   FlightResult result;
+  // A step that is not positive would never advance (the adaptive one would stay at 0):
+  // report it as a numerical failure instead of hanging.
+  if (!(integration.time_step > 0.0) || !std::isfinite(integration.time_step)) {
+    result.numerical_failure = true;
+    return result;
+  }
   const OpeningLine& opening = setup.opening;
   const JetSlice2D& jet = *setup.jet;
   const bool drag_everywhere = physics.air_drag_in_free_flight;

@@ -70,7 +70,7 @@ PlacedSorter PlaceSorter(const AdjustmentModel& model, const GeometryDelta& delt
   reject.opening_angle_deg += delta.d_alpha_deg;
 
   PlacedSorter placed{nozzle, reject,
-                      JetSlice2D(model.jet, JetPose::FromAngle(nozzle.x, nozzle.z, nozzle.jet_angle_deg)),
+                      JetSlice2D(model.jet, JetPose::FromAngle(nozzle.x, nozzle.z, nozzle.jet_angle_deg), model.field),
                       RejectOpening(reject)};
   const Parabola path = Undeflected(model);
   const double t_accept = path.TimeAtHeight(model.accept.z, 0.0);

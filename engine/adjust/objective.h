@@ -18,6 +18,7 @@
 // `clearance` above the outlet (accept particles must not hit the nozzle bar).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "engine/adjust/flight_2d.h"
@@ -44,6 +45,9 @@ struct ObjectivePenalties {
 
 struct AdjustmentModel {
   TwinJet jet{TwinJetConfig{}};
+  // The single-nozzle field the 3D run blows, when it is not the analytic `jet` (an imported
+  // grid): its y = 0 slice is flown instead (twin_jet.h JetSlice2D). Null = analytic.
+  std::shared_ptr<const fluid::SingleNozzleField> field;
   FlightPhysics physics;
   IntegrationSettings integration;
   NozzlePlacement nozzle;              // initial arrangement

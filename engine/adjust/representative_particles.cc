@@ -5,8 +5,26 @@
 
 namespace sorter::engine {
 
+const char* RepresentativePairingName(RepresentativePairing pairing) {
+  return pairing == RepresentativePairing::kEnvelope ? "envelope" : "physical";
+}
+
+std::vector<RepresentativeParticle> EnvelopeParticles(double mass_min, double mass_max, double area_min,
+                                                      double area_max, int count) {
+  std::vector<RepresentativeParticle> reps;
+  const int n = std::max(1, count);
+  const double log_mass_span = mass_max > mass_min ? std::log(mass_max / mass_min) : 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double u = n == 1 ? 0.5 : static_cast<double>(i) / (n - 1);
+    reps.push_back({mass_min * std::exp(u * log_mass_span), area_min, area_max});
+  }
+  return reps;
+}
+
 std::vector<RepresentativeParticle> RepresentativeParticles(const MaterialSpec& m) {
   if (!m.representatives.empty()) return m.representatives;
+  if (m.pairing == RepresentativePairing::kEnvelope)
+    return EnvelopeParticles(m.mass_min, m.mass_max, m.projection_area_min, m.projection_area_max, m.mass_count);
   std::vector<RepresentativeParticle> reps;
   const int n = std::max(1, m.mass_count);
   const double log_mass_span = std::log(m.mass_max / m.mass_min);

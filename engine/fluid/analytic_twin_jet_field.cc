@@ -31,6 +31,9 @@ EngineError ValidateTwinJetConfig(const TwinJetConfig& c, const char* prefix) {
       return EngineError::Invalid(p + "supply_pressure_gauge: must be > 0 Pa when exit_velocity is 0");
     if (!Positive(c.ambient_pressure)) return EngineError::Invalid(p + "ambient_pressure: must be > 0 Pa");
     if (!Positive(c.supply_temperature)) return EngineError::Invalid(p + "supply_temperature: must be > 0 K");
+    if (c.source == JetSourceModel::kIncompressibleAbsolute && !(c.supply_pressure_gauge > c.ambient_pressure))
+      return EngineError::Invalid(p + "supply_pressure_gauge: the incompressible_absolute source reads it as an "
+                                      "absolute pressure, so it must exceed ambient_pressure");
   }
   return EngineError::Ok();
 }

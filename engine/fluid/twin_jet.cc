@@ -3,31 +3,29 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace sorter::engine {
 namespace {
-constexpr double kGamma = 1.4;          // air, ratio of specific heats
-constexpr double kGasConstant = 287.05; // J/(kg K), dry air
+// Two outlets overlapping on the axis: sqrt(2) u0 at most (Reichardt superposition).
+constexpr double kSqrt2Speed = 1.41421356237309504880;
 }  // namespace
 
-double OutletExitVelocity(double gauge, double ambient, double t0) {
-  const double p0 = ambient + gauge;
-  const double pressure_ratio = ambient / p0;
-  const double critical = std::pow(2.0 / (kGamma + 1.0), kGamma / (kGamma - 1.0));  // 0.528
-  if (pressure_ratio <= critical) {
-    const double t_throat = t0 * 2.0 / (kGamma + 1.0);
-    return std::sqrt(kGamma * kGasConstant * t_throat);
-  }
-  // Subsonic: isentropic expansion to ambient pressure at the exit.
-  const double t_exit = t0 * std::pow(pressure_ratio, (kGamma - 1.0) / kGamma);
-  return std::sqrt(2.0 * kGamma / (kGamma - 1.0) * kGasConstant * (t0 - t_exit));
+JetSource ResolveTwinJetSource(const TwinJetConfig& c) {
+  JetSupply supply;
+  supply.model = c.source;
+  supply.supply_pressure = c.supply_pressure_gauge;
+  supply.ambient_pressure = c.ambient_pressure;
+  supply.supply_temperature = c.supply_temperature;
+  supply.outlet_diameter = c.outlet_diameter;
+  supply.exit_velocity = c.exit_velocity;
+  return ResolveJetSource(supply);
 }
 
 TwinJet::TwinJet(const TwinJetConfig& c)
-    : u0_(c.exit_velocity > 0.0
-              ? c.exit_velocity
-              : OutletExitVelocity(c.supply_pressure_gauge, c.ambient_pressure, c.supply_temperature)),
-      d_(c.outlet_diameter),
+    : source_(ResolveTwinJetSource(c)),
+      u0_(source_.exit_velocity),
+      d_(source_.diameter),
       quarter_a2_(0.25 * c.outlet_spacing * c.outlet_spacing),
       b_(c.decay_constant),
       spread_(c.spread_rate),
@@ -44,14 +42,39 @@ JetPose JetPose::FromAngle(double x, double z, double angle_deg) {
   return pose;
 }
 
-Eigen::Vector2d JetSlice2D::Velocity(const Eigen::Vector2d& p) const {
-  double s, n;
-  Local(p, &s, &n);
-  if (jet_.RegionMargin(s, n) <= 0.0) return Eigen::Vector2d::Zero();
-  return jet_.SliceSpeed(s, n) * pose_.axis;
+JetSlice2D::JetSlice2D(const TwinJet& jet, const JetPose& pose, std::shared_ptr<const fluid::SingleNozzleField> field)
+    : jet_(jet), pose_(pose), field_(std::move(field)) {
+  if (field_) {
+    const geometry::Aabb box = field_->LocalBounds();
+    field_lo_ = box.min;
+    field_hi_ = box.max;
+    slice_in_field_ = !box.empty() && box.min.y() <= 0.0 && box.max.y() >= 0.0;
+  }
 }
 
+double JetSlice2D::AxisSpeed(double s) const {
+  if (!field_) return jet_.SliceSpeed(s, 0.0);
+  Eigen::Vector3d u;
+  return slice_in_field_ && field_->Velocity(Eigen::Vector3d(s, 0.0, 0.0), &u) ? std::hypot(u.x(), u.z()) : 0.0;
+}
+
+double JetSlice2D::MaxSpeed() const { return field_ ? field_->MaxSpeed() : kSqrt2Speed * jet_.exit_velocity(); }
+
 void JetSlice2D::Bounds(Eigen::Vector2d* lo, Eigen::Vector2d* hi) const {
+  if (field_) {
+    const Eigen::Vector2d corners[4] = {
+        pose_.outlet + field_lo_.x() * pose_.axis + field_lo_.z() * pose_.normal,
+        pose_.outlet + field_hi_.x() * pose_.axis + field_lo_.z() * pose_.normal,
+        pose_.outlet + field_lo_.x() * pose_.axis + field_hi_.z() * pose_.normal,
+        pose_.outlet + field_hi_.x() * pose_.axis + field_hi_.z() * pose_.normal};
+    *lo = corners[0];
+    *hi = corners[0];
+    for (const auto& c : corners) {
+      *lo = lo->cwiseMin(c);
+      *hi = hi->cwiseMax(c);
+    }
+    return;
+  }
   const double w0 = jet_.cutoff_factor() * jet_.HalfWidth(0.0);
   const double w1 = jet_.cutoff_factor() * jet_.HalfWidth(jet_.field_length());
   const Eigen::Vector2d far = pose_.outlet + jet_.field_length() * pose_.axis;

@@ -18,9 +18,10 @@
 //
 // with n the in-plane distance from the axis. The air moves along the axis.
 //
-// Exit speed: for a supply pressure above the critical ratio the outlets are choked and
-// the exit speed is the sonic speed at the throat temperature, sqrt(gamma R T0 2/(gamma+1))
-// (about 313 m/s for air at 20 degC); below it, the isentropic subsonic exit speed.
+// Exit speed and diameter: from the supply by one of the source models of jet_source.h
+// (default: the momentum-equivalent source of a choked outlet, 367 m/s from 1.85 mm at the
+// seed's 1.5 bar gauge through 1.6 mm outlets). The decay law and the near-field half-width
+// use that diameter.
 //
 // Coupling region: the part of the field the particles feel. Along the axis 0 <= s <= L
 // (the finite box the seed imported from CFD) and sideways |n| <= k r_h(s), where the
@@ -31,11 +32,18 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+
+#include "engine/fluid/jet_source.h"
+#include "engine/fluid/single_nozzle_field.h"
 
 namespace sorter::engine {
 
 struct TwinJetConfig {
-  double supply_pressure_gauge = 1.5e5;   // Pa above ambient; default 1.5 bar (seed §3.1.1)
+  JetSourceModel source = JetSourceModel::kChokedMomentum;  // jet_source.h
+  // Pa above ambient; default 1.5 bar (seed §3.1.1). Read as an absolute pressure by
+  // JetSourceModel::kIncompressibleAbsolute (the seed's "1.5 bar" read as absolute).
+  double supply_pressure_gauge = 1.5e5;
   double ambient_pressure = 101325.0;     // Pa
   double supply_temperature = 293.15;     // K, total temperature of the supply air
   double exit_velocity = 0.0;             // m/s; 0 = derived from the pressures
@@ -48,9 +56,8 @@ struct TwinJetConfig {
   double cutoff_fraction = 0.01;          // f: sideways edge of the coupling region
 };
 
-// Exit speed of air from a supply at `gauge` Pa above `ambient` Pa and total temperature
-// `t0` K: sonic when choked, isentropic otherwise.
-double OutletExitVelocity(double gauge, double ambient, double t0);
+// The source a configured jet starts from (jet_source.h).
+JetSource ResolveTwinJetSource(const TwinJetConfig& config);
 
 // Derived, immutable constants of a configured jet; cheap to copy.
 class TwinJet {
@@ -58,6 +65,8 @@ class TwinJet {
   explicit TwinJet(const TwinJetConfig& config);
 
   double exit_velocity() const { return u0_; }
+  // The source model's result: exit speed, starting diameter, momentum flux per outlet.
+  const JetSource& source() const { return source_; }
   double field_length() const { return length_; }
   // u_c(s) of one outlet.
   double CentrelineSpeedSingle(double s) const {
@@ -92,6 +101,7 @@ class TwinJet {
  private:
   static constexpr double kSqrt2 = 1.41421356237309504880;
   static constexpr double kLn2 = 0.69314718055994530942;
+  JetSource source_;
   double u0_, d_, quarter_a2_, b_, spread_, s0_, length_, k_cut_;
 };
 
@@ -103,16 +113,42 @@ struct JetPose {
   static JetPose FromAngle(double x, double z, double angle_deg);
 };
 
-// The air velocity field of one placed jet in the 2D slice.
+// The air velocity field of one placed jet in the 2D slice: the x-z plane through the nozzle
+// centre (y = 0 of the nozzle frame, single_nozzle_field.h) of the same single-nozzle field
+// the 3D run tiles along the bar. Analytic by default (TwinJet's closed form, the fast path);
+// with `field` set (an imported grid), that field's y = 0 slice: the in-plane components
+// (along a and n) of its velocity, and its box as the coupling region, so the 2D model
+// optimises the arrangement for the jet that fires in 3D. `jet` then only names the outlet
+// geometry for the cost estimate and is not flown.
 class JetSlice2D {
  public:
-  JetSlice2D(const TwinJet& jet, const JetPose& pose) : jet_(jet), pose_(pose) {}
+  JetSlice2D(const TwinJet& jet, const JetPose& pose, std::shared_ptr<const fluid::SingleNozzleField> field = nullptr);
   // Air velocity at p; zero outside the coupling region.
-  Eigen::Vector2d Velocity(const Eigen::Vector2d& p) const;
+  Eigen::Vector2d Velocity(const Eigen::Vector2d& p) const {
+    Eigen::Vector2d u = Eigen::Vector2d::Zero();
+    MarginAndVelocity(p, &u);
+    return u;
+  }
+  // The region margin at p (> 0 inside) and, when inside, the air velocity in *u.
+  double MarginAndVelocity(const Eigen::Vector2d& p, Eigen::Vector2d* u) const {
+    double s, n;
+    Local(p, &s, &n);
+    if (field_) {
+      const double margin = FieldMargin(s, n);
+      Eigen::Vector3d local;
+      if (margin > 0.0 && field_->Velocity(Eigen::Vector3d(s, 0.0, n), &local))
+        *u = local.x() * pose_.axis + local.z() * pose_.normal;
+      return margin;
+    }
+    double speed = 0.0;
+    const double margin = jet_.MarginAndSpeed(s, n, &speed);
+    if (margin > 0.0) *u = speed * pose_.axis;
+    return margin;
+  }
   double RegionMargin(const Eigen::Vector2d& p) const {
     double s, n;
     Local(p, &s, &n);
-    return jet_.RegionMargin(s, n);
+    return field_ ? FieldMargin(s, n) : jet_.RegionMargin(s, n);
   }
   bool Inside(const Eigen::Vector2d& p) const { return RegionMargin(p) > 0.0; }
   // Axial and normal coordinates of p.
@@ -123,12 +159,26 @@ class JetSlice2D {
   }
   // Axis-aligned box that contains the coupling region.
   void Bounds(Eigen::Vector2d* lo, Eigen::Vector2d* hi) const;
+  // Speed on the axis at distance s from the outlet (m/s), whichever field is flown.
+  double AxisSpeed(double s) const;
+  // m/s, an upper bound of the air speed anywhere in the slice.
+  double MaxSpeed() const;
   const JetPose& pose() const { return pose_; }
   const TwinJet& jet() const { return jet_; }
+  bool gridded() const { return field_ != nullptr; }
 
  private:
+  // Signed distance to the grid box's edges in the slice plane; <= 0 outside, and when the
+  // box does not contain y = 0 the slice misses the field altogether.
+  double FieldMargin(double s, double n) const {
+    if (!slice_in_field_) return -1.0;
+    return std::min(std::min(s - field_lo_.x(), field_hi_.x() - s), std::min(n - field_lo_.z(), field_hi_.z() - n));
+  }
   TwinJet jet_;
   JetPose pose_;
+  std::shared_ptr<const fluid::SingleNozzleField> field_;
+  Eigen::Vector3d field_lo_ = Eigen::Vector3d::Zero(), field_hi_ = Eigen::Vector3d::Zero();
+  bool slice_in_field_ = false;
 };
 
 }  // namespace sorter::engine

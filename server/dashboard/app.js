@@ -196,11 +196,42 @@ async function showSorting(body, id, sorting) {
     figure(conv, "Running TNR and TPR after the warm-up with their Wilson 95 % bands, sampled every rate_sample_interval."));
   const warnings = (sorting.warnings || []).map((w) => h("p", { class: "warning" }, `warning: ${w}`));
   body.append(h("h2", {}, "Rates"), ...warnings, table, errorBudget(sorting.errorBudget), charts);
+  const predictions = predictionErrors(sorting.predictionSummary || [], s.model);
+  if (predictions) body.append(h("h2", {}, "Prediction errors (every model on the same particles)"), predictions);
   body.append(h("h2", {}, "Arrangement and run"), summaryTable(s));
   body.append(h("h2", {}, "Nozzle activity"));
   const activity = h("div", { class: "charts", id: "nozzle-activity" }, "loading the nozzle log…");
   body.append(activity);
   await showActivations(activity, id, num(s.simulatedTime));
+}
+
+// Shadow predictions (engine/sorting/run/shadow_predictions.h): per model the |error| at
+// x_A of its predictions of the same particles, as a table and as bars of the RMS time and
+// y errors; the tracker's diagnostics below. Null when the run had them off.
+const MODEL_LABELS = { line_scan: "line scan", tracking: "tracking", ideal_constant_velocity: "ICV" };
+function predictionErrors(rows, fired) {
+  if (!rows.length) return null;
+  const f3 = (v) => (Number.isFinite(num(v)) ? num(v).toFixed(3) : "–");
+  const table = h("table", { id: "prediction-table" },
+    h("tr", {}, ["model", "predictions", "with truth", "|Δt| mean (ms)", "RMS (ms)", "p95 (ms)", "|Δy| mean (mm)", "RMS (mm)", "p95 (mm)", "|Δy| > pitch/2"].map((c) => h("th", {}, c))),
+    rows.map((r) => h("tr", { "data-model": r.model },
+      h("td", {}, (MODEL_LABELS[r.model] || r.model) + (r.model === fired ? " (fires)" : "")),
+      h("td", { class: "num" }, String(r.predictions || 0)), h("td", { class: "num" }, String(r.withTruth || 0)),
+      h("td", { class: "num" }, f3(r.meanAbsTimeErrorMs)), h("td", { class: "num", "data-field": "rmsTimeErrorMs" }, f3(r.rmsTimeErrorMs)),
+      h("td", { class: "num" }, f3(r.p95AbsTimeErrorMs)), h("td", { class: "num" }, f3(r.meanAbsYErrorMm)),
+      h("td", { class: "num", "data-field": "rmsYErrorMm" }, f3(r.rmsYErrorMm)), h("td", { class: "num" }, f3(r.p95AbsYErrorMm)),
+      h("td", { class: "num" }, pct(num(r.yErrorOverHalfPitchShare))))));
+  const bars = Charts.groupedBars(rows.map((r) => ({ label: MODEL_LABELS[r.model] || r.model, values: [
+    { name: "RMS time error (ms)", value: num(r.rmsTimeErrorMs), color: "#3b7dd8" },
+    { name: "RMS y error (mm)", value: num(r.rmsYErrorMm), color: "#e0a030" }] })),
+  { id: "prediction-bars", title: "Prediction error at x_A", yLabel: "ms / mm", width: 460 });
+  const t = rows.find((r) => r.model === "tracking") || {};
+  const tracker = h("p", { id: "tracker-diagnostics" },
+    `tracker: ${t.cameraParticles || 0} particles seen, ${t.tracksStarted || 0} tracks started, ` +
+    `${f3(t.tracksPerParticleMean)} tracks per particle (max ${t.tracksPerParticleMax || 0}), ${t.fragmentedParticles || 0} fragmented, ` +
+    `${t.gateMisses || 0} gate misses, ${t.associationErrors || 0} association errors, ${t.neverTracked || 0} never tracked.`);
+  return h("div", {}, table, tracker, h("div", { class: "charts" },
+    figure(bars, "RMS of the time and y errors at the activation position x_A, per model, over the particles that crossed it; every model predicted the same particles, whichever fired the valves.")));
 }
 
 // The discretisation part of the error beside the rates' statistical one (README "Error

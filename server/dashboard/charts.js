@@ -126,6 +126,33 @@ const Charts = (() => {
     return f.svg;
   }
 
+  // Side-by-side bars per group (e.g. RMS time and y error per sorting model), on a
+  // linear axis from 0. groups: [{label, values: [{name, value, color}]}]; a non-finite
+  // value draws no bar and is labelled "n/a".
+  function groupedBars(groups, opts) {
+    const all = groups.flatMap((g) => g.values.map((v) => v.value)).filter(Number.isFinite);
+    const top = Math.max(1e-9, ...all) * 1.15;
+    const f = frame(Object.assign({ x: [0, groups.length], y: [0, top], categoricalX: true }, opts));
+    const n = Math.max(1, ...groups.map((g) => g.values.length));
+    const gw = (f.x(1) - f.x(0)) * 0.7, bw = gw / n;
+    groups.forEach((group, i) => {
+      const g = el("g", { class: "bar-group", "data-group": group.label }, f.plot);
+      group.values.forEach((v, k) => {
+        const x0 = f.x(i + 0.5) - gw / 2 + k * bw;
+        const ok = Number.isFinite(v.value);
+        if (ok) {
+          el("rect", { x: x0, width: bw * 0.9, y: f.y(v.value), height: Math.max(0, f.y(0) - f.y(v.value)), fill: v.color,
+                       "data-part": v.name, "data-value": String(v.value) }, g);
+        }
+        text(f.svg, x0 + bw * 0.45, f.y(ok ? v.value : 0) - 3, ok ? fmtTick(v.value) : "n/a",
+             { "text-anchor": "middle", class: "value-label" });
+      });
+      text(f.svg, f.x(i + 0.5), f.h - f.m.bottom + 14, group.label, { "text-anchor": "middle" });
+    });
+    legend(f.svg, groups[0] ? groups[0].values : [], f.m.left, 30);
+    return f.svg;
+  }
+
   // Lines with optional bands. series: [{name, points: [[x, y]], band: [[x, lo, hi]]}].
   function lines(series, opts) {
     const xs = [], ys = [];
@@ -209,5 +236,5 @@ const Charts = (() => {
     return svg;
   }
 
-  return { shareBars, lines, histogram, heatMap, COLORS };
+  return { shareBars, groupedBars, lines, histogram, heatMap, COLORS };
 })();

@@ -18,7 +18,7 @@ target_link_libraries(sweep_clients_tests PRIVATE sorterctl_lib GTest::gtest_mai
 gtest_discover_tests(sweep_clients_tests DISCOVERY_TIMEOUT 30)
 
 # sorterctl's sorting tables, rates CSV and nozzle log (clients/sorterctl/sorting_format.h).
-add_executable(sorting_clients_tests sorting_format_test.cc)
+add_executable(sorting_clients_tests sorting_format_test.cc sorting_prediction_format_test.cc)
 target_link_libraries(sorting_clients_tests PRIVATE sorterctl_lib GTest::gtest_main)
 gtest_discover_tests(sorting_clients_tests DISCOVERY_TIMEOUT 30)
 

@@ -6,6 +6,7 @@ add_executable(engine_tests
   representative_particles_test.cc
   genetic_algorithm_test.cc
   objective_test.cc
+  objective_terms_test.cc
   adjustment_table_test.cc)
 target_link_libraries(engine_tests PRIVATE sorter_engine GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 30)

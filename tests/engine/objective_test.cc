@@ -37,7 +37,16 @@ TEST(PlaceSorter, AContainerOnTheUndeflectedPathIsInfeasible) {
 }
 
 TEST(EvaluateGeometry, PermanentJetSendsAllTwelveIntoTheInitialOpening) {
-  const AdjustmentModel m = SeedModel(1.1);
+  // The initial arrangement (README, "Initial arrangement") is the optimiser's starting
+  // point, sized for particles as they are and the sonic source it was chosen with: then all
+  // twelve reach its opening. The envelope's extremes (the heaviest mass with the smallest
+  // area) and the stronger momentum-equivalent jet need the optimised geometry; the study's
+  // tests check that (adjustment_study_test.cc).
+  AdjustmentStudyConfig c;
+  c.materials = SeedMaterials();
+  c.materials[1].pairing = RepresentativePairing::kPhysical;
+  c.jet.source = JetSourceModel::kSonicAtAmbientDensity;
+  const AdjustmentModel m = MakeAdjustmentModel(c, c.materials[1], 1.1);
   const PlacedSorter p = PlaceSorter(m, {});
   const Evaluation e = EvaluateGeometry(m, p);
   EXPECT_EQ(e.crossed, 12);
@@ -71,7 +80,24 @@ namespace {
 TEST(CheckStepStability, RefusesAStepBeyondTheDragRelaxationAndNamesTheSafeOne) {
   AdjustmentStudyConfig c;
   c.materials = SeedMaterials();
-  EXPECT_TRUE(CheckStepStability(c).ok());  // RK4 at 1 ms
+  // The seed's envelope pairs the lightest mass with the largest area: it relaxes to the
+  // jet's speed in ~0.2 ms, so RK4 at 1 ms is refused, and the default step is the stable
+  // one rounded down (PHYSICS.md §6: the study reports the integrator's cost, it does not
+  // run an unstable step).
+  c.integration = {Integrator::kRungeKutta4, 1e-3, 0, 0};
+  EXPECT_EQ(CheckStepStability(c).kind, EngineErrorKind::kNumerical);
+  c.integration.time_step = DefaultTimeStep(c);
+  EXPECT_LT(c.integration.time_step, 1e-3);
+  EXPECT_GE(c.integration.time_step, 0.5 * StableTimeStep(c));
+  EXPECT_TRUE(CheckStepStability(c).ok());
+  c.integration.time_step = 0.0;  // = the default step
+  EXPECT_TRUE(CheckStepStability(c).ok());
+  // With the physical pairing the lightest particle is no flake of the largest area: 1 ms is stable.
+  for (MaterialSpec& m : c.materials) m.pairing = RepresentativePairing::kPhysical;
+  c.integration = {Integrator::kRungeKutta4, 1e-3, 0, 0};
+  EXPECT_TRUE(CheckStepStability(c).ok());
+  EXPECT_EQ(DefaultTimeStep(c), 1e-3);
+  for (MaterialSpec& m : c.materials) m.pairing = RepresentativePairing::kEnvelope;
   c.integration = {Integrator::kForwardEuler, 1e-2, 0, 0};
   const EngineError e = CheckStepStability(c);
   EXPECT_EQ(e.kind, EngineErrorKind::kNumerical);

@@ -7,8 +7,28 @@
 namespace sorter::engine {
 namespace {
 
-TEST(RepresentativeParticles, TwelvePerSeedMaterialSpanningTab3) {
+TEST(RepresentativeParticles, EnvelopeIsTheSeedsExtremeCombinationsOfMassAndArea) {
+  // Seed §5.1.1: six masses, each with the material's maximum and minimum projection area.
   for (const MaterialSpec& m : SeedMaterials()) {
+    ASSERT_EQ(m.pairing, RepresentativePairing::kEnvelope) << m.name;
+    const auto reps = RepresentativeParticles(m);
+    ASSERT_EQ(reps.size(), 6u) << m.name;
+    EXPECT_EQ(FlightParticles(reps).size(), 12u);
+    EXPECT_DOUBLE_EQ(reps.front().mass, m.mass_min);
+    EXPECT_NEAR(reps.back().mass, m.mass_max, 1e-15);
+    for (size_t i = 0; i < reps.size(); ++i) {
+      EXPECT_EQ(reps[i].projection_area_min, m.projection_area_min);
+      EXPECT_EQ(reps[i].projection_area_max, m.projection_area_max);
+      if (i > 0) {
+        EXPECT_NEAR(reps[i].mass / reps[i - 1].mass, reps[1].mass / reps[0].mass, 1e-12);  // log-spaced
+      }
+    }
+  }
+}
+
+TEST(RepresentativeParticles, PhysicalPairingTwelvePerSeedMaterialSpanningTab3) {
+  for (MaterialSpec m : SeedMaterials()) {
+    m.pairing = RepresentativePairing::kPhysical;
     const auto reps = RepresentativeParticles(m);
     ASSERT_EQ(reps.size(), 6u) << m.name;
     EXPECT_EQ(FlightParticles(reps).size(), 12u);

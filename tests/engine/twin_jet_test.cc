@@ -34,11 +34,16 @@ TEST(TwinJet, FarFieldSpeedFallsAsOneOverDistance) {
 }
 
 TEST(TwinJet, MatchesTheRoughAxisEstimatesOfThePhysicsSpec) {
-  // PHYSICS.md §4: about 130 m/s at 3 cm and 80 m/s at 5 cm on the axis; a rough
-  // estimate, so 15 %.
+  // PHYSICS.md §4: a rough far-field estimate of one choked outlet on its axis is 130 m/s
+  // at 3 cm and 80 m/s at 5 cm; a rough estimate, so 10 %. It holds for the default
+  // momentum-equivalent source (u0 d_eq = sqrt(4 J / (pi rho_a)), J = 0.44 N), not for the
+  // sonic exit speed at ambient density, whose J is about half.
   const TwinJet jet{TwinJetConfig{}};
-  EXPECT_NEAR(jet.SliceSpeed(0.03, 0.0), 130.0, 0.15 * 130.0);
-  EXPECT_NEAR(jet.SliceSpeed(0.05, 0.0), 80.0, 0.15 * 80.0);
+  EXPECT_NEAR(jet.CentrelineSpeedSingle(0.03), 130.0, 0.10 * 130.0);
+  EXPECT_NEAR(jet.CentrelineSpeedSingle(0.05), 80.0, 0.10 * 80.0);
+  TwinJetConfig sonic;
+  sonic.source = JetSourceModel::kSonicAtAmbientDensity;
+  EXPECT_LT(TwinJet(sonic).CentrelineSpeedSingle(0.03), 0.8 * 130.0);
 }
 
 TEST(TwinJet, SingleJetMomentumFluxIsConservedAlongTheAxis) {

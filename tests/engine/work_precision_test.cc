@@ -51,13 +51,29 @@ TEST(WorkPrecision, ObservedOrdersMatchTheIntegratorsOrders) {
   EXPECT_LT(dp.back()->end_point_error, 1e-3 * dp.front()->end_point_error);
   EXPECT_GT(dp.back()->steps, dp.front()->steps);
   // The seed's Euler at 1e-4 s is within 0.2 mm of the converged end point, a few
-  // percent of the 58.6 mm opening; RK4 at the default 1 ms is much closer still.
+  // percent of the 58.6 mm opening; RK4 at the default step is much closer still. The
+  // default is the stable step of the envelope's lightest, largest particle (2e-4 s here,
+  // DefaultTimeStep), so the row that stands for it is the coarsest ladder step at or below.
+  double seed_error = 0.0;
   for (const auto* row : by["forward_euler"]) {
     if (row->seed_setting) {
       EXPECT_LT(row->end_point_error, 2e-4);
+      seed_error = row->end_point_error;
     }
   }
-  EXPECT_LT(by["rk4"].front()->end_point_error, 1e-5);
+  const double default_step = DefaultTimeStep(c);
+  const WorkPrecisionRow* at_default = nullptr;
+  for (const auto* row : by["rk4"]) {
+    if (row->time_step <= default_step * (1 + 1e-12)) {
+      at_default = row;
+      break;
+    }
+  }
+  ASSERT_NE(at_default, nullptr);
+  EXPECT_LT(at_default->end_point_error, 1e-6);
+  // RK4 at 1 ms, past that step's stability margin for the lightest, largest particle, is
+  // still no worse than the seed's Euler at 0.1 ms.
+  EXPECT_LT(by["rk4"].front()->end_point_error, seed_error);
 }
 
 }  // namespace

@@ -191,6 +191,26 @@ TEST(ScenarioValidation, OpeningMarginAgainstOpeningLength) {
   ExpectInvalid(spec, {"opening_margin: must be in [0, 0.02)"});
 }
 
+TEST(ScenarioValidation, JetSourceAndPairingEnumsAndTheAbsoluteReading) {
+  v1::JobSpec spec = MinimalSpec();
+  v1::AnalyticTwinJet* jet = spec.mutable_scenario()->mutable_jet()->mutable_analytic_twin_jet();
+  jet->set_source(static_cast<v1::JetSource>(9));
+  ExpectInvalid(spec, {"spec.scenario.jet.analytic_twin_jet.source: unknown value 9"});
+  // Read as absolute, the default 1.5e5 Pa is above ambient (a 48.7 kPa drop): accepted...
+  jet->set_source(v1::JET_SOURCE_INCOMPRESSIBLE_ABSOLUTE);
+  EXPECT_TRUE(ValidateJobSpec(spec).ok());
+  // ...a supply below ambient has no drop to blow with.
+  jet->set_supply_pressure_gauge(9e4);
+  ExpectInvalid(spec, {"spec.scenario.jet.analytic_twin_jet.supply_pressure_gauge: JET_SOURCE_INCOMPRESSIBLE_ABSOLUTE "
+                       "reads it as the absolute supply pressure: 90000 Pa must exceed ambient_pressure (101325 Pa)"});
+  jet->set_source(v1::JET_SOURCE_INCOMPRESSIBLE_GAUGE);
+  EXPECT_TRUE(ValidateJobSpec(spec).ok());
+  spec.mutable_scenario()->mutable_adjustment()->set_representative_pairing(static_cast<v1::RepresentativePairing>(7));
+  ExpectInvalid(spec, {"spec.scenario.adjustment.representative_pairing: unknown value 7"});
+  spec.mutable_scenario()->mutable_adjustment()->set_representative_pairing(v1::REPRESENTATIVE_PAIRING_PHYSICAL);
+  EXPECT_TRUE(ValidateJobSpec(spec).ok());
+}
+
 TEST(ScenarioValidation, GenerationsOrder) {
   v1::JobSpec spec = MinimalSpec();
   v1::GeneticAlgorithm* ga = spec.mutable_scenario()->mutable_adjustment()->mutable_genetic_algorithm();

@@ -102,6 +102,30 @@ TEST(SortingValidation, ModelAndValveModeAreRequired) {
                        "VALVE_MODE_INSTANTANEOUS, VALVE_MODE_LAGGED"});
 }
 
+TEST(SortingValidation, LaggedOverlapMustBeAKnownValue) {
+  v1::JobSpec spec = SortingSpec();
+  spec.mutable_scenario()->mutable_sorting()->set_valve_mode(v1::VALVE_MODE_LAGGED);
+  spec.mutable_scenario()->mutable_sorting()->set_lagged_overlap(static_cast<v1::LaggedOverlap>(7));
+  ExpectInvalid(spec, {"spec.scenario.sorting.lagged_overlap: unknown value 7; allowed: LAGGED_OVERLAP_NARROW, "
+                       "LAGGED_OVERLAP_MERGE (or unset for the default)"});
+  spec.mutable_scenario()->mutable_sorting()->set_lagged_overlap(v1::LAGGED_OVERLAP_MERGE);
+  ExpectOk(spec);
+  spec.mutable_scenario()->mutable_sorting()->clear_lagged_overlap();  // default narrow
+  ExpectOk(spec);
+}
+
+TEST(SortingValidation, WalledContainersNeedAKnownValueAndAnExplicitArrangement) {
+  v1::JobSpec spec = SortingSpec();
+  SortingRunOf(spec)->set_containers(static_cast<v1::ContainerModel>(9));
+  ExpectInvalid(spec, {"spec.scenario.sorting_run.containers: unknown value 9; allowed: CONTAINER_MODEL_CAPTURE_PLANES, "
+                       "CONTAINER_MODEL_WALLED (or unset for the default)"});
+  SortingRunOf(spec)->set_containers(v1::CONTAINER_MODEL_WALLED);  // with the default (optimised) arrangement
+  ExpectInvalid(spec, {"spec.scenario.sorting_run.containers: CONTAINER_MODEL_WALLED needs arrangement "
+                       "ARRANGEMENT_MODE_EXPLICIT"});
+  Explicit(spec);
+  ExpectOk(spec);
+}
+
 TEST(SortingValidation, TrackingFrameRateMustSeeAParticleTwice) {
   // v_max = 1.5 * 1.1 + 0.5 = 2.15 m/s over 0.1 m: 43 Hz.
   EXPECT_DOUBLE_EQ(TrackingMaxParticleVelocity(1.1), 2.15);
@@ -293,6 +317,14 @@ TEST(SortingValidation, ExplicitArrangementRangesAndMode) {
   SortingRunOf(ga)->mutable_adjustment()->set_max_generations(0);
   ExpectInvalid(ga, {"sorting_run.adjustment.population: must be in [4, 10000], got 3",
                      "sorting_run.adjustment.max_generations: must be in [1, 10000], got 0"});
+  v1::JobSpec lift = SortingSpec();
+  SortingRunOf(lift)->mutable_adjustment()->set_clearance(0.2);
+  SortingRunOf(lift)->mutable_adjustment()->set_opening_margin(0.03);  // l_c / 2 = 0.0293
+  SortingRunOf(lift)->mutable_adjustment()->set_representative_pairing(static_cast<v1::RepresentativePairing>(5));
+  ExpectInvalid(lift, {"sorting_run.adjustment.clearance: must be in [0, 0.1] m, got 0.2",
+                       "sorting_run.adjustment.opening_margin: must be in [0, 0.0293) m (below "
+                       "reject_container.opening_length / 2), got 0.03",
+                       "sorting_run.adjustment.representative_pairing: unknown value 5"});
   v1::JobSpec unknown = SortingSpec();
   SortingRunOf(unknown)->set_arrangement(static_cast<v1::ArrangementMode>(7));
   SortingRunOf(unknown)->set_drag_area(static_cast<v1::DragArea>(9));

@@ -21,7 +21,7 @@ gtest_discover_tests(snapshot_file_tests DISCOVERY_TIMEOUT 30)
 
 # The sorting tables and the nozzle log in result files (storage/result_tables.cc,
 # storage/nozzle_log_file.h); HDF5 is linked to check the log's layout independently.
-add_executable(sorting_storage_tests sorting_tables_test.cc)
+add_executable(sorting_storage_tests sorting_tables_test.cc sorting_prediction_tables_test.cc)
 target_link_libraries(sorting_storage_tests PRIVATE sorter_result_tables sorter_nozzle_log_file hdf5::hdf5
   GTest::gtest_main Threads::Threads)
 gtest_discover_tests(sorting_storage_tests DISCOVERY_TIMEOUT 30)

@@ -52,7 +52,9 @@ TEST(RunScenario, WritesAFileWhoseTablesEqualTheEngineResult) {
   ASSERT_TRUE(storage::ReadResultFile(path, &read, &scenario_json).ok());
   EXPECT_EQ(read.job(), "jobs/jtest");
   EXPECT_NE(scenario_json.find("\"beltVelocities\""), std::string::npos);
-  EXPECT_NE(scenario_json.find("\"exitVelocity\""), std::string::npos);  // effective scenario
+  EXPECT_NE(scenario_json.find("\"JET_SOURCE_CHOKED_MOMENTUM\""), std::string::npos);  // effective scenario
+  EXPECT_EQ(read.provenance().jet_source(), "choked_momentum");
+  EXPECT_NEAR(read.provenance().jet_momentum_flux_per_outlet(), 0.44, 0.01);
   ASSERT_EQ(read.adjustment().rows_size(), 4);
 
   // The same config run directly gives bit-identical rows.

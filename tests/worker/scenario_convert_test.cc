@@ -56,8 +56,12 @@ TEST(ScenarioConvert, AbsentFieldsTakeTheEngineDefaults) {
   EXPECT_EQ(c.nozzle.x, d.nozzle.x);
   EXPECT_EQ(c.jet.spread_rate, d.jet.spread_rate);
   EXPECT_EQ(c.ga.max_generations, d.ga.max_generations);
-  EXPECT_EQ(c.integration.time_step, d.integration.time_step);
+  // The step: the engine's default rule (0 = DefaultTimeStep) resolved by the converter.
+  EXPECT_EQ(c.integration.time_step, engine::DefaultTimeStep(c));
+  EXPECT_EQ(d.integration.time_step, 0.0);
   EXPECT_EQ(c.materials[0].mass_count, 6);
+  EXPECT_EQ(c.materials[0].pairing, engine::RepresentativePairing::kEnvelope);
+  EXPECT_EQ(c.jet.source, d.jet.source);
 }
 
 TEST(ScenarioConvert, RoundTripThroughTheEffectiveScenarioIsLossless) {
@@ -72,8 +76,14 @@ TEST(ScenarioConvert, RoundTripThroughTheEffectiveScenarioIsLossless) {
   const v1::Scenario again = FromAdjustmentStudyConfig(b, effective);
   EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(effective, again));
   EXPECT_EQ(a.belt_velocities, b.belt_velocities);
-  EXPECT_EQ(a.jet.exit_velocity, 0.0);  // derived from the pressures...
-  EXPECT_GT(b.jet.exit_velocity, 300.0);  // ...and spelled out in the effective scenario
+  EXPECT_EQ(a.jet.exit_velocity, 0.0);  // derived from the pressures by the source...
+  EXPECT_EQ(b.jet.exit_velocity, 0.0);  // ...which the effective scenario names, not the speed
+  EXPECT_EQ(effective.jet().analytic_twin_jet().source(), v1::JET_SOURCE_CHOKED_MOMENTUM);
+  // The step was not given: the converter chose the stable one for the envelope's lightest,
+  // largest particle and spelled it out.
+  EXPECT_LT(a.integration.time_step, 1e-3);
+  EXPECT_EQ(effective.adjustment().integration().time_step(), a.integration.time_step);
+  EXPECT_EQ(effective.adjustment().representative_pairing(), v1::REPRESENTATIVE_PAIRING_ENVELOPE);
   EXPECT_EQ(a.geometry_bounds.d_x_c.hi, b.geometry_bounds.d_x_c.hi);
   EXPECT_EQ(a.materials[1].area_orientation_ratio, b.materials[1].area_orientation_ratio);
   EXPECT_EQ(a.weights.crossing, b.weights.crossing);

@@ -64,6 +64,8 @@ TEST(SortingConvert, AbsentFieldsTakeTheEngineDefaults) {
   EXPECT_EQ(c.model, es::SortingModelKind::kLineScan);
   EXPECT_EQ(c.valves.mode, es::ValveMode::kLagged);
   EXPECT_EQ(c.valves.open_lag, 5e-3);
+  EXPECT_EQ(c.valves.lagged_overlap, es::LaggedOverlap::kNarrow);  // PHYSICS.md §5 by default
+  EXPECT_EQ(c.containers, es::ContainerModel::kCapturePlanes);
   // Classes from the materials; default feed: every material in equal shares.
   ASSERT_EQ(c.materials.size(), 2u);
   EXPECT_FALSE(c.materials[0].reject);
@@ -85,6 +87,33 @@ TEST(SortingConvert, AbsentFieldsTakeTheEngineDefaults) {
   EXPECT_EQ(c.adjustment.ga.max_generations, 50);
   EXPECT_EQ(c.adjustment.ga.min_generations, 30);
   EXPECT_FALSE(c.adjustment.work_precision.enabled);
+  EXPECT_EQ(c.representative_pairing, engine::RepresentativePairing::kEnvelope);  // seed §5.1.1
+  EXPECT_EQ(c.jet.source, engine::JetSourceModel::kChokedMomentum);
+}
+
+TEST(SortingConvert, OptimiserPairingAndLiftAreMappedAndSpelledOut) {
+  v1::Scenario s = Minimal();
+  v1::AdjustmentRunRef* ref = s.mutable_sorting_run()->mutable_adjustment();
+  ref->set_representative_pairing(v1::REPRESENTATIVE_PAIRING_PHYSICAL);
+  ref->set_clearance(0.012);
+  ref->set_opening_margin(0.008);
+  s.mutable_jet()->mutable_analytic_twin_jet()->set_source(v1::JET_SOURCE_INCOMPRESSIBLE_GAUGE);
+  es::SortingRunConfig c;
+  std::string error;
+  ASSERT_TRUE(ToSortingRunConfig(s, &c, &error)) << error;
+  EXPECT_EQ(c.representative_pairing, engine::RepresentativePairing::kPhysical);
+  EXPECT_EQ(c.adjustment.clearance, 0.012);
+  EXPECT_EQ(c.adjustment.opening_margin, 0.008);
+  EXPECT_EQ(c.jet.source, engine::JetSourceModel::kIncompressibleGauge);
+  const v1::Scenario effective = FromSortingRunConfig(c, s);
+  EXPECT_EQ(effective.sorting_run().adjustment().representative_pairing(), v1::REPRESENTATIVE_PAIRING_PHYSICAL);
+  EXPECT_EQ(effective.sorting_run().adjustment().clearance(), 0.012);
+  EXPECT_EQ(effective.sorting_run().adjustment().opening_margin(), 0.008);
+  EXPECT_EQ(effective.jet().analytic_twin_jet().source(), v1::JET_SOURCE_INCOMPRESSIBLE_GAUGE);
+  es::SortingRunConfig again;
+  ASSERT_TRUE(ToSortingRunConfig(effective, &again, &error)) << error;
+  EXPECT_EQ(again.representative_pairing, c.representative_pairing);
+  EXPECT_EQ(again.adjustment.clearance, 0.012);
 }
 
 TEST(SortingConvert, SmallSortingIsMappedFieldByField) {
@@ -127,6 +156,7 @@ TEST(SortingConvert, ExplicitArrangementDetectionJetAndAir) {
   r->mutable_detection()->set_mean_particle_velocity(1.05);
   r->set_drag_area(v1::DRAG_AREA_EQUIVALENT_SPHERE);
   r->set_permanently_open(true);
+  r->set_containers(v1::CONTAINER_MODEL_WALLED);
   s.mutable_sorter()->mutable_nozzle_bar()->set_nozzle_count(40);
   s.mutable_sorter()->mutable_nozzle_bar()->set_z(-0.02);
   s.mutable_sorter()->mutable_nozzle_bar()->set_outlet_diameter(2e-3);
@@ -135,6 +165,7 @@ TEST(SortingConvert, ExplicitArrangementDetectionJetAndAir) {
   s.mutable_jet()->mutable_analytic_twin_jet()->set_supply_pressure_gauge(2e5);
   s.mutable_air()->set_density(1.1);
   s.mutable_sorting()->set_close_lag(3e-3);
+  s.mutable_sorting()->set_lagged_overlap(v1::LAGGED_OVERLAP_MERGE);
   es::SortingRunConfig c;
   std::string error;
   ASSERT_TRUE(ToSortingRunConfig(s, &c, &error)) << error;
@@ -155,6 +186,7 @@ TEST(SortingConvert, ExplicitArrangementDetectionJetAndAir) {
   EXPECT_EQ(c.drag_area, es::DragAreaKind::kEquivalentSphere);
   EXPECT_TRUE(c.valves.permanently_open);
   EXPECT_EQ(c.valves.close_lag, 3e-3);
+  EXPECT_EQ(c.valves.lagged_overlap, es::LaggedOverlap::kMerge);
   EXPECT_EQ(c.nozzle_count, 40);
   EXPECT_EQ(c.jet.outlet_diameter, 2e-3);
   EXPECT_EQ(c.jet.supply_pressure_gauge, 2e5);
@@ -166,11 +198,20 @@ TEST(SortingConvert, ExplicitArrangementDetectionJetAndAir) {
   EXPECT_FALSE(effective.sorting_run().has_adjustment());
   EXPECT_EQ(effective.sorting_run().feed(1).clump_library(), "sand_lime_brick");
   EXPECT_EQ(effective.sorting_run().dem().pairs_size(), 7);
-  EXPECT_GT(effective.jet().analytic_twin_jet().exit_velocity(), 300.0);  // choked, spelled out
+  // The jet's source is spelled out, its derived exit velocity not (given, it would override
+  // the source and its equivalent diameter).
+  EXPECT_EQ(effective.jet().analytic_twin_jet().source(), v1::JET_SOURCE_CHOKED_MOMENTUM);
+  EXPECT_FALSE(effective.jet().analytic_twin_jet().has_exit_velocity());
   es::SortingRunConfig again;
   ASSERT_TRUE(ToSortingRunConfig(effective, &again, &error)) << error;
   EXPECT_EQ(again.arrangement.accept_x, 0.22);
-  EXPECT_EQ(again.jet.exit_velocity, effective.jet().analytic_twin_jet().exit_velocity());
+  EXPECT_EQ(effective.sorting().lagged_overlap(), v1::LAGGED_OVERLAP_MERGE);
+  EXPECT_EQ(again.valves.lagged_overlap, es::LaggedOverlap::kMerge);
+  EXPECT_EQ(c.containers, es::ContainerModel::kWalled);
+  EXPECT_EQ(effective.sorting_run().containers(), v1::CONTAINER_MODEL_WALLED);
+  EXPECT_EQ(again.containers, es::ContainerModel::kWalled);
+  EXPECT_EQ(again.jet.exit_velocity, 0.0);
+  EXPECT_EQ(again.jet.source, c.jet.source);
 }
 
 TEST(SortingConvert, ParticlesByFeedMaterial) {

@@ -12,10 +12,13 @@ Eigen::Matrix4d CvTransition(double dt) {
   return f;
 }
 
-Eigen::Matrix4d CvProcessNoise(double dt, double q) {
+Eigen::Matrix4d CvProcessNoise(double dt, double q) { return CvProcessNoise(dt, q, q); }
+
+Eigen::Matrix4d CvProcessNoise(double dt, double q_x, double q_y) {
   const double dt2 = dt * dt;
   Eigen::Matrix4d noise = Eigen::Matrix4d::Zero();
   for (int axis = 0; axis < 2; ++axis) {
+    const double q = axis == 0 ? q_x : q_y;
     noise(axis, axis) = q * dt2 * dt / 3.0;
     noise(axis, axis + 2) = noise(axis + 2, axis) = q * dt2 / 2.0;
     noise(axis + 2, axis + 2) = q * dt;
@@ -31,11 +34,13 @@ CvKalmanFilter::CvKalmanFilter(const Eigen::Vector2d& position, const Eigen::Vec
   covariance_ = Eigen::Vector4d(pv, pv, vv, vv).asDiagonal();
 }
 
-void CvKalmanFilter::Predict(double dt, double q) {
-  assert(dt >= 0.0 && q >= 0.0);
+void CvKalmanFilter::Predict(double dt, double q) { Predict(dt, q, q); }
+
+void CvKalmanFilter::Predict(double dt, double q_x, double q_y) {
+  assert(dt >= 0.0 && q_x >= 0.0 && q_y >= 0.0);
   const Eigen::Matrix4d f = CvTransition(dt);
   mean_ = f * mean_;
-  covariance_ = f * covariance_ * f.transpose() + CvProcessNoise(dt, q);
+  covariance_ = f * covariance_ * f.transpose() + CvProcessNoise(dt, q_x, q_y);
 }
 
 Eigen::Matrix2d CvKalmanFilter::InnovationCovariance(double sigma) const {

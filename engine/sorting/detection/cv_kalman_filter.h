@@ -8,7 +8,9 @@
 // Process noise is the continuous white-acceleration model: each axis is driven by an
 // acceleration of spectral density q (m^2/s^3), which over dt gives per axis
 //   Q_axis = q [dt^3/3  dt^2/2; dt^2/2  dt]
-// so that the velocity diffuses by sqrt(q dt). Measurement noise R = sigma^2 I.
+// so that the velocity diffuses by sqrt(q dt). The two axes may have their own q (along and
+// across the belt: friction accelerates a particle along the belt, hardly across it).
+// Measurement noise R = sigma^2 I.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,6 +21,7 @@ namespace sorter::engine::sorting {
 
 Eigen::Matrix4d CvTransition(double dt);
 Eigen::Matrix4d CvProcessNoise(double dt, double q);
+Eigen::Matrix4d CvProcessNoise(double dt, double q_x, double q_y);
 
 class CvKalmanFilter {
  public:
@@ -29,6 +32,8 @@ class CvKalmanFilter {
 
   // REQUIRES: dt >= 0, q >= 0.
   void Predict(double dt, double q);
+  // REQUIRES: dt >= 0, q_x >= 0, q_y >= 0: spectral densities along x and y.
+  void Predict(double dt, double q_x, double q_y);
   // Covariance of the innovation z - H s for a measurement with noise sigma (m).
   Eigen::Matrix2d InnovationCovariance(double sigma) const;
   void Update(const Eigen::Vector2d& z, double sigma);

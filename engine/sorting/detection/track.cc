@@ -36,6 +36,13 @@ uint32_t Track::MajorityTruth() const { return Majority().truth_id; }
 
 int Track::MajorityTruthHits() const { return Majority().count; }
 
+std::vector<uint32_t> Track::TruthIds() const {
+  std::vector<uint32_t> ids;
+  ids.reserve(votes_.size());
+  for (const TruthVote& v : votes_) ids.push_back(v.truth_id);
+  return ids;
+}
+
 double Track::Extent(ExtentRule rule) const {
   return rule == ExtentRule::kMax ? extent_max_ : extent_sum_ / static_cast<double>(hits_);
 }

@@ -32,6 +32,9 @@ class Track {
   uint32_t MajorityTruth() const;
   // How many measurements carried MajorityTruth(): hits() for a track that never swapped.
   int MajorityTruthHits() const;
+  // Every truth id among the track's measurements, in first-seen order (evaluation only:
+  // more than one means the association mixed particles).
+  std::vector<uint32_t> TruthIds() const;
   double Extent(ExtentRule rule) const;
 
   // Checkpoints: the filter, the votes and the counts. LoadState returns a track only

@@ -20,13 +20,39 @@ void Tracker::Frame(double t, const std::vector<Measurement>& in_area, std::vect
   PredictTracks(t);
   EndLeavingTracks(t, out);
   const std::vector<int> measurement_of_track = Associate(in_area);
+  CountGateMisses(in_area, measurement_of_track);
   UpdateTracks(in_area, measurement_of_track);
   StartTracks(t, in_area, measurement_of_track);
 }
 
+void Tracker::Reconfigure(const TrackerConfig& config) {
+  assert(ValidateTrackerConfig(config).ok());
+  config_ = config;
+}
+
+std::vector<EndedTrack> Tracker::TakeEndedTracks() {
+  std::vector<EndedTrack> out;
+  out.swap(ended_);
+  return out;
+}
+
+void Tracker::CountGateMisses(const std::vector<Measurement>& in_area, const std::vector<int>& measurement_of_track) {
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    if (!tracks_[i].confirmed || measurement_of_track[i] >= 0) continue;
+    const uint32_t truth = tracks_[i].MajorityTruth();
+    for (const Measurement& m : in_area) {
+      if (m.truth_id == truth) {
+        ++counters_.gate_misses;
+        break;
+      }
+    }
+  }
+}
+
 void Tracker::PredictTracks(double t) {
   for (Track& track : tracks_) {
-    track.filter.Predict(t - track.time, config_.process_noise);
+    const double q_along = config_.process_noise_along > 0.0 ? config_.process_noise_along : config_.process_noise;
+    track.filter.Predict(t - track.time, q_along, config_.process_noise);
     track.time = t;
   }
 }
@@ -40,8 +66,10 @@ void Tracker::EndLeavingTracks(double t, std::vector<ArrivalPrediction>* out) {
     } else if (track.confirmed && track.filter.velocity().x() > 0.0) {
       out->push_back(Predict(track, t));
       ++counters_.emitted;
+      ended_.push_back({track.id(), track.TruthIds()});
     } else {
       ++counters_.left_unconfirmed;
+      ended_.push_back({track.id(), track.TruthIds()});
     }
   }
   tracks_ = std::move(staying);
@@ -123,6 +151,7 @@ void Tracker::UpdateTracks(const std::vector<Measurement>& in_area, const std::v
     } else if (++track.misses >= config_.max_missed) {
       ++counters_.dropped;
       if (track.confirmed) ++counters_.dropped_confirmed;
+      ended_.push_back({track.id(), track.TruthIds()});
       continue;
     }
     kept.push_back(std::move(track));
@@ -156,7 +185,8 @@ void Tracker::SaveState(StateWriter* w) const {
   w->Section("tracker");
   w->Vector(tracks_, [](StateWriter& o, const Track& t) { t.SaveState(&o); });
   const TrackerCounters& c = counters_;
-  for (long long v : {c.started, c.confirmed, c.emitted, c.dropped, c.dropped_confirmed, c.left_unconfirmed}) {
+  for (long long v :
+       {c.started, c.confirmed, c.emitted, c.dropped, c.dropped_confirmed, c.left_unconfirmed, c.gate_misses}) {
     w->Pod<int64_t>(v);
   }
   w->Pod(next_track_id_);
@@ -165,7 +195,7 @@ void Tracker::SaveState(StateWriter* w) const {
 
 EngineError Tracker::LoadState(StateReader* r) {
   std::vector<Track> tracks;
-  int64_t v[6] = {};
+  int64_t v[7] = {};
   uint64_t next_id = 0;
   double last_frame = 0.0;
   if (!r->Section("tracker")) return r->error();
@@ -181,7 +211,7 @@ EngineError Tracker::LoadState(StateReader* r) {
   }
   if (!r->Pod(&next_id) || !r->Pod(&last_frame)) return r->error();
   tracks_ = std::move(tracks);
-  counters_ = TrackerCounters{v[0], v[1], v[2], v[3], v[4], v[5]};
+  counters_ = TrackerCounters{v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
   next_track_id_ = next_id;
   last_frame_time_ = last_frame;
   return EngineError::Ok();

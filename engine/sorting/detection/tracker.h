@@ -54,6 +54,16 @@ struct TrackerCounters {
   long long dropped_confirmed = 0; // the confirmed among them: particles lost from view
   long long left_unconfirmed = 0;  // tracks that left the area unconfirmed (or, confirmed,
                                    // with v_x <= 0): no prediction
+  long long gate_misses = 0;       // frames in which a confirmed track got no measurement
+                                   // although one of its particle (its majority truth id,
+                                   // evaluation only) was in the frame
+};
+
+// A track that ended (emitted, dropped or left unconfirmed), for evaluation: which
+// particles its measurements came from (shadow_predictions.h counts fragments and mixes).
+struct EndedTrack {
+  uint64_t track_id = 0;
+  std::vector<uint32_t> truth_ids;  // first-seen order; more than one = association error
 };
 
 class Tracker {
@@ -66,9 +76,17 @@ class Tracker {
   void Frame(double t, const std::vector<Measurement>& in_area, std::vector<ArrivalPrediction>* out);
 
   const TrackerConfig& config() const { return config_; }
+  // A new config for the tracks alive now (the run's arrangement moved x_A and the prior
+  // at the end of its warm-up): particles in the camera area keep their tracks instead of
+  // starting new ones too close to x_detect to be confirmed.
+  // REQUIRES: ValidateTrackerConfig(config).ok().
+  void Reconfigure(const TrackerConfig& config);
   const TrackerCounters& counters() const { return counters_; }
   // Tracks alive now (tentative and confirmed), in the order they started.
   const std::vector<Track>& tracks() const { return tracks_; }
+  // The tracks that ended since the last call (evaluation only; not part of the state:
+  // the caller drains it after every Frame).
+  std::vector<EndedTrack> TakeEndedTracks();
 
   // Checkpoints (docs/checkpoints.md): the tracks, counters and frame clock; the config is
   // the constructor's. LoadState into a tracker built from the same config.
@@ -81,6 +99,7 @@ class Tracker {
   std::vector<int> Associate(const std::vector<Measurement>& in_area) const;  // by track
   Eigen::MatrixXd AssociationCost(const std::vector<int>& rows, const std::vector<int>& cols,
                                   const std::vector<Measurement>& in_area) const;
+  void CountGateMisses(const std::vector<Measurement>& in_area, const std::vector<int>& measurement_of_track);
   void UpdateTracks(const std::vector<Measurement>& in_area, const std::vector<int>& measurement_of_track);
   void StartTracks(double t, const std::vector<Measurement>& in_area, const std::vector<int>& measurement_of_track);
   ArrivalPrediction Predict(const Track& track, double t) const;
@@ -88,6 +107,7 @@ class Tracker {
   TrackerConfig config_;
   std::vector<Track> tracks_;
   TrackerCounters counters_;
+  std::vector<EndedTrack> ended_;
   uint64_t next_track_id_ = 1;
   double last_frame_time_;
 };

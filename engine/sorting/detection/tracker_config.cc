@@ -39,6 +39,9 @@ EngineError ValidateTrackerConfig(const TrackerConfig& c) {
                                 " m");
   }
   if (!(c.process_noise > 0.0)) return EngineError::Invalid("sorting.tracking.process_noise: must be > 0");
+  if (!(c.process_noise_along >= 0.0)) {
+    return EngineError::Invalid("sorting.tracking.process_noise_along: must be >= 0 (0 = process_noise)");
+  }
   if (!(c.prior_velocity_sigma > 0.0)) {
     return EngineError::Invalid("sorting.tracking.prior_velocity_sigma: must be > 0");
   }

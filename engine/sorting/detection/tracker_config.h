@@ -57,6 +57,10 @@ struct TrackerConfig {
   // Filter.
   double measurement_sigma = kMeasurementSigmaFloor;  // m, >= kMeasurementSigmaFloor
   double process_noise = 0.01;                        // m^2/s^3, > 0: q
+  // m^2/s^3, >= 0: q along the belt (x) when it differs; 0 = process_noise. The sorting
+  // run sets it (sorting_setup.cc TrackerConfigFor): particles still slipping on the belt
+  // accelerate along it, not across it.
+  double process_noise_along = 0.0;
   TrackStart start = TrackStart::kVelocityPrior;
   double prior_vx = 1.2;                              // m/s: v̄
   double prior_velocity_sigma = 0.5;                  // m/s, > 0, in each component

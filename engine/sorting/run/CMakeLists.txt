@@ -5,9 +5,11 @@ add_library(sorter_sorting_run STATIC
   sorting_shapes.cc
   sorting_setup.cc
   container_capture.cc
+  container_walls.cc
   flight_recheck.cc
   jet_drag_forcing.cc
   feed_occupancy.cc
+  shadow_predictions.cc
   sorting_run.cc)
 target_include_directories(sorter_sorting_run PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_sorting_run PUBLIC sorter_dem_transport sorter_fluid sorter_sorting_valves

@@ -28,6 +28,7 @@
 #include "engine/fluid/single_nozzle_field.h"
 #include "engine/geometry/aabb.h"
 #include "engine/geometry/sorter_scene_geometry.h"
+#include "engine/sorting/run/container_model.h"
 #include "engine/sorting/valves/valve_bank_config.h"
 
 namespace sorter::engine::sorting {
@@ -74,7 +75,11 @@ struct DetectionSettings {
   double mean_particle_velocity = 0.0;
   double position_noise = 0.0;       // m, std of the measured centroid (0 = perfect, seed)
   double misclassification = 0.0;    // probability a particle is seen as the other class
-  double tracking_measurement_sigma = 0.5e-3;  // m, the tracker's assumed measurement noise
+  // m, the tracker's assumed measurement noise (raised to position_noise when that is
+  // larger). Default: the floor kMeasurementSigmaFloor, one camera pixel, so that with
+  // perfect detection the filter trusts the centroids it is given; 0.5 mm (the default
+  // before issue 18) made it average over the particles' acceleration on the belt.
+  double tracking_measurement_sigma = 1e-4;
   int max_nozzles = 3;               // nozzles per particle, 1..3
 };
 
@@ -82,6 +87,9 @@ struct ValveSettings {
   ValveMode mode = ValveMode::kInstantaneous;
   double open_lag = 5e-3;            // s, L_open (lagged)
   double close_lag = 5e-3;           // s, L_close (lagged)
+  // Lagged only: a window too close to the previous one is narrowed or blocked (PHYSICS.md
+  // §5, default) or merged into it (option); valve_bank.h.
+  LaggedOverlap lagged_overlap = LaggedOverlap::kNarrow;
   // The nozzles under the feed stay open for the whole run (seed §6.1 "permanently open
   // nozzle"): no detection, no commands.
   bool permanently_open = false;
@@ -98,7 +106,8 @@ struct SortingRunConfig {
 
   TwinJetConfig jet;                 // the single nozzle's analytic field (and the 2D model's jet)
   // A gridded single-nozzle field (imported CFD) instead of the analytic one in 3D; null =
-  // analytic. The 2D adjustment model keeps the analytic jet either way.
+  // analytic. The 2D adjustment model flies its y = 0 slice, so that the arrangement is
+  // optimised for the jet that fires (twin_jet.h JetSlice2D).
   std::shared_ptr<const fluid::SingleNozzleField> field;
   int nozzle_count = 32;
   double nozzle_pitch = 5e-3;        // m
@@ -108,7 +117,15 @@ struct SortingRunConfig {
 
   ArrangementSource arrangement_source = ArrangementSource::kExplicit;
   SortingArrangement arrangement;    // explicit, or the initial one the optimiser moves
+  // Capture planes at the openings (default) or boxes of DEM walls (container_capture.h;
+  // walled needs arrangement_source kExplicit).
+  ContainerModel containers = ContainerModel::kCapturePlanes;
   AdjustmentStudyConfig adjustment;  // optimiser settings (materials/velocities are filled by the run)
+  // How the optimiser's representative particles are made from the reject material's clump
+  // library (PHYSICS.md §6): the envelope (default, the seed's) takes 6 masses over the
+  // templates' mass range, each with the smallest and the largest drag area of any template;
+  // physical takes each template's mass with its own smallest and largest drag area.
+  RepresentativePairing representative_pairing = RepresentativePairing::kEnvelope;
 
   SortingModelKind model = SortingModelKind::kTracking;
   DetectionSettings detection;
@@ -128,6 +145,9 @@ struct SortingRunConfig {
   // Particles flown again alone at dt and dt/2 for the error budget (flight_recheck.h),
   // drawn from those that left the belt after the warm-up; 0 = no recheck.
   int recheck_sample = 32;
+  // Evaluate line scan, tracking and ICV on the same particles whichever model fires
+  // (shadow_predictions.h): builds the tracker and the line crossings for all three.
+  bool shadow_predictions = true;
 };
 
 // One commanded nozzle window (the nozzle log).
@@ -151,6 +171,45 @@ struct ParticleFateRow {
   double time = 0.0;                 // s, when the fate was decided (end of run for in_flight)
   double mass = 0.0;                 // kg
   double edge_velocity = 0.0;        // m/s, v_x when it left the belt (NaN if it did not)
+};
+
+// One prediction of one model for one detected particle (shadow_predictions.h), after the
+// warm-up: where and when the model said the particle reaches x_A, and where and when its
+// centroid really crossed x = x_A.
+struct PredictionRow {
+  uint32_t particle = 0;
+  std::string material;
+  std::string model;                 // SortingModelName
+  bool fired = false;                // the run's model (its predictions command the valves)
+  uint64_t track_id = 0;             // tracking: the track; else 0
+  double detect_time = 0.0;          // s, when the prediction was made
+  double predicted_time = 0.0;       // s, t_A
+  double predicted_y = 0.0;          // m, y_A
+  double true_time = 0.0;            // s, centroid crossing x_A; NaN = never (in the run)
+  double true_y = 0.0;               // m, at that crossing; NaN = never
+  double time_error = 0.0;           // s, predicted - true; NaN without truth
+  double y_error = 0.0;              // m, predicted - true; NaN without truth
+};
+
+// Per model: the prediction errors over its rows with a truth, and (tracking row only,
+// 0 elsewhere) the tracker's diagnostics over the tracks that ended after the warm-up and
+// the particles the camera saw after it.
+struct PredictionSummaryRow {
+  std::string model;
+  long long predictions = 0;         // rows
+  long long with_truth = 0;          // rows whose particle crossed x_A
+  long long particles = 0;           // distinct particles predicted
+  double mean_abs_time_error_ms = 0.0, rms_time_error_ms = 0.0, p95_abs_time_error_ms = 0.0;
+  double mean_abs_y_error_mm = 0.0, rms_y_error_mm = 0.0, p95_abs_y_error_mm = 0.0;
+  double y_error_over_half_pitch_share = 0.0;  // |y error| > nozzle_pitch / 2
+  long long camera_particles = 0;    // particles seen in camera frames
+  long long tracks_started = 0;
+  double tracks_per_particle_mean = 0.0;  // over camera_particles
+  long long tracks_per_particle_max = 0;
+  long long fragmented_particles = 0;  // in more than one track
+  long long gate_misses = 0;         // TrackerCounters::gate_misses
+  long long association_errors = 0;  // tracks holding measurements of more than one particle
+  long long never_tracked = 0;       // camera particles that crossed x_A without a tracking prediction
 };
 
 struct RateRow {
@@ -222,6 +281,8 @@ struct SortingRunResult {
   std::vector<RateSampleRow> rate_series;
   std::vector<NozzleLogRow> nozzle_log;
   std::vector<ParticleFateRow> fates;
+  std::vector<PredictionRow> predictions;            // empty unless shadow_predictions
+  std::vector<PredictionSummaryRow> prediction_summary;  // line scan, tracking, ICV
   AdjustmentRow adjustment_row;           // the optimiser's row when optimised
   SortingErrorBudget error_budget;
   int threads = 1;

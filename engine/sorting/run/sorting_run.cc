@@ -28,6 +28,7 @@
 #include "engine/sorting/rates/sorting_rates.h"
 #include "engine/sorting/run/container_capture.h"
 #include "engine/sorting/run/jet_drag_forcing.h"
+#include "engine/sorting/run/shadow_predictions.h"
 #include "engine/sorting/run/sorting_setup.h"
 #include "engine/sorting/run/sorting_shapes.h"
 #include "engine/sorting/valves/valve_bank.h"
@@ -48,6 +49,7 @@ struct ParticleInfo {
   bool classified_reject = false;
   bool detected = false;
   bool predicted = false;       // a prediction was made (line crossing or track end)
+  bool line_seen = false;       // its centroid crossed the detection line (line scan, ICV)
   int commands = 0;
   bool has_fate = false;
   double edge_velocity = kNaN;
@@ -73,7 +75,7 @@ struct ParticleInfo {
 
 constexpr const char* kSortingStateKind = "sorting-run";
 // Bumped when the layout changes; a state of another layout is refused.
-constexpr uint32_t kSortingStateVersion = 1;
+constexpr uint32_t kSortingStateVersion = 2;  // 2: shadow predictions
 
 void SaveArrangement(StateWriter* w, const SortingArrangement& a) {
   for (double v : {a.nozzle.x, a.nozzle.z, a.nozzle.jet_angle_deg, a.reject.x, a.reject.z, a.reject.opening_angle_deg,
@@ -162,6 +164,7 @@ uint64_t ConfigFingerprint(const SortingRunConfig& c, const SortingShapes& shape
   for (double v : {c.nozzle_pitch, c.air_density, c.air_viscosity}) w.Pod(v);
   w.Pod<int32_t>(static_cast<int32_t>(c.drag_area));
   w.Pod<int32_t>(static_cast<int32_t>(c.arrangement_source));
+  w.Pod<int32_t>(static_cast<int32_t>(c.containers));
   SaveArrangement(&w, c.arrangement);
   w.Pod<int32_t>(static_cast<int32_t>(c.model));
   const DetectionSettings& d = c.detection;
@@ -173,11 +176,13 @@ uint64_t ConfigFingerprint(const SortingRunConfig& c, const SortingShapes& shape
   w.Pod<int32_t>(static_cast<int32_t>(c.valves.mode));
   w.Pod(c.valves.open_lag);
   w.Pod(c.valves.close_lag);
+  w.Pod<int32_t>(static_cast<int32_t>(c.valves.lagged_overlap));
   w.Bool(c.valves.permanently_open);
   for (double v : {c.duration, c.warmup, c.rate_sample_interval, c.target_interval_width}) w.Pod(v);
   w.Pod(c.seed);
   w.Bool(c.prune_unused_subsystems);
   w.Pod<int32_t>(c.recheck_sample);
+  w.Bool(c.shadow_predictions);
   return StateChecksum(w.Finish());
 }
 
@@ -209,7 +214,8 @@ class SortingRunner {
         model_(model),
         world_(model, c.threads),
         drag_(shapes, fluid::AirProperties{c.air_density, c.air_viscosity}, c.drag_area),
-        rng_(c.seed ^ 0x50a7'1e55'eedULL) {
+        rng_(c.seed ^ 0x50a7'1e55'eedULL),
+        shadow_rng_(c.seed ^ 0x5ad0'3b1e'd1c7ULL) {
     if (c.mass_flow > 0.0) {
       inlet_ = std::make_unique<dem::FeedInlet>(model, dem::FeedInletConfig{c.feed_box, c.mass_flow, shapes.components,
                                                                             c.seed, 20});
@@ -240,12 +246,16 @@ class SortingRunner {
   EngineError Optimise(SortingRunResult* out);
   void NoteNewParticles();
   void Sense(double t_prev, double t);
+  void SenseCamera(double t_prev, double t);
+  void SenseLine(double t_prev, double t);
+  void Shadow(SortingModelKind model, const ArrivalPrediction& p);
   void Actuate(const ArrivalPrediction& p, double now);
-  void DecideFates(double t);
+  void DecideFates(double t_prev, double t);
+  void NoteWarmupEnd();
   void RecordFate(uint32_t id, Fate fate, double t);
   void SampleRates(double t, SortingRunResult* out);
   EngineError Snapshot(dem::SnapshotSink* sink);
-  Measurement Measure(size_t c, uint32_t id);
+  Measurement Measure(size_t c, uint32_t id, std::mt19937_64* rng);
   std::string ProgressDetail(double t) const;
   void Finish(double wall_seconds, SortingRunResult* out);
   EngineError Recheck(SortingRunResult* out);
@@ -257,6 +267,9 @@ class SortingRunner {
   JetDragForcing drag_;
   std::unique_ptr<dem::FeedInlet> inlet_;
   std::mt19937_64 rng_;
+  // The noise of the models that do not fire (shadow predictions) draws from its own
+  // generator, so that the firing model's results do not depend on the shadows.
+  std::mt19937_64 shadow_rng_;
 
   SortingArrangement arrangement_;
   bool optimised_ = false;
@@ -273,6 +286,8 @@ class SortingRunner {
   std::optional<IcvPredictor> icv_;
   std::unique_ptr<Tracker> tracker_;
   DetectionNoise noise_;
+  std::unique_ptr<ShadowPredictions> shadow_;  // null unless c.shadow_predictions
+  long long gate_misses_at_warmup_ = 0, tracks_started_at_warmup_ = 0;
   double line_scan_velocity_ = 0.0;
   double measured_velocity_ = 0.0;
 
@@ -318,27 +333,34 @@ EngineError SortingRunner::Arrange(const SortingArrangement& a) {
   bar_config_ = bar;
   if (bar_) BuildJets();  // the arrangement moved the bar after the jets were needed
   const double half_bar = 0.5 * c_.nozzle_count * c_.nozzle_pitch;
-  capture_ = std::make_unique<ContainerCapture>(
-      ContainerCaptureConfig{a.reject, a.accept, a.accept_x, bar.y_centre - half_bar, bar.y_centre + half_bar});
+  capture_ = std::make_unique<ContainerCapture>(ContainerCaptureConfigOf(c_, a));
   layout_ = NozzleBarLayout{c_.nozzle_count, c_.nozzle_pitch, bar.y_centre - half_bar};
   const double v_line = line_scan_velocity_ > 0.0 ? line_scan_velocity_ : c_.geometry.belt_velocity;
   line_scan_.reset();
   icv_.reset();
-  tracker_.reset();
-  switch (c_.model) {
-    case SortingModelKind::kLineScan:
-      line_scan_ = LineScanPredictor{c_.detection.detect_x, a.activation_x, v_line};
-      if (EngineError e = ValidateLineScanPredictor(*line_scan_); !e.ok()) return e;
-      break;
-    case SortingModelKind::kIdealConstantVelocity:
-      icv_ = IcvPredictor{c_.detection.detect_x, a.activation_x};
-      if (EngineError e = ValidateIcvPredictor(*icv_); !e.ok()) return e;
-      break;
-    case SortingModelKind::kTracking: {
-      TrackerConfig t = TrackerConfigFor(c_, a.activation_x, v_line);
-      if (EngineError e = ValidateTrackerConfig(t); !e.ok()) return e;
+  // The firing model's predictor, and with shadow predictions the other two as well.
+  const bool all = c_.shadow_predictions;
+  if (all || c_.model == SortingModelKind::kLineScan) {
+    line_scan_ = LineScanPredictor{c_.detection.detect_x, a.activation_x, v_line};
+    if (EngineError e = ValidateLineScanPredictor(*line_scan_); !e.ok()) return e;
+  }
+  if (all || c_.model == SortingModelKind::kIdealConstantVelocity) {
+    icv_ = IcvPredictor{c_.detection.detect_x, a.activation_x};
+    if (EngineError e = ValidateIcvPredictor(*icv_); !e.ok()) return e;
+  }
+  if (all || c_.model == SortingModelKind::kTracking) {
+    TrackerConfig t = TrackerConfigFor(c_, a.activation_x, v_line);
+    const EngineError e = ValidateTrackerConfig(t);
+    // A camera the firing model does not use may be unfit for tracking (the scenario checks
+    // the frame rate only for the tracking model): then there is no tracking shadow.
+    if (!e.ok() && c_.model == SortingModelKind::kTracking) return e;
+    if (!e.ok()) {
+      tracker_.reset();
+    } else if (tracker_) {
+      // Re-arranged at the end of the warm-up: the tracks in the camera area go on.
+      tracker_->Reconfigure(t);
+    } else {
       tracker_ = std::make_unique<Tracker>(t);
-      break;
     }
   }
   return EngineError::Ok();
@@ -379,7 +401,7 @@ void SortingRunner::NoteNewParticles() {
   }
 }
 
-Measurement SortingRunner::Measure(size_t c, uint32_t id) {
+Measurement SortingRunner::Measure(size_t c, uint32_t id, std::mt19937_64* rng) {
   const dem::DemState& s = world_.state();
   const dem::ClumpShape& shape = shapes_.shapes[s.shape[c]];
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -389,7 +411,7 @@ Measurement SortingRunner::Measure(size_t c, uint32_t id) {
     hi = std::max(hi, y + shape.radii[k]);
   }
   Measurement m{id, s.position[c].x(), s.position[c].y(), hi - lo, info_[id].classified_reject};
-  if (noise_.position_sigma > 0.0) ApplyNoise(noise_, &m, &rng_);
+  if (noise_.position_sigma > 0.0) ApplyNoise(noise_, &m, rng);
   return m;
 }
 
@@ -397,39 +419,67 @@ Measurement SortingRunner::Measure(size_t c, uint32_t id) {
 // during a step (time interpolated linearly inside the step); the camera of the tracking
 // model takes frames of the whole area.
 void SortingRunner::Sense(double t_prev, double t) {
+  if (tracker_) SenseCamera(t_prev, t);
+  if (line_scan_ || icv_) SenseLine(t_prev, t);
+}
+
+void SortingRunner::Shadow(SortingModelKind model, const ArrivalPrediction& p) {
+  if (!shadow_ || !counting_ || p.particle >= info_.size() || info_[p.particle].shape < 0) return;
+  const int material = shapes_.material_of_shape[info_[p.particle].shape];
+  shadow_->Record(model, model == c_.model, p, c_.materials[material].name);
+}
+
+void SortingRunner::SenseCamera(double t_prev, double t) {
   const dem::DemState& s = world_.state();
   const double xd = c_.detection.detect_x;
-  if (tracker_) {
-    const double period = 1.0 / c_.detection.frame_rate;
-    // A frame at every multiple of the period that falls inside this step.
-    const long long frame = static_cast<long long>(std::floor(t / period));
-    if (static_cast<double>(frame) * period <= t_prev) return;
-    std::vector<Measurement> seen;
-    const double x_lo = xd - c_.detection.camera_length;
-    for (size_t c = 0; c < s.size(); ++c) {
-      const Eigen::Vector3d& p = s.position[c];
-      if (p.x() < x_lo || p.x() > xd || p.z() > 0.05) continue;
-      seen.push_back(Measure(c, s.id[c]));
-      info_[s.id[c]].detected = true;
-    }
-    std::vector<ArrivalPrediction> predictions;
-    tracker_->Frame(t, seen, &predictions);
-    for (const ArrivalPrediction& p : predictions) Actuate(p, t);
-    return;
+  const bool fires = c_.model == SortingModelKind::kTracking;
+  const double period = 1.0 / c_.detection.frame_rate;
+  // A frame at every multiple of the period that falls inside this step.
+  const long long frame = static_cast<long long>(std::floor(t / period));
+  if (static_cast<double>(frame) * period <= t_prev) return;
+  std::vector<Measurement> seen;
+  const double x_lo = xd - c_.detection.camera_length;
+  for (size_t c = 0; c < s.size(); ++c) {
+    const Eigen::Vector3d& p = s.position[c];
+    if (p.x() < x_lo || p.x() > xd || p.z() > 0.05) continue;
+    seen.push_back(Measure(c, s.id[c], fires ? &rng_ : &shadow_rng_));
+    if (fires) info_[s.id[c]].detected = true;
+    if (shadow_ && counting_) shadow_->NoteCameraParticle(s.id[c]);
   }
+  std::vector<ArrivalPrediction> predictions;
+  tracker_->Frame(t, seen, &predictions);
+  const std::vector<EndedTrack> ended = tracker_->TakeEndedTracks();
+  if (shadow_ && counting_) shadow_->NoteEndedTracks(ended);
+  for (const ArrivalPrediction& p : predictions) {
+    Shadow(SortingModelKind::kTracking, p);
+    if (fires) Actuate(p, t);
+  }
+}
+
+void SortingRunner::SenseLine(double t_prev, double t) {
+  const dem::DemState& s = world_.state();
+  const double xd = c_.detection.detect_x;
+  const bool fires = c_.model != SortingModelKind::kTracking;
   for (size_t c = 0; c < s.size(); ++c) {
     const uint32_t id = s.id[c];
     ParticleInfo& info = info_[id];
     const double x0 = info.previous.x(), x1 = s.position[c].x();
-    if (info.predicted || !(x0 < xd && x1 >= xd)) continue;
+    if (info.line_seen || !(x0 < xd && x1 >= xd)) continue;
     const double f = (xd - x0) / (x1 - x0);
     const double t_cross = t_prev + f * (t - t_prev);
-    info.detected = info.predicted = true;
-    const Measurement m = Measure(c, id);
+    info.line_seen = true;
+    if (fires) info.detected = info.predicted = true;
+    const Measurement m = Measure(c, id, fires ? &rng_ : &shadow_rng_);
     if (line_scan_) {
-      Actuate(line_scan_->Predict(t_cross, m), t);
-    } else if (icv_) {
-      if (auto p = icv_->Predict(t_cross, m, s.velocity[c].x(), s.velocity[c].y())) Actuate(*p, t);
+      const ArrivalPrediction p = line_scan_->Predict(t_cross, m);
+      Shadow(SortingModelKind::kLineScan, p);
+      if (c_.model == SortingModelKind::kLineScan) Actuate(p, t);
+    }
+    if (icv_) {
+      if (auto p = icv_->Predict(t_cross, m, s.velocity[c].x(), s.velocity[c].y())) {
+        Shadow(SortingModelKind::kIdealConstantVelocity, *p);
+        if (c_.model == SortingModelKind::kIdealConstantVelocity) Actuate(*p, t);
+      }
     }
   }
 }
@@ -474,7 +524,14 @@ void SortingRunner::RecordFate(uint32_t id, Fate fate, double t) {
   fate_rows_.push_back(std::move(row));
 }
 
-void SortingRunner::DecideFates(double t) {
+// The tracker's diagnostics count from here (shadow_predictions.h).
+void SortingRunner::NoteWarmupEnd() {
+  if (!tracker_) return;
+  gate_misses_at_warmup_ = tracker_->counters().gate_misses;
+  tracks_started_at_warmup_ = tracker_->counters().started;
+}
+
+void SortingRunner::DecideFates(double t_prev, double t) {
   const dem::DemState& s = world_.state();
   captured_.clear();
   for (size_t c = 0; c < s.size(); ++c) {
@@ -488,6 +545,11 @@ void SortingRunner::DecideFates(double t) {
         warmup_velocity_sum_[m] += s.velocity[c].x();
         warmup_velocity_count_[m] += 1.0;
       }
+    }
+    const double xa = arrangement_.activation_x;
+    if (shadow_ && counting_ && info.previous.x() < xa && p.x() >= xa) {
+      const double f = (xa - info.previous.x()) / (p.x() - info.previous.x());
+      shadow_->NoteArrival(id, t_prev + f * (t - t_prev), info.previous.y() + f * (p.y() - info.previous.y()));
     }
     if (counting_ && c_.recheck_sample > 0 && !info.cleared_edge && p.x() > bounding_radius_[info.shape]) {
       info.cleared_edge = true;
@@ -588,6 +650,7 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
   drag_.SetValves(&valves_, c_.valves.permanently_open);
   noise_.position_sigma = c_.detection.position_noise;
   noise_.misclassification_rate = 0.0;  // per particle, NoteNewParticles
+  if (c_.shadow_predictions) shadow_ = std::make_unique<ShadowPredictions>();
   warmup_velocity_sum_.assign(c_.materials.size(), 0.0);
   warmup_velocity_count_.assign(c_.materials.size(), 0.0);
   const double dt = c_.dem.time_step;
@@ -619,6 +682,7 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
   if (warmup_steps == 0 && resume == nullptr) {
     if (EngineError e = Optimise(out); !e.ok()) return e;
     counting_ = true;
+    NoteWarmupEnd();
   }
   // A run that writes snapshots takes no checkpoints: the sink's state is not in them.
   const bool can_checkpoint = snapshots == nullptr;
@@ -631,11 +695,12 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
     const double t = world_.state().time;
     NoteNewParticles();
     if (!c_.valves.permanently_open) Sense(t_prev, t);
-    DecideFates(t);
+    DecideFates(t_prev, t);
     if (k == warmup_steps) {
       if (EngineError e = Optimise(out); !e.ok()) return e;
       counting_ = true;
       commands_before_warmup_ = valves_.counters().activations;
+      NoteWarmupEnd();
     }
     if (k % forget_every == 0) valves_.Forget(t - 0.02);
     if (counting_ && (k - warmup_steps) % sample_every == 0) {
@@ -712,6 +777,11 @@ std::string SortingRunner::SaveState(long long step, long long step_count, const
   valves_.SaveState(&w);
   w.Bool(tracker_ != nullptr);
   if (tracker_) tracker_->SaveState(&w);
+  w.Rng(shadow_rng_);
+  w.Pod<int64_t>(gate_misses_at_warmup_);
+  w.Pod<int64_t>(tracks_started_at_warmup_);
+  w.Bool(shadow_ != nullptr);
+  if (shadow_) shadow_->SaveState(&w);
 
   w.Section("sorting_run.particles");
   w.Vector(info_, [](StateWriter& o, const ParticleInfo& p) {
@@ -720,6 +790,7 @@ std::string SortingRunner::SaveState(long long step, long long step_count, const
     o.Bool(p.classified_reject);
     o.Bool(p.detected);
     o.Bool(p.predicted);
+    o.Bool(p.line_seen);
     o.Pod<int32_t>(p.commands);
     o.Bool(p.has_fate);
     o.Pod(p.edge_velocity);
@@ -827,6 +898,19 @@ EngineError SortingRunner::LoadState(const std::string& bytes, long long step_co
   if (tracker_) {
     if (EngineError e = tracker_->LoadState(&r); !e.ok()) return e;
   }
+  int64_t gate_misses_at_warmup = 0, tracks_started_at_warmup = 0;
+  bool has_shadow = false;
+  if (!r.Rng(&shadow_rng_) || !r.Pod(&gate_misses_at_warmup) || !r.Pod(&tracks_started_at_warmup) ||
+      !r.Bool(&has_shadow)) {
+    return r.error();
+  }
+  gate_misses_at_warmup_ = gate_misses_at_warmup;
+  tracks_started_at_warmup_ = tracks_started_at_warmup;
+  if (has_shadow != (shadow_ != nullptr)) {
+    r.Fail("the state's shadow predictions do not match the config's shadow_predictions");
+    return r.error();
+  }
+  if (shadow_ && !shadow_->LoadState(&r)) return r.error();
 
   const int shape_count = static_cast<int>(shapes_.shapes.size());
   if (!r.Section("sorting_run.particles") ||
@@ -835,7 +919,7 @@ EngineError SortingRunner::LoadState(const std::string& bytes, long long step_co
           [shape_count](StateReader& in, ParticleInfo* p) {
             int32_t shape = 0, commands = 0, fate = 0;
             if (!in.Pod(&shape) || !in.Bool(&p->reject) || !in.Bool(&p->classified_reject) || !in.Bool(&p->detected) ||
-                !in.Bool(&p->predicted) || !in.Pod(&commands) || !in.Bool(&p->has_fate) ||
+                !in.Bool(&p->predicted) || !in.Bool(&p->line_seen) || !in.Pod(&commands) || !in.Bool(&p->has_fate) ||
                 !in.Pod(&p->edge_velocity) || !in.Pod(&fate) || !in.Bool(&p->cleared_edge) || !in.Dense(&p->previous)) {
               return false;
             }
@@ -1004,6 +1088,18 @@ void SortingRunner::Finish(double wall_seconds, SortingRunResult* out) {
   if (tracker_) {
     m.tracks_started = tracker_->counters().started;
     m.tracks_dropped = tracker_->counters().dropped;
+  }
+  if (shadow_) {
+    long long gate_misses = 0, tracks_started = 0;
+    if (tracker_) {
+      // Tracks still alive at the end count as ended here.
+      std::vector<EndedTrack> alive;
+      for (const Track& k : tracker_->tracks()) alive.push_back({k.id(), k.TruthIds()});
+      if (counting_) shadow_->NoteEndedTracks(alive);
+      gate_misses = tracker_->counters().gate_misses - gate_misses_at_warmup_;
+      tracks_started = tracker_->counters().started - tracks_started_at_warmup_;
+    }
+    shadow_->Finish(0.5 * c_.nozzle_pitch, gate_misses, tracks_started, &out->predictions, &out->prediction_summary);
   }
   m.simulated_time = t;
   const dem::StepProfile& prof = world_.profile();

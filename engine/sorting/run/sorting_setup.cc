@@ -8,6 +8,7 @@
 
 #include "engine/adjust/adjustment_study.h"
 #include "engine/adjust/sorter_geometry_2d.h"
+#include "engine/sorting/run/container_walls.h"
 #include "engine/fluid/analytic_twin_jet_field.h"
 #include "engine/fluid/drag_law.h"
 #include "engine/core/format.h"
@@ -31,7 +32,11 @@ Quad BeltQuad(const SortingRunConfig& c) {
 }  // namespace
 
 void EffectiveDragAreas(const SortingRunConfig& c, const ShapeData& d, double* lo, double* hi) {
-  const double u = TwinJet(c.jet).SliceSpeed(c.adjustment.target_outlet_distance, 0.0);
+  // Re at the target outlet distance on the axis of the jet that fires (an imported grid
+  // that does not reach there falls back to the analytic jet's speed).
+  const double grid_u = JetSlice2D(TwinJet(c.jet), JetPose::FromAngle(0.0, 0.0, 0.0), c.field)
+                            .AxisSpeed(c.adjustment.target_outlet_distance);
+  const double u = grid_u > 0.0 ? grid_u : TwinJet(c.jet).SliceSpeed(c.adjustment.target_outlet_distance, 0.0);
   const double re = c.air_density * d.equivalent_diameter() * u / c.air_viscosity;
   const double equivalent = 0.25 * std::numbers::pi * d.equivalent_diameter() * d.equivalent_diameter();
   *lo = std::numeric_limits<double>::infinity();
@@ -117,6 +122,13 @@ EngineError ValidateSortingRun(const SortingRunConfig& c) {
                                          p.template_index, n - 1));
     }
   }
+  if (c.containers != ContainerModel::kCapturePlanes && c.containers != ContainerModel::kWalled) {
+    return EngineError::Invalid("sorting.containers: unknown value; allowed: capture_planes, walled");
+  }
+  if (c.containers == ContainerModel::kWalled && c.arrangement_source != ArrangementSource::kExplicit) {
+    return EngineError::Invalid("sorting.containers: walled containers need an explicit arrangement (their walls are "
+                                "built with the DEM world, before the warm-up that the adaptive arrangement waits for)");
+  }
   if (!(c.duration > 0.0) || !Finite(c.duration)) return EngineError::Invalid("sorting.duration: must be > 0 s");
   if (!(c.warmup >= 0.0 && c.warmup < c.duration)) {
     return EngineError::Invalid("sorting.warmup: must be in [0, duration)");
@@ -167,6 +179,17 @@ EngineError BuildSortingModel(const SortingRunConfig& c, const SortingShapes& sh
   if (geometry::Status s = geometry::BuildSorterSceneGeometry(g, &m.walls); !s.ok()) {
     return EngineError::Invalid("sorter geometry: " + s.message);
   }
+  if (c.containers == ContainerModel::kWalled) {
+    int next_id = 0;
+    for (const geometry::Plate& p : m.walls.plates) next_id = std::max(next_id, p.properties.id.value + 1);
+    for (const geometry::TriangleMesh& t : m.walls.meshes) next_id = std::max(next_id, t.properties.id.value + 1);
+    AppendContainerWalls(ContainerCaptureConfigOf(c, c.arrangement), kSortingWallCode, next_id, &m.walls);
+    for (size_t k = m.walls.plates.size() - kContainerWallCount; k < m.walls.plates.size(); ++k) {
+      if (geometry::Status s = geometry::ValidatePlate(m.walls.plates[k]); !s.ok()) {
+        return EngineError::Invalid("sorting.containers: " + s.message);
+      }
+    }
+  }
   dem::ApplyDemSettings(c.dem, Eigen::Vector3d(0.0, 0.0, -c.gravity), &m);
   // Downstream far enough for any container the optimiser may place (its pivot moves at
   // most 0.3 m, GeometryBounds); down to just below the lowest container: a particle that
@@ -181,12 +204,26 @@ EngineError BuildSortingModel(const SortingRunConfig& c, const SortingShapes& sh
   return dem::DemModel::Build(std::move(m), out);
 }
 
+ContainerCaptureConfig ContainerCaptureConfigOf(const SortingRunConfig& config, const SortingArrangement& a) {
+  const double y_centre = 0.5 * config.geometry.belt_width;
+  const double half_bar = 0.5 * config.nozzle_count * config.nozzle_pitch;
+  ContainerCaptureConfig cc;
+  cc.reject = a.reject;
+  cc.accept = a.accept;
+  cc.accept_x = a.accept_x;
+  cc.y_min = y_centre - half_bar;
+  cc.y_max = y_centre + half_bar;
+  cc.model = config.containers;
+  return cc;
+}
+
 ValveBankConfig ValveBankConfigOf(const SortingRunConfig& config) {
   ValveBankConfig v;
   v.nozzle_count = config.nozzle_count;
   v.mode = config.valves.mode;
   v.open_lag = config.valves.open_lag;
   v.close_lag = config.valves.close_lag;
+  v.lagged_overlap = config.valves.lagged_overlap;
   return v;
 }
 
@@ -209,6 +246,16 @@ TrackerConfig TrackerConfigFor(const SortingRunConfig& c, double activation_x, d
   t.measurement_sigma = std::max(kMeasurementSigmaFloor, std::max(c.detection.tracking_measurement_sigma,
                                                                   c.detection.position_noise));
   t.prior_vx = mean_velocity;
+  // Process noise for particles on a real belt (issue 18), not the synthetic stream's
+  // constant velocities the detection default (0.01 m^2/s^3) suits: in the camera's last
+  // decimetre the particles still slip and accelerate toward the belt velocity (mean edge
+  // velocity 1.86 m/s at 1.9 m/s belt, 2.21 at 2.9), by friction about mu g ~ 5 m/s^2 along
+  // the belt. A white acceleration must cover that over a pass of T ~ 40 ms: q ~ a^2 T ~ 1.
+  // With q = 0.01 the filter averaged the velocity over the whole pass and predicted late
+  // (time error +0.66 ms mean at 1.9 m/s, +1.9 ms at 2.9). Across the belt the friction damps
+  // v_y, so q is ten times smaller there (a larger one costs y accuracy with a noisy camera).
+  t.process_noise_along = kBeltProcessNoiseAlong;
+  t.process_noise = kBeltProcessNoiseAcross;
   return t;
 }
 
@@ -221,6 +268,7 @@ EngineError OptimiseArrangement(const SortingRunConfig& c, const SortingShapes& 
   a.reject = c.arrangement.reject;
   a.accept = c.arrangement.accept;
   a.jet = c.jet;
+  a.field = c.field;
   a.threads = c.threads;
   a.materials.clear();
   int target = -1;
@@ -239,11 +287,23 @@ EngineError OptimiseArrangement(const SortingRunConfig& c, const SortingShapes& 
   // largest area). With the seed's c_D = 1 times A_perp instead, the pulses were timed for
   // a stronger push than the 3D particles feel (our shapes give c_D ~ 0.7-1.0) and the
   // heaviest fell short of the reject opening.
+  double mass_lo = std::numeric_limits<double>::infinity(), mass_hi = 0.0;
+  double area_lo = std::numeric_limits<double>::infinity(), area_hi = 0.0;
+  std::vector<RepresentativeParticle> physical;
   for (int shape : shapes.shapes_of_material[target]) {
     double lo = 0.0, hi = 0.0;
     EffectiveDragAreas(c, shapes.drag[shape], &lo, &hi);
-    spec.representatives.push_back({shapes.mass_of_shape[shape], lo, hi});
+    physical.push_back({shapes.mass_of_shape[shape], lo, hi});
+    mass_lo = std::min(mass_lo, shapes.mass_of_shape[shape]);
+    mass_hi = std::max(mass_hi, shapes.mass_of_shape[shape]);
+    area_lo = std::min(area_lo, lo);
+    area_hi = std::max(area_hi, hi);
   }
+  // The envelope: the library's extremes of mass and drag area combined (seed §5.1.1), six
+  // masses as the seed's adjustment uses.
+  spec.representatives = c.representative_pairing == RepresentativePairing::kEnvelope
+                             ? EnvelopeParticles(mass_lo, mass_hi, area_lo, area_hi, spec.mass_count)
+                             : std::move(physical);
   spec.particle_velocity_curve = {{c.geometry.belt_velocity, per_material_velocity[target]}};
   a.physics.drag_coefficient = 1.0;
   // Particles ride the belt on their flattest side: the centre of mass half the smallest
@@ -252,6 +312,9 @@ EngineError OptimiseArrangement(const SortingRunConfig& c, const SortingShapes& 
   for (int shape : shapes.shapes_of_material[target]) height += 0.5 * shapes.drag[shape].smallest_dimension();
   a.start_height = height / static_cast<double>(shapes.shapes_of_material[target].size());
   a.materials.push_back(std::move(spec));
+  // The library's particles set the stable step, not the scenario's materials the service
+  // saw: never above it.
+  a.integration.time_step = std::min(WithDefaultTimeStep(a).integration.time_step, DefaultTimeStep(a));
   AdjustmentStudyResult result;
   if (EngineError e = RunAdjustmentStudy(a, NullObserver(), &result); !e.ok()) return e;
   if (result.rows.empty()) return EngineError::Numerical("the adjustment study returned no row");

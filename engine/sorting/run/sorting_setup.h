@@ -8,6 +8,7 @@
 #include "engine/adjust/adjustment_table.h"
 #include "engine/core/engine_error.h"
 #include "engine/dem/world/dem_model.h"
+#include "engine/sorting/run/container_capture.h"
 #include "engine/sorting/detection/tracker_config.h"
 #include "engine/sorting/run/sorting_config.h"
 #include "engine/sorting/run/sorting_shapes.h"
@@ -32,10 +33,22 @@ ValveBankConfig ValveBankConfigOf(const SortingRunConfig& config);
 // cannot fire needs no air field (the worker does not even read a grid file for it).
 bool SortingRunCanFire(const SortingRunConfig& config);
 
-// Walls (belt, side walls, chute with side walls), materials, the step, and a domain that
-// holds the containers of any arrangement the optimiser may choose.
+// The containers of an arrangement: its boxes across the nozzle bar's span in y, under the
+// run's container model.
+ContainerCaptureConfig ContainerCaptureConfigOf(const SortingRunConfig& config, const SortingArrangement& a);
+
+// Walls (belt, side walls, chute with side walls; the containers of config.arrangement
+// when they are walled), materials, the step, and a domain that holds the containers of
+// any arrangement the optimiser may choose.
 EngineError BuildSortingModel(const SortingRunConfig& config, const SortingShapes& shapes, dem::DemModel* out);
 
+// The tracker's process noise in a sorting run (m^2/s^3; why: TrackerConfigFor).
+inline constexpr double kBeltProcessNoiseAlong = 1.0;
+inline constexpr double kBeltProcessNoiseAcross = 0.1;
+
+// The tracking model's config: the camera of config.detection, x_A, v̄ as the velocity
+// prior, the measurement sigma max(tracking_measurement_sigma, position_noise, floor), and
+// the belt's process noise above.
 TrackerConfig TrackerConfigFor(const SortingRunConfig& config, double activation_x, double mean_velocity);
 
 // The adjustment study at one belt velocity, each material at its measured edge velocity

@@ -16,6 +16,7 @@ EngineError ValveBank::Build(const ValveBankConfig& config, ValveBank* out) {
     bank.lead_ = config.open_lag;
     bank.close_ramp_ = config.close_lag;
     bank.gap_ = config.close_lag + config.open_lag;
+    bank.merge_ = config.lagged_overlap == LaggedOverlap::kMerge;
   }
   bank.nozzles_.resize(static_cast<size_t>(config.nozzle_count));
   bank.counters_.open_time.assign(static_cast<size_t>(config.nozzle_count), 0.0);
@@ -62,9 +63,18 @@ void ValveBank::Schedule(Nozzle& nz, ValveCommand* c) {
   const double reach = std::max(s, t_issue);
   const auto first = std::partition_point(w.begin() + static_cast<std::ptrdiff_t>(nz.head), w.end(),
                                           [reach](const ValveWindow& x) { return x.end < reach; });
-  const size_t i0 = static_cast<size_t>(first - w.begin());
+  size_t i0 = static_cast<size_t>(first - w.begin());
   size_t i1 = i0;
-  while (i1 < w.size() && w[i1].start <= e) ++i1;
+  if (merge_) {
+    while (i1 < w.size() && w[i1].start <= e) ++i1;
+  } else {
+    // Narrow/block (rule 3 only): prev is the last window that starts at or before the
+    // earliest start the valve can reach, next the first after it, overlapping or not.
+    const double earliest = std::max(s, t_issue + lead_);
+    const auto next = std::partition_point(w.begin() + static_cast<std::ptrdiff_t>(nz.head), w.end(),
+                                           [earliest](const ValveWindow& x) { return x.start <= earliest; });
+    i0 = i1 = static_cast<size_t>(next - w.begin());
+  }
 
   // Limits from rule 1 and from the neighbours' gaps (rule 3).
   double lowest_start = t_issue + lead_;

@@ -17,25 +17,36 @@
 //     close (end >= t_i). A window with end < t_i is "closed". This only narrows a
 //     command that asks for a time the valve can no longer reach; the seed's controller
 //     always commands ahead of time.
-//  2. Merge (our choice; the seed defines only cases a-d). The not-closed windows that
-//     overlap or touch the request (start <= e and s <= end) are fused with it into one
-//     window, extended down to s and up to e as far as the gap to the neighbouring windows
-//     and rule 1 allow: the valve is already open, no close/open cycle is needed. It can
-//     bridge several windows. The command is logged merged; its effective window is the
-//     request clipped to the fused window (the jet time this particle's window gets), so
-//     it is narrowed only if a neighbour's gap or rule 1 cut the extension short. A merge
-//     is never blocked.
+//  2. Merge, only in instantaneous mode and in lagged mode with lagged_overlap = kMerge
+//     (our option; the seed defines only cases a-d and PHYSICS.md §5 merges only
+//     instantaneous windows). The not-closed windows that overlap or touch the request
+//     (start <= e and s <= end) are fused with it into one window, extended down to s and
+//     up to e as far as the gap to the neighbouring windows and rule 1 allow: the valve is
+//     already open, no close/open cycle is needed. It can bridge several windows. The
+//     command is logged merged; its effective window is the request clipped to the fused
+//     window (the jet time this particle's window gets), so it is narrowed only if a
+//     neighbour's gap or rule 1 cut the extension short. A merge is never blocked.
 //  3. Otherwise a new window
 //         [max(s, prev_end + gap, t_i + lead), min(e, next_start - gap)]
-//     where prev/next are the nearest scheduled windows before/after the request (closed
-//     ones included): narrowed (case c) when shorter than requested, blocked (case d)
-//     when empty (start > end; a zero-length window is a valid, narrowed pulse).
+//     narrowed (case c) when shorter than requested, blocked (case d) when empty (start >
+//     end; a zero-length window is a valid, narrowed pulse). With merging, prev/next are
+//     the nearest scheduled windows before/after the request (closed ones included). In
+//     lagged mode with kNarrow (the default, PHYSICS.md §5) nothing merges: prev is the
+//     last window that starts at or before max(s, t_i + lead), overlapping the request or
+//     not, and next the first one after it, so a request inside or right after a scheduled
+//     window keeps only what lies after prev_end + gap (usually nothing: blocked).
 //     Commands may arrive out of start order (a fast particle detected later can be due
 //     earlier), hence the check against the window after the request too: its start
 //     minus the gap cuts the new window's end.
 // In instantaneous mode the gap is 0 and touching windows merge, so only rule 1 narrows.
 // Consecutive windows of one nozzle are always at least `gap` apart, so their ramps never
 // overlap and at most one window decides the strength at any time.
+//
+// Why narrow/block is the lagged default: it is the seed's Fig. 5 and PHYSICS.md §5 as
+// written, and it is what the seed's narrowed/blocked statistics count. Merging keeps the
+// valve open for the second particle (more jet time, fewer blocked commands: for requests
+// of length Δt at random times, the blocked share of a pair falls from G to G - Δt of the
+// pair's separations, G = gap; tests/engine/sorting/valves/valve_bank_poisson_test.cc).
 //
 // Lookups: per nozzle a vector of windows sorted by time, retained from a head index.
 // Forget(t) advances the heads past windows whose ramp ended before t (compacting now and
@@ -108,6 +119,7 @@ class ValveBank {
   double lead_ = 0.0;        // s, open ramp used for scheduling and strength
   double close_ramp_ = 0.0;  // s
   double gap_ = 0.0;         // s
+  bool merge_ = true;        // rule 2 applies (instantaneous, or lagged with kMerge)
   std::vector<Nozzle> nozzles_;
   std::vector<ValveCommand> log_;
   ValveCounters counters_;

@@ -12,12 +12,22 @@ const char* ValveModeName(ValveMode mode) {
   return "unknown";
 }
 
+const char* LaggedOverlapName(LaggedOverlap overlap) {
+  switch (overlap) {
+    case LaggedOverlap::kNarrow: return "narrow";
+    case LaggedOverlap::kMerge: return "merge";
+  }
+  return "unknown";
+}
+
 ValveBankConfig DefaultValveBankConfig() { return ValveBankConfig{}; }
 
 EngineError ValidateValveBankConfig(const ValveBankConfig& config) {
   if (config.nozzle_count < 1) return EngineError::Invalid("valves.nozzle_count: must be >= 1");
   if (config.mode != ValveMode::kInstantaneous && config.mode != ValveMode::kLagged)
     return EngineError::Invalid("valves.mode: unknown value");
+  if (config.lagged_overlap != LaggedOverlap::kNarrow && config.lagged_overlap != LaggedOverlap::kMerge)
+    return EngineError::Invalid("valves.lagged_overlap: unknown value; allowed: narrow, merge");
   if (!std::isfinite(config.open_lag) || config.open_lag < 0.0)
     return EngineError::Invalid("valves.open_lag: must be finite and >= 0");
   if (!std::isfinite(config.close_lag) || config.close_lag < 0.0)

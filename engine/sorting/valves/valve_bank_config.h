@@ -16,6 +16,19 @@ enum class ValveMode {
 
 const char* ValveModeName(ValveMode mode);  // "instantaneous", "lagged"
 
+// What a lagged valve does with a command whose window overlaps (or follows too closely) a
+// window already scheduled on the same nozzle. Instantaneous valves always merge.
+enum class LaggedOverlap {
+  // PHYSICS.md §5 cases c-d: the new window cannot start before prev_end + L_close +
+  // L_open; it is narrowed to what is left of it after that, or blocked when nothing is.
+  kNarrow,
+  // Our option: a window that overlaps or touches a scheduled one extends it (the valve is
+  // open anyway, no close/open cycle is needed). Logged as merged.
+  kMerge,
+};
+
+const char* LaggedOverlapName(LaggedOverlap overlap);  // "narrow", "merge"
+
 struct ValveBankConfig {
   // Nozzles along the bar, >= 1. Default 32 (seed: 32 nozzles of 5 mm).
   int nozzle_count = 32;
@@ -25,6 +38,9 @@ struct ValveBankConfig {
   double open_lag = 0.005;
   // s, L_close, default 0.005. Finite and >= 0. Validated in both modes, used in lagged only.
   double close_lag = 0.005;
+  // Default narrow/block as PHYSICS.md §5 specifies. Validated in both modes, used in
+  // lagged only.
+  LaggedOverlap lagged_overlap = LaggedOverlap::kNarrow;
 };
 
 ValveBankConfig DefaultValveBankConfig();

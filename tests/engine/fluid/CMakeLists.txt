@@ -7,7 +7,9 @@ add_executable(fluid_tests
   csv_field_import_test.cc
   nozzle_bar_test.cc
   drag_law_test.cc
-  drag_relaxation_test.cc)
+  drag_relaxation_test.cc
+  jet_source_test.cc
+  jet_slice_grid_test.cc)
 target_link_libraries(fluid_tests PRIVATE sorter_fluid GTest::gtest_main)
 gtest_discover_tests(fluid_tests DISCOVERY_TIMEOUT 30)
 

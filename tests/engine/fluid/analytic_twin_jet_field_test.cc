@@ -52,8 +52,11 @@ TEST(AnalyticTwinJetField, FarFieldIsSqrtTwoTimesOneJet) {
 
 TEST(AnalyticTwinJetField, NearTheOutletsEachJetIsAlone) {
   // 2 mm downstream, on outlet +1's axis (y = a/2): r_h = d/2 = 0.8 mm, and the other outlet
-  // (a = 2.5 mm away) adds exp(-ln2 a^2/r_h^2)^2 ~ 1e-6 to u^2/u0^2: u = u0 to 1e-6.
-  const TwinJetConfig config;
+  // (a = 2.5 mm away) adds exp(-ln2 a^2/r_h^2)^2 ~ 1e-6 to u^2/u0^2: u = u0 to 1e-6. The
+  // sonic source starts the jet from the outlet's own diameter (jet_source.h); the default
+  // momentum-equivalent one from 1.85 mm, where the other outlet adds 4e-5.
+  TwinJetConfig config;
+  config.source = JetSourceModel::kSonicAtAmbientDensity;
   const AnalyticTwinJetField field(config);
   const double u0 = field.jet().exit_velocity();
   for (double y : {0.5 * config.outlet_spacing, -0.5 * config.outlet_spacing}) {

@@ -62,18 +62,24 @@ TEST(StressJet, LightestLargestParticleInTheStrongestJetNeverOvershootsTheAir) {
   std::shared_ptr<const fluid::AnalyticTwinJetField> field;
   ASSERT_TRUE(fluid::AnalyticTwinJetField::Create(StrongestJet(), &field).ok());
   const double u0 = field->jet().exit_velocity();
-  const JetFlight coarse = FlyThroughTheJet(*field, 1e-4), fine = FlyThroughTheJet(*field, 1e-5);
+  // At 2e6 Pa the momentum-equivalent source blows 584 m/s from 6 mm: the particle crosses
+  // the 10 cm field in a third of a millisecond, 3 steps of 1e-4 s.
+  const JetFlight crude = FlyThroughTheJet(*field, 1e-4), coarse = FlyThroughTheJet(*field, 1e-5),
+                  fine = FlyThroughTheJet(*field, 1e-6);
   std::printf("strongest jet u0 = %.1f m/s: exit speed %.2f m/s at 1e-4 s (%lld steps), %.2f m/s at 1e-5 s "
-              "(%lld steps); largest speeds %.2f, %.2f m/s\n",
-              u0, coarse.exit_speed, coarse.steps, fine.exit_speed, fine.steps, coarse.max_speed, fine.max_speed);
-  for (const JetFlight* f : {&coarse, &fine}) {
+              "(%lld steps), %.2f m/s at 1e-6 s (%lld steps); largest speeds %.2f, %.2f, %.2f m/s\n",
+              u0, crude.exit_speed, crude.steps, coarse.exit_speed, coarse.steps, fine.exit_speed, fine.steps,
+              crude.max_speed, coarse.max_speed, fine.max_speed);
+  for (const JetFlight* f : {&crude, &coarse, &fine}) {
     EXPECT_FALSE(f->overshoot) << "a step carried the particle past the air velocity";
     EXPECT_LE(f->max_speed, u0) << "faster than the fastest air";
     EXPECT_GT(f->exit_speed, 0.0);
   }
-  // The same flight at both steps: the relaxation's only error is k frozen over a step
-  // (first order); 1e-4 s against 1e-5 s to 5 % on the exit speed.
+  // The same flight at the DEM's steps: the relaxation's only error is k frozen over a step
+  // (first order); 1e-5 s against 1e-6 s to 5 % on the exit speed, and the error shrinks
+  // with the step (1e-4 s against 1e-6 s is worse).
   EXPECT_NEAR(coarse.exit_speed, fine.exit_speed, 0.05 * fine.exit_speed);
+  EXPECT_GT(std::abs(crude.exit_speed - fine.exit_speed), std::abs(coarse.exit_speed - fine.exit_speed));
 }
 
 TEST(StressJet, TwoThousandClumpsInsideTheJetRegionAtOnce) {

@@ -69,6 +69,13 @@ TEST(Convergence, Flight2DOrdersMatchTheIntegrators) {
 EjectionSubject Ejection() {
   EjectionSubject s;
   s.sorting = sorting::testing::TestSortingConfig(1.1);
+  // The sonic source's jet (jet_source.h). The default momentum-equivalent source blows
+  // twice the momentum: it throws this clump across the coupling region's edge at 7 m/s,
+  // where the field's cutoff (1 % of the axis speed) is a jump in the force. A jump crossed
+  // inside a step adds a first-order error whose constant depends on where in the step the
+  // crossing falls, so four rungs no longer show the splitting's own order monotonically.
+  // The splitting is what this measures.
+  s.sorting.jet.source = JetSourceModel::kSonicAtAmbientDensity;
   s.material = 1;  // sand-lime brick
   s.flight_time = 0.06;
   s.time_steps = {2e-5, 1e-5, 5e-6, 2.5e-6};

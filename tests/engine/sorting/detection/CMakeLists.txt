@@ -11,6 +11,7 @@ add_executable(sorting_detection_tests
   track_test.cc
   tracker_test.cc
   tracker_accuracy_test.cc
+  tracker_diagnostics_test.cc
   nozzle_choice_test.cc)
 target_link_libraries(sorting_detection_tests PRIVATE sorter_sorting_detection GTest::gtest_main)
 gtest_discover_tests(sorting_detection_tests DISCOVERY_TIMEOUT 30)

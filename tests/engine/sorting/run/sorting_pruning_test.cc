@@ -28,6 +28,7 @@ TEST(SortingPruning, RunThatNeverFiresBuildsNoJetsAndSpendsNoTimeInFluidCode) {
   c.materials.pop_back();  // brick only: nothing is ever classified reject
   c.materials[0].mass_fraction = 1.0;
   c.model = SortingModelKind::kLineScan;
+  c.shadow_predictions = false;  // the shadow predictions would build the tracker
   const SortingRunResult pruned = RunOnce(c);
   ASSERT_GT(pruned.fates.size(), 5u);
   EXPECT_EQ(pruned.summary.activations, 0);
@@ -73,6 +74,7 @@ TEST(SortingPruning, ExplicitParticlesOnlyBuildNoFeedInlet) {
   c.warmup = 0.0;  // optimised at once, at the belt velocity (no crossings yet)
   c.duration = 0.3;
   c.model = SortingModelKind::kIdealConstantVelocity;
+  c.shadow_predictions = false;  // the shadow predictions would build the tracker
   c.particles.push_back({0, 0, Eigen::Vector3d(-0.2, 0.02, 0.01), Eigen::Vector3d(1.5, 0.0, 0.0)});
   const SortingRunResult r = RunOnce(c);
   EXPECT_FALSE(r.summary.subsystems.feed_inlet);

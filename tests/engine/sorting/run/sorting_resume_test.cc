@@ -134,6 +134,23 @@ void ExpectSameResult(const SortingRunResult& a, const SortingRunResult& b) {
   EXPECT_SAME(s.subsystems.jets_built_at, t.subsystems.jets_built_at);
   EXPECT_EQ(s.subsystems.coupled_clump_steps, t.subsystems.coupled_clump_steps);
 
+  // Shadow predictions (their recorder is part of the state).
+  ASSERT_EQ(a.predictions.size(), b.predictions.size());
+  for (size_t k = 0; k < a.predictions.size(); ++k) {
+    EXPECT_EQ(a.predictions[k].particle, b.predictions[k].particle);
+    EXPECT_EQ(a.predictions[k].model, b.predictions[k].model);
+    EXPECT_SAME(a.predictions[k].predicted_time, b.predictions[k].predicted_time);
+    EXPECT_SAME(a.predictions[k].true_time, b.predictions[k].true_time);
+    EXPECT_SAME(a.predictions[k].y_error, b.predictions[k].y_error);
+  }
+  ASSERT_EQ(a.prediction_summary.size(), b.prediction_summary.size());
+  for (size_t k = 0; k < a.prediction_summary.size(); ++k) {
+    EXPECT_SAME(a.prediction_summary[k].rms_time_error_ms, b.prediction_summary[k].rms_time_error_ms);
+    EXPECT_EQ(a.prediction_summary[k].gate_misses, b.prediction_summary[k].gate_misses);
+    EXPECT_EQ(a.prediction_summary[k].fragmented_particles, b.prediction_summary[k].fragmented_particles);
+    EXPECT_EQ(a.prediction_summary[k].tracks_started, b.prediction_summary[k].tracks_started);
+  }
+
   ASSERT_EQ(a.rates.size(), b.rates.size());
   for (size_t k = 0; k < a.rates.size(); ++k) {
     const RateRow &x = a.rates[k], &y = b.rates[k];

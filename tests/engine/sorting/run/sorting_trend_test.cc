@@ -75,6 +75,22 @@ TEST(SortingTrend, LaggedValvesNarrowAndActivateLessThanInstantaneous) {
   EXPECT_GE(instant.summary.activations, lagged.summary.activations);
 }
 
+// The lagged_overlap option reaches the run's valves: on the same feed, merging
+// overlapping windows (the option) blocks fewer commands than narrow/block (PHYSICS.md §5,
+// the default) and logs merges, which narrow/block never does.
+TEST(SortingTrend, LaggedMergingBlocksLessThanNarrowBlock) {
+  SortingRunConfig c = Scaled(1.1, 1.0, 0.04);
+  c.model = SortingModelKind::kTracking;
+  c.valves.mode = ValveMode::kLagged;
+  const SortingRunResult narrow = RunAndReport(c);
+  c.valves.lagged_overlap = LaggedOverlap::kMerge;
+  const SortingRunResult merge = RunAndReport(c);
+  std::printf("lagged narrow: merged %lld; lagged merge: merged %lld\n", narrow.summary.merged, merge.summary.merged);
+  EXPECT_EQ(narrow.summary.merged, 0);
+  EXPECT_GT(merge.summary.merged, 0);
+  EXPECT_LT(merge.summary.blocked, narrow.summary.blocked);
+}
+
 // Seed §6.4: with lagged valves TNR falls as the reject mass flow grows, and the share of
 // narrowed or blocked windows grows with it (point estimates of one seeded run each; the
 // intervals are printed).

@@ -13,9 +13,9 @@
 namespace sorter::engine::sorting {
 namespace {
 
-void RunWithAndWithoutForget(ValveMode mode) {
-  ValveBank forgetting = MakeBank(mode);
-  ValveBank keeping = MakeBank(mode);
+void RunWithAndWithoutForget(ValveMode mode, LaggedOverlap overlap = LaggedOverlap::kMerge) {
+  ValveBank forgetting = MakeBank(mode, 32, 0.005, 0.005, overlap);
+  ValveBank keeping = MakeBank(mode, 32, 0.005, 0.005, overlap);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double dt = 1e-4;
@@ -52,7 +52,9 @@ void RunWithAndWithoutForget(ValveMode mode) {
   }
   EXPECT_EQ(forgetting.counters().open_time, keeping.counters().open_time);
   // The mix exercises every rule (not a vacuous comparison).
-  EXPECT_GT(keeping.counters().merged, 0);
+  const bool merges = mode == ValveMode::kInstantaneous || overlap == LaggedOverlap::kMerge;
+  if (merges) EXPECT_GT(keeping.counters().merged, 0);
+  else EXPECT_EQ(keeping.counters().merged, 0);
   if (mode == ValveMode::kLagged) {
     EXPECT_GT(keeping.counters().narrowed, 0);
     EXPECT_GT(keeping.counters().blocked, 0);
@@ -62,7 +64,13 @@ void RunWithAndWithoutForget(ValveMode mode) {
   EXPECT_GT(keeping.Windows(0).size(), 50u);
 }
 
-TEST(ValveBankForget, LaggedAnswersAreUnchangedForTimesAfterTheHorizon) { RunWithAndWithoutForget(ValveMode::kLagged); }
+TEST(ValveBankForget, LaggedAnswersAreUnchangedForTimesAfterTheHorizon) {
+  RunWithAndWithoutForget(ValveMode::kLagged, LaggedOverlap::kNarrow);
+}
+
+TEST(ValveBankForget, LaggedMergingAnswersAreUnchangedForTimesAfterTheHorizon) {
+  RunWithAndWithoutForget(ValveMode::kLagged, LaggedOverlap::kMerge);
+}
 
 TEST(ValveBankForget, InstantaneousAnswersAreUnchangedForTimesAfterTheHorizon) {
   RunWithAndWithoutForget(ValveMode::kInstantaneous);

@@ -1,5 +1,6 @@
-// Merging (our rule 2 in valve_bank.h): a command that overlaps or touches a window still
-// open extends it instead of closing and reopening the valve; its effective window is the
+// Merging (our rule 2 in valve_bank.h; always in instantaneous mode, in lagged mode only
+// with the lagged_overlap = kMerge option): a command that overlaps or touches a window
+// still open extends it instead of closing and reopening the valve; its effective window is the
 // request clipped to the fused window; extensions stop at a neighbour's gap; a command can
 // bridge two windows; open time counts the fused window once.
 #include <gtest/gtest.h>
@@ -35,7 +36,7 @@ TEST(ValveBankMerge, InstantaneousOverlappingTouchingAndInsideWindowsFuse) {
 }
 
 TEST(ValveBankMerge, LaggedOverlapStaysAtFullStrengthWithoutAClosingRamp) {
-  ValveBank bank = MakeBank(ValveMode::kLagged);
+  ValveBank bank = MakeMergingLaggedBank();
   ASSERT_TRUE(bank.Command(0, 1, 0.100, 0.110, 0.0).ok());
   ASSERT_TRUE(bank.Command(0, 2, 0.105, 0.120, 0.0).ok());
   EXPECT_TRUE(bank.log()[1].merged);
@@ -52,7 +53,7 @@ TEST(ValveBankMerge, LaggedOverlapStaysAtFullStrengthWithoutAClosingRamp) {
 }
 
 TEST(ValveBankMerge, ExtensionStopsAtTheNextWindowsGap) {
-  ValveBank bank = MakeBank(ValveMode::kLagged);
+  ValveBank bank = MakeMergingLaggedBank();
   ASSERT_TRUE(bank.Command(0, 1, 0.100, 0.110, 0.0).ok());
   ASSERT_TRUE(bank.Command(0, 2, 0.130, 0.140, 0.0).ok());
   ASSERT_TRUE(bank.Command(0, 3, 0.105, 0.125, 0.0).ok());  // touches the first only
@@ -67,7 +68,7 @@ TEST(ValveBankMerge, ExtensionStopsAtTheNextWindowsGap) {
 }
 
 TEST(ValveBankMerge, ExtensionStopsAtThePreviousWindowsGap) {
-  ValveBank bank = MakeBank(ValveMode::kLagged);
+  ValveBank bank = MakeMergingLaggedBank();
   ASSERT_TRUE(bank.Command(0, 1, 0.100, 0.110, 0.0).ok());
   ASSERT_TRUE(bank.Command(0, 2, 0.130, 0.140, 0.0).ok());
   ASSERT_TRUE(bank.Command(0, 3, 0.115, 0.135, 0.0).ok());  // touches the second only
@@ -81,7 +82,7 @@ TEST(ValveBankMerge, ExtensionStopsAtThePreviousWindowsGap) {
 }
 
 TEST(ValveBankMerge, ACommandSpanningTwoWindowsBridgesThem) {
-  ValveBank bank = MakeBank(ValveMode::kLagged);
+  ValveBank bank = MakeMergingLaggedBank();
   ASSERT_TRUE(bank.Command(0, 1, 0.100, 0.110, 0.0).ok());
   ASSERT_TRUE(bank.Command(0, 2, 0.130, 0.140, 0.0).ok());
   EXPECT_EQ(bank.counters().openings, 2);
@@ -97,11 +98,32 @@ TEST(ValveBankMerge, ACommandSpanningTwoWindowsBridgesThem) {
 }
 
 TEST(ValveBankMerge, ANozzlesWindowsNeverMergeWithAnotherNozzles) {
-  ValveBank bank = MakeBank(ValveMode::kLagged);
+  ValveBank bank = MakeMergingLaggedBank();
   ASSERT_TRUE(bank.Command(0, 1, 0.100, 0.110, 0.0).ok());
   ASSERT_TRUE(bank.Command(1, 1, 0.105, 0.115, 0.0).ok());
   EXPECT_FALSE(bank.log()[1].merged || bank.log()[1].narrowed);
   EXPECT_NEAR(bank.counters().TotalOpenTime(), 0.020, kTimeTol);
+}
+
+// The lagged default (PHYSICS.md §5) never merges: an overlapping request like the one in
+// LaggedOverlapStaysAtFullStrengthWithoutAClosingRamp is blocked when it ends before
+// 0.110 + 10 ms (where it would have to start), one that reaches beyond that is narrowed.
+TEST(ValveBankMerge, LaggedDefaultNarrowsOrBlocksInsteadOfMerging) {
+  ValveBank bank = MakeBank(ValveMode::kLagged);
+  ASSERT_TRUE(bank.Command(0, 1, 0.100, 0.110, 0.0).ok());
+  ASSERT_TRUE(bank.Command(0, 2, 0.105, 0.118, 0.0).ok());
+  EXPECT_TRUE(bank.log()[1].blocked);
+  EXPECT_FALSE(bank.log()[1].merged);
+  ASSERT_TRUE(bank.Command(0, 3, 0.105, 0.125, 0.0).ok());
+  const ValveCommand& c = bank.log()[2];
+  EXPECT_FALSE(c.merged || c.blocked);
+  EXPECT_TRUE(c.narrowed);
+  EXPECT_NEAR(c.effective_start, 0.120, kTimeTol);
+  EXPECT_EQ(c.effective_end, 0.125);
+  ASSERT_EQ(bank.Windows(0).size(), 2u);
+  EXPECT_NEAR(bank.OpeningFraction(0, 0.112), 0.6, kTimeTol);  // the first window closes
+  EXPECT_EQ(bank.counters().merged, 0);
+  EXPECT_EQ(bank.counters().openings, 2);
 }
 
 }  // namespace

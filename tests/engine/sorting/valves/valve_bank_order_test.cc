@@ -32,13 +32,29 @@ TEST(ValveBankOrder, AnEarlierWindowCommandedLaterYieldsToTheScheduledOne) {
 }
 
 TEST(ValveBankOrder, AnEarlierWindowTouchingAScheduledOneExtendsItsStart) {
-  ValveBank bank = MakeBank(ValveMode::kLagged);
+  ValveBank bank = MakeMergingLaggedBank();
   ASSERT_TRUE(bank.Command(0, 1, 0.200, 0.210, 0.0).ok());
   ASSERT_TRUE(bank.Command(0, 2, 0.190, 0.205, 0.001).ok());
   EXPECT_TRUE(bank.log()[1].merged);
   EXPECT_FALSE(bank.log()[1].narrowed);
   EXPECT_EQ(bank.Windows(0)[0].start, 0.190);
   EXPECT_EQ(bank.Windows(0)[0].end, 0.210);
+}
+
+TEST(ValveBankOrder, ByDefaultAnEarlierOverlappingWindowIsCutByTheScheduledOnesGap) {
+  // Narrow/block: the scheduled window is "next"; the new one must end by 0.200 - 10 ms,
+  // which leaves the zero-length pulse [0.190, 0.190] (narrowed, not blocked).
+  ValveBank bank = MakeBank(ValveMode::kLagged);
+  ASSERT_TRUE(bank.Command(0, 1, 0.200, 0.210, 0.0).ok());
+  ASSERT_TRUE(bank.Command(0, 2, 0.190, 0.205, 0.001).ok());
+  const ValveCommand& c = bank.log()[1];
+  EXPECT_FALSE(c.merged || c.blocked);
+  EXPECT_TRUE(c.narrowed);
+  EXPECT_EQ(c.effective_start, 0.190);
+  EXPECT_NEAR(c.effective_end, 0.190, kTimeTol);
+  ASSERT_EQ(bank.Windows(0).size(), 2u);
+  EXPECT_EQ(bank.Windows(0)[1].start, 0.200);
+  EXPECT_EQ(bank.Windows(0)[1].end, 0.210);
 }
 
 TEST(ValveBankOrder, InstantaneousOutOfOrderWindowsAreBothServed) {
@@ -78,16 +94,24 @@ TEST(ValveBankOrder, AWindowThatStartedClosingIsNotExtendedButFollowedAfterTheGa
   EXPECT_TRUE(c.narrowed);
   EXPECT_EQ(c.effective_start, 0.110 + 0.010);
   EXPECT_NEAR(bank.OpeningFraction(0, 0.111), 0.8, kTimeTol);  // the closing ramp is unchanged
-  // Issued at the window's end, the valve has not started closing: merged.
-  ValveBank open = MakeBank(ValveMode::kLagged);
+  // Issued at the window's end, the valve has not started closing: merged when merging...
+  ValveBank open = MakeMergingLaggedBank();
   ASSERT_TRUE(open.Command(0, 1, 0.100, 0.110, 0.0).ok());
   ASSERT_TRUE(open.Command(0, 2, 0.108, 0.130, 0.110).ok());
   EXPECT_TRUE(open.log()[1].merged);
   EXPECT_FALSE(open.log()[1].narrowed);
+  // ... and by default narrowed after the gap, as when it was already closing.
+  ValveBank narrowing = MakeBank(ValveMode::kLagged);
+  ASSERT_TRUE(narrowing.Command(0, 1, 0.100, 0.110, 0.0).ok());
+  ASSERT_TRUE(narrowing.Command(0, 2, 0.108, 0.130, 0.110).ok());
+  EXPECT_FALSE(narrowing.log()[1].merged);
+  EXPECT_TRUE(narrowing.log()[1].narrowed);
+  EXPECT_EQ(narrowing.log()[1].effective_start, 0.110 + 0.010);
 }
 
 TEST(ValveBankOrder, CountersOverAMixedSequence) {
-  ValveBank bank = MakeBank(ValveMode::kLagged, 4);
+  // Merging lagged bank, so that nozzle 1 merges.
+  ValveBank bank = MakeBank(ValveMode::kLagged, 4, 0.005, 0.005, LaggedOverlap::kMerge);
   // nozzle 0: plain, narrowed, blocked; nozzle 1: plain, merged; nozzle 3: plain.
   ASSERT_TRUE(bank.Command(0, 1, 0.100, 0.110, 0.0).ok());
   ASSERT_TRUE(bank.Command(0, 2, 0.115, 0.130, 0.0).ok());   // narrowed to [0.120, 0.130]

@@ -39,6 +39,10 @@ TEST(ValveBankRefusal, InvalidConfigurationsNameTheField) {
   c = DefaultValveBankConfig();
   c.mode = static_cast<ValveMode>(7);
   ExpectInvalid(ValveBank::Build(c, &bank), "valves.mode");
+  c = DefaultValveBankConfig();
+  EXPECT_EQ(c.lagged_overlap, LaggedOverlap::kNarrow);  // PHYSICS.md §5 by default
+  c.lagged_overlap = static_cast<LaggedOverlap>(5);
+  ExpectInvalid(ValveBank::Build(c, &bank), "valves.lagged_overlap");
   // Zero lags are allowed: a lagged bank with no lag behaves like an instantaneous one
   // except that touching windows stay separate.
   c = DefaultValveBankConfig();
