@@ -10,7 +10,7 @@ endif()
 set(SORTER_FUZZ_SERVER_SOURCES
   validation_checker.cc scenario_validation.cc dem_settings_validation.cc transport_validation.cc
   sorting_validation.cc sweep_validation.cc sweep_expansion.cc scene_validation.cc calibration_validation.cc
-  convergence_validation.cc asset_policy.cc run_kinds.cc run_compilers.cc compile.cc job_cost.cc)
+  convergence_validation.cc lift_validation.cc asset_policy.cc run_kinds.cc run_compilers.cc compile.cc job_cost.cc)
 set(SORTER_FUZZ_WORKER_SOURCES
   scenario_convert.cc dem_settings_convert.cc transport_convert.cc scene_convert.cc sorting_convert.cc
   calibration_convert.cc convergence_convert.cc)
