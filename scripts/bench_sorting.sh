@@ -1,30 +1,42 @@
 #!/usr/bin/env bash
-# Wall time of the seed's sorting runs (issue: sorting run, benchmark): 5 s simulated,
+# Wall time of the seed's sorting runs (issue "The real workload fast"): 5 s simulated,
 # 20:80 brick : sand-lime brick by mass (sand-lime brick is reject), tracking, 1.1 m/s,
-# at 100 g/s (target <= 5 min) and 500 g/s (target <= 20 min) on this 2-core machine,
-# through sorter-sim: the whole run as a user gets it (optimised arrangement, inlet, DEM,
-# jets, tracking, valves, fates, HDF5 file). RUNS="100" runs one of them; THREADS sets
-# the thread count (default 2).
+# the seed's 1e-5 s step, at 100 g/s (target <= 30 s) and 500 g/s (target <= 120 s) on
+# this 2-core machine, through sorter-sim: the whole run as a user gets it (optimised
+# arrangement, inlet, DEM, jets, tracking, valves, fates, HDF5 file), the same binary and
+# path the worker runs. Prints per run the wall time, rates, sphere-steps per second, peak
+# particles and spheres, peak RSS, and the step profile (time per stage, from the result's
+# /sorting/step_profile). RUNS="100" runs one of them; THREADS sets the thread count
+# (default 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh >/dev/null
+TARGETS=sorter-sim bash scripts/build.sh >/dev/null
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
-printf '%-10s %8s %10s %10s %10s %12s %14s\n' run threads wall_s target_s TNR TPR sphere_steps/s
 for run in ${RUNS:-100 500}; do
   scenario=scenarios/seed_sorting_${run}gs.json
-  target=$([ "$run" = 100 ] && echo 300 || echo 1200)
-  start=$(date +%s.%N)
-  build/bin/sorter-sim run "$scenario" --out "$OUT/$run.h5" --threads "${THREADS:-2}" --quiet > "$OUT/$run.json"
-  end=$(date +%s.%N)
-  /usr/bin/python3 - "$OUT/$run.json" "$run" "${THREADS:-2}" "$start" "$end" "$target" <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1]))["sorting"]
-rates = {row["particleClass"]: row for row in r.get("rates", [])}
+  target=$([ "$run" = 100 ] && echo 30 || echo 120)
+  /usr/bin/python3 - "$scenario" "$OUT/$run" "${THREADS:-2}" "$run" "$target" <<'PY'
+import json, resource, subprocess, sys, time
+scenario, out, threads, run, target = sys.argv[1:6]
+start = time.monotonic()
+with open(out + ".json", "w") as f:
+    subprocess.run(["build/bin/sorter-sim", "run", scenario, "--out", out + ".h5", "--threads", threads, "--quiet"],
+                   stdout=f, check=True)
+wall = time.monotonic() - start
+rss_mib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0  # this child only: one per process
+r = json.load(open(out + ".json"))["sorting"]
 s = r["summary"][0]
-wall = float(sys.argv[5]) - float(sys.argv[4])
-f = lambda c: f"{100 * float(rates[c]['rate']):.1f}%" if c in rates else "-"
-print(f"{sys.argv[2] + ' g/s':<10} {sys.argv[3]:>8} {wall:10.1f} {sys.argv[6]:>10} {f('reject'):>10} {f('accept'):>10} "
-      f"{float(s.get('sphereStepsPerSecond', 0)):14.3g}")
+rates = {row["particleClass"]: row for row in r.get("rates", [])}
+pct = lambda c: f"{100 * float(rates[c]['rate']):.1f} %" if c in rates else "-"
+print(f"{run} g/s, {threads} threads: wall {wall:.1f} s (target <= {target} s), TNR {pct('reject')}, "
+      f"TPR {pct('accept')}, {float(s['sphereStepsPerSecond']):.3g} sphere-steps/s, "
+      f"peak {s.get('peakClumps', 0)} particles / {s.get('peakSpheres', 0)} spheres, "
+      f"{s.get('neighbourRebuilds', 0)} list builds in {s['steps']} steps, peak RSS {rss_mib:.0f} MiB")
+print(f"  {'stage':<24} {'seconds':>9} {'share':>7} {'us/step':>9}")
+for row in r.get("stepProfile", []):
+    per = float(row["perStepUs"])
+    per_text = "" if per != per else f"{per:9.2f}"
+    print(f"  {row['stage']:<24} {float(row['seconds']):9.2f} {100 * float(row['share']):6.1f}% {per_text:>9}")
 PY
 done

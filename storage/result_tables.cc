@@ -52,6 +52,8 @@ const std::map<std::string, std::string>& Units() {
       {"y_error", "m"},               {"mean_abs_time_error_ms", "ms"}, {"rms_time_error_ms", "ms"},
       {"p95_abs_time_error_ms", "ms"}, {"mean_abs_y_error_mm", "mm"}, {"rms_y_error_mm", "mm"},
       {"p95_abs_y_error_mm", "mm"},
+      // sorting step profile (SortingStageRow)
+      {"seconds", "s"},               {"per_step_us", "us"},
       // calibration kinds (calibration.proto); "simulated_time" is above
       {"angle_deg", "deg"},           {"mean_angle_deg", "deg"},      {"std_angle_deg", "deg"},
       {"angle_std_deg", "deg"},       {"centroid_angle_deg", "deg"},  {"mean_centroid_angle_deg", "deg"},
@@ -231,6 +233,10 @@ Status WriteResultFile(const std::string& final_path, const std::string& job_id,
       warnings.text.push_back({"warning", "a condition the run completed under", {}});
       for (const std::string& text : so.warnings()) warnings.text.back().values.push_back(text);
       RETURN_IF_ERROR(w.WriteTable("/sorting/warnings", warnings));
+    }
+    if (!so.step_profile().empty()) {
+      RETURN_IF_ERROR(
+          w.WriteTable("/sorting/step_profile", RowsToTable(v1::SortingStageRow::descriptor(), so.step_profile())));
     }
     if (!so.prediction_summary().empty()) {
       RETURN_IF_ERROR(w.WriteTable("/sorting/prediction_summary", RowsToTable(v1::SortingPredictionSummaryRow::descriptor(),
@@ -417,6 +423,10 @@ Status ReadResultFile(const std::string& path, v1::Results* out, std::string* sc
       if (const TextColumn* w = table.FindText("warning")) {
         for (const std::string& text : w->values) so->add_warnings(text);
       }
+    }
+    if (has("step_profile")) {  // absent in files that predate it
+      RETURN_IF_ERROR(r.ReadTable("/sorting/step_profile", &table));
+      RETURN_IF_ERROR(TableToRows(table, so->mutable_step_profile()));
     }
     // Shadow predictions: absent when the run had them off (or the file predates them).
     if (has("prediction_summary")) {

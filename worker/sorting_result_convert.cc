@@ -47,6 +47,16 @@ v1::SortingResult ToSortingResult(const es::SortingRunResult& r) {
   p->set_jets_built_at(s.subsystems.jets_built_at);
   p->set_fluid_seconds(s.subsystems.fluid_seconds);
   p->set_coupled_clump_steps(s.subsystems.coupled_clump_steps);
+  p->set_peak_clumps(s.peak_clumps);
+  p->set_peak_spheres(s.peak_spheres);
+  p->set_neighbour_rebuilds(s.neighbour_rebuilds);
+  for (const es::StageTimeRow& st : r.step_profile) {
+    v1::SortingStageRow* q = out.add_step_profile();
+    q->set_stage(st.stage);
+    q->set_seconds(st.seconds);
+    q->set_share(st.share);
+    q->set_per_step_us(st.per_step_us);
+  }
   for (const es::RateRow& e : r.rates) {
     v1::SortingRateRow* q = out.add_rates();
     q->set_particle_class(e.particle_class);

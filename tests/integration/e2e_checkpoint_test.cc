@@ -72,7 +72,12 @@ v1::Results Comparable(v1::Results r) {
     row.clear_wall_time_seconds();
     row.clear_sphere_steps_per_second();
     row.clear_fluid_seconds();
+    // The step profile's counters belong to the attempt, like its wall time.
+    row.clear_peak_clumps();
+    row.clear_peak_spheres();
+    row.clear_neighbour_rebuilds();
   }
+  s->clear_step_profile();
   s->mutable_error_budget()->clear_wall_time_seconds();
   return r;
 }

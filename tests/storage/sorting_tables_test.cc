@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <string>
 
 #include "storage/nozzle_log_file.h"
 #include "storage/result_file.h"
@@ -77,6 +78,16 @@ v1::Results SampleSortingResults(int64_t nozzle_log_rows) {
   s->set_sphere_steps(int64_t{1} << 40);  // beyond int32, exact in float64
   s->set_wall_time_seconds(3600.5);
   s->set_sphere_steps_per_second(2.5e6);
+  s->set_peak_clumps(1194);
+  s->set_peak_spheres(10052);
+  s->set_neighbour_rebuilds(25134);
+  for (const char* stage : {"contacts", "control.fates", "optimise"}) {
+    v1::SortingStageRow* st = so->add_step_profile();
+    st->set_stage(stage);
+    st->set_seconds(12.5);
+    st->set_share(0.25);
+    st->set_per_step_us(std::string(stage) == "optimise" ? std::numeric_limits<double>::quiet_NaN() : 25.0);
+  }
   for (const char* cls : {"reject", "accept"}) {
     v1::SortingRateRow* rate = so->add_rates();
     rate->set_particle_class(cls);
@@ -193,6 +204,11 @@ TEST(SortingTables, RoundTripFieldForFieldWithUnits) {
   EXPECT_EQ(fates.FindNumeric("edge_velocity")->units, "m/s");
   EXPECT_EQ(fates.FindNumeric("mass")->units, "kg");
   EXPECT_NE(fates.FindText("fate"), nullptr);
+  Table profile;
+  ASSERT_TRUE(r.ReadTable("/sorting/step_profile", &profile).ok());
+  EXPECT_EQ(profile.FindNumeric("seconds")->units, "s");
+  EXPECT_EQ(profile.FindNumeric("per_step_us")->units, "us");
+  EXPECT_EQ(profile.FindNumeric("share")->units, "1");
   Table budget;
   ASSERT_TRUE(r.ReadTable("/sorting/error_budget", &budget).ok());
   EXPECT_EQ(budget.FindNumeric("mean_crossing_shift")->units, "m");

@@ -31,7 +31,11 @@ void KickHalf(const RigidBodyInertia& inertia, const Eigen::Vector3d& force, con
   }
   Eigen::Vector3d w1 = w0 + h * AngularAcceleration(inertia.principal_moments, w0, torque_body);
   for (int it = 0; it < kGyroIterations; ++it) {
-    w1 = w0 + h * AngularAcceleration(inertia.principal_moments, 0.5 * (w0 + w1), torque_body);
+    const Eigen::Vector3d next = w0 + h * AngularAcceleration(inertia.principal_moments, 0.5 * (w0 + w1), torque_body);
+    // At a fixed point every further iteration returns the same bits: stopping there is
+    // the full iteration's result exactly, and at DEM steps it is reached in one or two.
+    if (next == w1) break;
+    w1 = next;
   }
   s->body_rate = w1;
 }

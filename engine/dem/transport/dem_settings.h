@@ -17,7 +17,14 @@ struct DemSettings {
   double contact_time = 5e-4;           // s, t_c of every pair (seed §3.3)
   double time_step = 1e-5;              // s (seed: 50 steps per contact)
   double min_steps_per_contact = 20.0;  // t_c / dt must reach this
-  double skin = 0.5e-3;                 // m, Verlet skin
+  // m, Verlet skin. Belt runs move every particle at 1-3 m/s, so the list's validity
+  // (no sphere farther than skin/2 from where the list was built) lasts skin / (2 v dt)
+  // steps: 0.5 mm gave a rebuild every 3-8 steps and 39 % of a 250 g/s run in the
+  // rebuild. 2 mm (about half a particle's diameter) costs more list entries per sphere
+  // but ran the seed's 100 g/s run 1.23x faster than 0.5 mm (1 mm 1.15x, 3 mm 1.25x;
+  // docs/dem-performance.md, "Open scenes"). The list is conservative: the contacts are
+  // the same for any skin.
+  double skin = 2e-3;
   double poisson_ratio = 0.25;          // for k_t (PHYSICS.md §3, our choice)
 };
 

@@ -43,6 +43,7 @@ const char* StageName(Stage s) {
     case Stage::kIntegrate2: return "integrate_second_half";
     case Stage::kForcing: return "forcing";
     case Stage::kRemove: return "remove";
+    case Stage::kControl: return "control";
     case Stage::kCount: break;
   }
   return "?";
@@ -140,7 +141,8 @@ void DemWorld::SetThreads(int threads) {
 
 void DemWorld::SelectStepThreads() {
   const size_t spheres = sphere_owner_.size();
-  const int t = static_cast<int>(std::min<size_t>(threads_, std::max<size_t>(1, spheres / kSpheresPerThread)));
+  const size_t per_thread = all_point_ ? kSpheresPerThread : kClumpSpheresPerThread;
+  const int t = static_cast<int>(std::min<size_t>(threads_, std::max<size_t>(1, spheres / per_thread)));
   if (t == step_threads_) return;
   step_threads_ = t;
   neighbours_.set_threads(t);
@@ -366,14 +368,23 @@ EngineError DemWorld::Step() {
   const size_t spheres = sphere_radius_.size();
   EngineError e;
   { StageTimer t(&profile_, Stage::kRemove); e = RemoveStage(); }
+  const double t_prev = state_.time;
   state_.time += model_.config().time_step;
   ++state_.step;
   ++profile_.steps;
   profile_.sphere_steps += static_cast<long long>(spheres);
   profile_.contacts += static_cast<long long>(contact_count_);
+  profile_.peak_spheres = std::max(profile_.peak_spheres, static_cast<long long>(spheres));
+  profile_.peak_clumps = std::max(profile_.peak_clumps, static_cast<long long>(state_.size()));
   if (e.ok() && state_.step % kGuardInterval == 0) {
     StageTimer t(&profile_, Stage::kRemove);
     e = GuardStage();
+  }
+  if (e.ok() && !controls_.empty()) {
+    StageTimer t(&profile_, Stage::kControl);
+    for (StepControl* c : controls_) {
+      if (e = c->Control(t_prev, state_.time, this); !e.ok()) break;
+    }
   }
   return e;
 }

@@ -11,6 +11,10 @@
 //                 registered ClumpForcing in turn, on the state after the full step
 //   kRemove       NaN/Inf guard; clumps leaving the domain are removed as lost; every
 //                 kGuardInterval steps the runaway guard (below)
+//   kControl      each registered StepControl on the finished step (the sorter senses,
+//                 commands its valves and settles fates): MuJoCo's point between
+//                 mj_step1 and mj_step2, moved to the step's end because our actuators
+//                 (the jets) act through the forcing stage of the next step
 //
 // Run-time guards. A step too large for the contact stiffness is refused by DemModel, but
 // a scene can still diverge (a step near the limit with a stiff multi-contact bed, a
@@ -84,7 +88,7 @@
 
 namespace sorter::engine::dem {
 
-enum class Stage { kInsert = 0, kIntegrate1, kNeighbours, kContacts, kIntegrate2, kForcing, kRemove, kCount };
+enum class Stage { kInsert = 0, kIntegrate1, kNeighbours, kContacts, kIntegrate2, kForcing, kRemove, kControl, kCount };
 const char* StageName(Stage s);
 
 struct StepProfile {
@@ -92,6 +96,7 @@ struct StepProfile {
   long long steps = 0;
   long long sphere_steps = 0;
   long long contacts = 0;  // accumulated active contacts
+  long long peak_clumps = 0, peak_spheres = 0;  // the most at the end of any step
 };
 
 // The mutable part: clumps as per-component arrays (STYLE.md 5).
@@ -145,6 +150,19 @@ class ClumpForcing {
   virtual double MaxSpeed() const { return std::numeric_limits<double>::infinity(); }
 };
 
+class DemWorld;
+
+// Something that reads the finished step and acts on the scene: a sorter senses the
+// particles, commands its valves (read by its forcing in the next steps) and removes what
+// its containers caught. Called once per step at kControl, after the remove stage, the
+// clock's advance and the runaway guard, so it sees the state at the step's end time t
+// (t_prev the step's start). It may call RemoveClumps; an error stops the step's caller.
+class StepControl {
+ public:
+  virtual ~StepControl() = default;
+  virtual EngineError Control(double t_prev, double t, DemWorld* world) = 0;
+};
+
 struct RemovedClump {
   uint32_t id;
   double time;
@@ -171,6 +189,9 @@ class DemWorld {
   // Registers a forcing for the forcing stage; not owned, must outlive the world.
   void AddForcing(ClumpForcing* forcing) { forcings_.push_back(forcing); }
 
+  // Registers a control for the control stage; not owned, must outlive the world.
+  void AddControl(StepControl* control) { controls_.push_back(control); }
+
   // Removes the clumps with these ids between steps (a container caught them); they are
   // not recorded in removed(), which lists clumps that left the domain. Unknown ids are
   // ignored. Returns how many were removed.
@@ -192,18 +213,25 @@ class DemWorld {
   // thread counts; it is not bit-identical to a run at the new count from the start.
   //
   // `threads` is an upper bound: each step (after its insert stage) runs on
-  //   min(threads, max(1, spheres / kSpheresPerThread))
-  // workers, spheres being the world's sphere count at that point. A fork/join and its
-  // barriers cost more than a small scene's work, so small scenes run on one thread. The
-  // count depends only on the (deterministic) state, so a run stays bit-identical for the
-  // same configured thread count; scenes below 2 kSpheresPerThread spheres are
-  // bit-identical to one thread, whatever is configured.
+  //   min(threads, max(1, spheres / spheres per thread))
+  // workers, spheres being the world's sphere count at that point, and spheres per thread
+  // kSpheresPerThread for point-sphere models, kClumpSpheresPerThread when some shape is
+  // a clump. A fork/join and its barriers cost more than a small scene's work, so small
+  // scenes run on one thread; a clump's sphere carries more work (the clump's rigid-body
+  // kicks and drift, its spheres' rotation into place), so clump scenes split sooner
+  // (the seed's 100 g/s sorting run, ~2000 spheres: 1.4x faster on two threads from 500
+  // on than on one; 250 gained nothing more). The count depends only on the
+  // (deterministic) state, so a run stays bit-identical for the same configured thread
+  // count; scenes below two per-thread counts are bit-identical to one thread, whatever is
+  // configured.
   static constexpr size_t kSpheresPerThread = 2000;
+  static constexpr size_t kClumpSpheresPerThread = 500;
   void SetThreads(int threads);
   int threads() const { return threads_; }
 
   const DemState& state() const { return state_; }
   const StepProfile& profile() const { return profile_; }
+  long long neighbour_rebuilds() const { return neighbours_.rebuilds(); }
   const std::vector<RemovedClump>& removed() const { return removed_; }
   double KineticEnergy() const;
   double PotentialEnergy() const;   // gravity, relative to the origin
@@ -385,6 +413,7 @@ class DemWorld {
   uint32_t next_id_ = 0;
   std::vector<ClumpSource*> sources_;
   std::vector<ClumpForcing*> forcings_;
+  std::vector<StepControl*> controls_;
   std::vector<NewClump> emitted_;
   int threads_ = 1;
   int step_threads_ = 1;  // workers of the current step (see SetThreads)

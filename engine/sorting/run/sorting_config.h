@@ -243,6 +243,17 @@ struct SortingSubsystems {
   long long coupled_clump_steps = 0;  // clump-steps that felt air
 };
 
+// Where a run's wall time went (the step profile): the DEM world's stages, the sorter's
+// own stages inside the world's control stage (control.sense, control.actuate,
+// control.fates), the arrangement optimisation and the rest (rate samples, progress,
+// checkpoints, snapshots, the flight recheck before Finish).
+struct StageTimeRow {
+  std::string stage;
+  double seconds = 0.0;
+  double share = 0.0;          // of the run's wall time
+  double per_step_us = 0.0;    // microseconds per step (NaN for optimise and other)
+};
+
 struct SortingSummary {
   double belt_velocity = 0.0, mass_flow = 0.0;
   std::string model, valve_mode;
@@ -258,6 +269,9 @@ struct SortingSummary {
   bool stopped_at_target = false;
   long long steps = 0, sphere_steps = 0;
   double wall_time_seconds = 0.0, sphere_steps_per_second = 0.0;
+  // Of this attempt, like the wall time (a resumed run: since the resume).
+  long long peak_clumps = 0, peak_spheres = 0;  // the most in the scene at any step's end
+  long long neighbour_rebuilds = 0;             // Verlet list builds
   SortingSubsystems subsystems;
 };
 
@@ -283,6 +297,7 @@ struct SortingRunResult {
   std::vector<ParticleFateRow> fates;
   std::vector<PredictionRow> predictions;            // empty unless shadow_predictions
   std::vector<PredictionSummaryRow> prediction_summary;  // line scan, tracking, ICV
+  std::vector<StageTimeRow> step_profile;  // this attempt's wall time by stage
   AdjustmentRow adjustment_row;           // the optimiser's row when optimised
   SortingErrorBudget error_budget;
   int threads = 1;

@@ -1,6 +1,7 @@
 #include "engine/sorting/run/sorting_run.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -206,7 +207,11 @@ EngineError ReadStateHeader(StateReader* r, StateHeader* h) {
   return EngineError::Ok();
 }
 
-class SortingRunner {
+// The sorter's stages inside the world's control stage (dem::StepControl).
+enum class SorterStage { kSense = 0, kActuate, kFates, kCount };
+constexpr const char* kSorterStageNames[] = {"control.sense", "control.actuate", "control.fates"};
+
+class SortingRunner final : public dem::StepControl {
  public:
   SortingRunner(const SortingRunConfig& c, const SortingShapes& shapes, const dem::DemModel& model)
       : c_(c),
@@ -221,6 +226,7 @@ class SortingRunner {
                                                                             c.seed, 20});
       world_.AddSource(inlet_.get());
     }
+    world_.AddControl(this);
     for (const dem::ClumpShape& shape : shapes.shapes) {
       double r = 0.0;
       for (size_t k = 0; k < shape.radii.size(); ++k) r = std::max(r, shape.offsets[k].norm() + shape.radii[k]);
@@ -231,6 +237,11 @@ class SortingRunner {
   // `resume`: a state SaveState wrote for this config, or null for a fresh run.
   EngineError Run(RunObserver& observer, dem::SnapshotSink* snapshots, double snapshot_interval,
                   const std::string* resume, SortingRunResult* out);
+
+  // The world's control stage, every step: new particles classified, the camera or line
+  // sensed and its predictions turned into valve commands (actuate, timed apart), fates
+  // of what left the belt, and the captured clumps removed.
+  EngineError Control(double t_prev, double t, dem::DemWorld* world) override;
 
  private:
   // The run's whole state after `step` of `step_count` steps, with the partial outputs
@@ -303,6 +314,9 @@ class SortingRunner {
   long long commands_before_warmup_ = 0;
   bool counting_ = false;
   long long sphere_steps_at_start_ = 0;  // DEM sphere-steps before this attempt (resumed runs)
+  long long steps_at_start_ = 0;         // and steps
+  std::array<double, static_cast<size_t>(SorterStage::kCount)> sorter_seconds_{};  // wall time
+  double optimise_seconds_ = 0.0;
 };
 
 EngineError SortingRunner::PlaceParticles() {
@@ -487,6 +501,16 @@ void SortingRunner::SenseLine(double t_prev, double t) {
 void SortingRunner::Actuate(const ArrivalPrediction& p, double now) {
   if (p.particle < info_.size()) info_[p.particle].predicted = true;
   if (!p.reject) return;
+  const auto t0 = Clock::now();
+  struct Charge {  // into the actuate stage, and out of the sense stage that called it
+    std::array<double, static_cast<size_t>(SorterStage::kCount)>* s;
+    Clock::time_point t0;
+    ~Charge() {
+      const double d = std::chrono::duration<double>(Clock::now() - t0).count();
+      (*s)[static_cast<size_t>(SorterStage::kActuate)] += d;
+      (*s)[static_cast<size_t>(SorterStage::kSense)] -= d;
+    }
+  } charge{&sorter_seconds_, t0};
   const std::vector<int> nozzles = ChooseNozzles(layout_, p.y_at_arrival, p.y_extent, c_.detection.max_nozzles);
   const double start = std::max(p.arrival_time, now);
   if (!nozzles.empty()) EnsureJets(now);
@@ -568,7 +592,27 @@ void SortingRunner::DecideFates(double t_prev, double t) {
   if (!captured_.empty()) world_.RemoveClumps(captured_);
 }
 
+EngineError SortingRunner::Control(double t_prev, double t, dem::DemWorld*) {
+  auto lap = [this, start = Clock::now()](SorterStage stage) mutable {
+    const auto now = Clock::now();
+    sorter_seconds_[static_cast<size_t>(stage)] += std::chrono::duration<double>(now - start).count();
+    start = now;
+  };
+  NoteNewParticles();
+  if (!c_.valves.permanently_open) Sense(t_prev, t);
+  lap(SorterStage::kSense);
+  DecideFates(t_prev, t);
+  lap(SorterStage::kFates);
+  return EngineError::Ok();
+}
+
 EngineError SortingRunner::Optimise(SortingRunResult* out) {
+  const auto t0 = Clock::now();
+  struct Charge {
+    double* seconds;
+    Clock::time_point t0;
+    ~Charge() { *seconds += std::chrono::duration<double>(Clock::now() - t0).count(); }
+  } charge{&optimise_seconds_, t0};
   // The measured mean edge velocity per material during the warm-up's second half; a
   // material that did not cross takes the mean of all, and with no crossings at all the
   // belt velocity stands in (explicit single particles).
@@ -666,6 +710,7 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
     if (EngineError e = PlaceParticles(); !e.ok()) return e;
   }
   sphere_steps_at_start_ = world_.profile().sphere_steps;
+  steps_at_start_ = world_.profile().steps;
   if (snapshots) {
     std::vector<std::string> names;
     for (const SortingMaterial& m : c_.materials) names.push_back(m.name);
@@ -687,15 +732,12 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
   // A run that writes snapshots takes no checkpoints: the sink's state is not in them.
   const bool can_checkpoint = snapshots == nullptr;
   for (long long k = first_step; k <= steps; ++k) {
-    const double t_prev = world_.state().time;
+    // The step runs the sorter too, at its control stage (Control).
     if (EngineError e = world_.Step(); !e.ok()) {
       e.message = Format("sorting run v_belt = %.3g m/s: ", c_.geometry.belt_velocity) + e.message;
       return e;
     }
     const double t = world_.state().time;
-    NoteNewParticles();
-    if (!c_.valves.permanently_open) Sense(t_prev, t);
-    DecideFates(t_prev, t);
     if (k == warmup_steps) {
       if (EngineError e = Optimise(out); !e.ok()) return e;
       counting_ = true;
@@ -1115,7 +1157,30 @@ void SortingRunner::Finish(double wall_seconds, SortingRunResult* out) {
   // This attempt's rate: a resumed run times only the steps it ran itself.
   const long long timed_sphere_steps = prof.sphere_steps - sphere_steps_at_start_;
   m.sphere_steps_per_second = wall_seconds > 0.0 ? static_cast<double>(timed_sphere_steps) / wall_seconds : 0.0;
+  m.peak_clumps = prof.peak_clumps;
+  m.peak_spheres = prof.peak_spheres;
+  m.neighbour_rebuilds = world_.neighbour_rebuilds();
   out->threads = c_.threads;
+  // The step profile: the world's stages (its control stage split into the sorter's),
+  // the optimisation, and what is left of the wall time.
+  out->step_profile.clear();
+  const long long timed_steps = std::max(1LL, prof.steps - steps_at_start_);  // this attempt's
+  double accounted = 0.0;
+  auto add = [&](std::string name, double seconds, bool per_step) {
+    accounted += seconds;
+    out->step_profile.push_back({std::move(name), seconds, wall_seconds > 0.0 ? seconds / wall_seconds : kNaN,
+                                 per_step ? 1e6 * seconds / static_cast<double>(timed_steps) : kNaN});
+  };
+  for (size_t k = 0; k < static_cast<size_t>(dem::Stage::kControl); ++k) {
+    add(dem::StageName(static_cast<dem::Stage>(k)), prof.seconds[k], true);
+  }
+  for (size_t k = 0; k < sorter_seconds_.size(); ++k) add(kSorterStageNames[k], sorter_seconds_[k], true);
+  // The control stage's own overhead (its timer, the call) beyond the sorter's stages.
+  double sorter = 0.0;
+  for (double v : sorter_seconds_) sorter += v;
+  add("control.other", std::max(0.0, prof.seconds[static_cast<size_t>(dem::Stage::kControl)] - sorter), true);
+  add("optimise", optimise_seconds_, false);
+  add("other", std::max(0.0, wall_seconds - accounted), false);
 }
 
 }  // namespace

@@ -14,3 +14,7 @@ gtest_discover_tests(dem_world_state_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABEL
 add_executable(dem_spatial_order_tests dem_spatial_order_test.cc)
 target_link_libraries(dem_spatial_order_tests PRIVATE sorter_dem_world GTest::gtest_main)
 gtest_discover_tests(dem_spatial_order_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 300)
+# The control stage (StepControl) and the Verlet skin's neutrality on one thread.
+add_executable(dem_step_control_tests dem_step_control_test.cc)
+target_link_libraries(dem_step_control_tests PRIVATE sorter_dem_world GTest::gtest_main)
+gtest_discover_tests(dem_step_control_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)

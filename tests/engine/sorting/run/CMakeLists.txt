@@ -61,3 +61,7 @@ gtest_discover_tests(shadow_prediction_trend_tests DISCOVERY_TIMEOUT 30 PROPERTI
 add_executable(sorting_walled_container_tests walled_containers_test.cc)
 target_link_libraries(sorting_walled_container_tests PRIVATE sorter_sorting_run GTest::gtest_main)
 gtest_discover_tests(sorting_walled_container_tests DISCOVERY_TIMEOUT 30)
+# The step profile: stages in order, adding up to the wall time; peak scene size and list builds.
+add_executable(sorting_step_profile_tests sorting_step_profile_test.cc)
+target_link_libraries(sorting_step_profile_tests PRIVATE sorter_sorting_run GTest::gtest_main)
+gtest_discover_tests(sorting_step_profile_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS physics TIMEOUT 600)
