@@ -37,3 +37,15 @@ foreach(part ${SORTER_ENGINE_PARTS})
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# The git commit every binary's --version names (engine/core/build_info.h), regenerated at
+# each build and rewritten only when it changes.
+set(SORTER_BUILD_INFO_CC ${CMAKE_BINARY_DIR}/generated/build_info.cc)
+add_custom_target(sorter_build_info_gen
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${SORTER_BUILD_INFO_CC}
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_build_info.cmake
+  BYPRODUCTS ${SORTER_BUILD_INFO_CC}
+  COMMENT "" VERBATIM)
+add_library(sorter_build_info STATIC ${SORTER_BUILD_INFO_CC})
+add_dependencies(sorter_build_info sorter_build_info_gen)
+target_include_directories(sorter_build_info PUBLIC ${PROJECT_SOURCE_DIR})

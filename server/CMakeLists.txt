@@ -37,7 +37,7 @@ target_link_libraries(sorter_server_lib PUBLIC sorter_checkpoint_file)
 
 # CLI11 costs seconds per translation unit (STACK.md pitfall 9): only main.cc includes it.
 add_executable(sorterd main.cc)
-target_link_libraries(sorterd PRIVATE sorter_server_lib CLI11::CLI11)
+target_link_libraries(sorterd PRIVATE sorter_server_lib sorter_build_info CLI11::CLI11)
 target_compile_definitions(sorterd PRIVATE SORTER_VERSION="${PROJECT_VERSION}")
 # sorterd starts its local workers from the binary next to itself, so both land in bin/.
 set_target_properties(sorterd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -41,6 +41,7 @@
 #include <string>
 #include <thread>
 
+#include "engine/core/build_info.h"
 #include "rpc/structured_log.h"
 #include "engine/core/version.h"
 #include "server/auth_config.h"
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   CLI::App app{"sorterd: simulation service for optical belt sorters"};
+  app.set_version_flag("--version", sorter::engine::VersionLine("sorterd"));
   std::string data_dir = "data";
   std::string host = "127.0.0.1";
   int port = 50051;

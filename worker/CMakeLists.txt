@@ -13,9 +13,9 @@ target_link_libraries(sorter_worker_lib PUBLIC sorter_scenario sorter_engine sor
 target_compile_definitions(sorter_worker_lib PRIVATE SORTER_GIT_COMMIT="${SORTER_GIT_COMMIT}")
 
 add_executable(sorter-worker worker_main.cc)
-target_link_libraries(sorter-worker PRIVATE sorter_worker_lib sorter_rpc_client CLI11::CLI11)
+target_link_libraries(sorter-worker PRIVATE sorter_worker_lib sorter_rpc_client sorter_build_info CLI11::CLI11)
 add_executable(sorter-sim sim_main.cc)
-target_link_libraries(sorter-sim PRIVATE sorter_worker_lib CLI11::CLI11)
+target_link_libraries(sorter-sim PRIVATE sorter_worker_lib sorter_build_info CLI11::CLI11)
 set_target_properties(sorter-worker sorter-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # The scene run kind (run_scene.cc) and particle snapshots (also used by transport runs).

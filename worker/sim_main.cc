@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/core/build_info.h"
 #include "sorter/v1/job.pb.h"
 #include "worker/job_runner.h"
 
@@ -38,6 +39,7 @@ class StderrProgress : public sorter::engine::RunObserver {
 
 int main(int argc, char** argv) {
   CLI::App app{"sorter-sim: run a sorter scenario offline"};
+  app.set_version_flag("--version", sorter::engine::VersionLine("sorter-sim"));
   app.require_subcommand(1);
   CLI::App* run = app.add_subcommand("run", "run SCENARIO.json and write FILE.h5");
   std::string scenario_path, out_path;

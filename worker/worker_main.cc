@@ -14,6 +14,7 @@
 #include <fstream>
 #include <thread>
 
+#include "engine/core/build_info.h"
 #include "rpc/client_channel.h"
 #include "rpc/structured_log.h"
 #include "worker/worker_loop.h"
@@ -27,6 +28,7 @@ void OnSignal(int) {
 
 int main(int argc, char** argv) {
   CLI::App app{"sorter-worker: runs sorter simulation jobs leased from a sorterd"};
+  app.set_version_flag("--version", sorter::engine::VersionLine("sorter-worker"));
   std::string server = "127.0.0.1:50051";
   sorter::worker::WorkerOptions options;
   // Host name and pid: unique also for containers, where every worker is pid 1 (the host

@@ -6,5 +6,5 @@ target_include_directories(sorter_loadgen_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_loadgen_lib PUBLIC sorter_proto sorter_rpc_client Threads::Threads)
 
 add_executable(sorter-loadgen main.cc)
-target_link_libraries(sorter-loadgen PRIVATE sorter_loadgen_lib sorterctl_lib CLI11::CLI11)
+target_link_libraries(sorter-loadgen PRIVATE sorter_loadgen_lib sorterctl_lib sorter_build_info CLI11::CLI11)
 set_target_properties(sorter-loadgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <string>
 
+#include "engine/core/build_info.h"
 #include "clients/loadgen/create_bench.h"
 #include "clients/loadgen/watch_bench.h"
 #include "clients/sorterctl/scenario_file.h"
@@ -116,6 +117,7 @@ void PrintWatchTable(const WatchBenchResult& r) {
 
 int main(int argc, char** argv) {
   CLI::App app{"sorter-loadgen: bounded create and watch load on a sorterd"};
+  app.set_version_flag("--version", sorter::engine::VersionLine("sorter-loadgen"));
   std::string server = "127.0.0.1:50051";
   app.add_option("--server", server, "HOST:PORT of the sorter service")->envname("SORTER_SERVER")->capture_default_str();
   sorter::rpc::ClientChannelOptions channel_options;

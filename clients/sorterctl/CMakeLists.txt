@@ -25,5 +25,5 @@ target_link_libraries(sorterctl_lib PUBLIC sorter_proto sorter_rpc_client sorter
 
 # CLI11 is header-only and slow to compile: only main.cc includes it.
 add_executable(sorterctl main.cc)
-target_link_libraries(sorterctl PRIVATE sorterctl_lib CLI11::CLI11)
+target_link_libraries(sorterctl PRIVATE sorterctl_lib sorter_build_info CLI11::CLI11)
 set_target_properties(sorterctl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -116,7 +116,8 @@ int RunSubmit(Stub& stub, const GlobalOptions& global, const SubmitOptions& opti
   return outcome.exit_code;
 }
 
-int RunWatch(Stub& stub, const std::string& id, const Console& console) {
+int RunWatch(Stub& stub, const std::string& id, Format format, const Console& console) {
+  if (format == Format::kJson) return WatchToEndAsJsonLines(stub, id, console).exit_code;
   return WatchToEnd(stub, id, console, console.out).exit_code;
 }
 

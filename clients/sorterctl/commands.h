@@ -41,7 +41,7 @@ struct SubmitOptions {
 // else the last Job) and the human-readable lines go to stderr.
 int RunSubmit(Stub& stub, const GlobalOptions& global, const SubmitOptions& options, const Console& console);
 
-int RunWatch(Stub& stub, const std::string& id, const Console& console);
+int RunWatch(Stub& stub, const std::string& id, Format format, const Console& console);
 
 int RunGet(Stub& stub, const GlobalOptions& global, const std::string& id, Format format, const Console& console);
 

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <string>
 
+#include "engine/core/build_info.h"
 #include "clients/sorterctl/activations_command.h"
 #include "clients/sorterctl/download_command.h"
 #include "clients/sorterctl/channel.h"
@@ -18,6 +19,7 @@ namespace cli = sorter::cli;
 
 int main(int argc, char** argv) {
   CLI::App app{"sorterctl: submit and follow simulation jobs of the optical belt sorter service"};
+  app.set_version_flag("--version", sorter::engine::VersionLine("sorterctl"));
   app.require_subcommand(1);
   app.fallthrough();  // --server works before or after the subcommand
 
@@ -63,7 +65,12 @@ int main(int argc, char** argv) {
   std::string id;
   CLI::App* watch_cmd = app.add_subcommand("watch", "Follow a job with a progress bar until it ends");
   watch_cmd->add_option("id", id, "Job id")->required();
-  watch_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunWatch(stub, id, console); }; });
+  watch_cmd->add_option("--format", format, "table: a progress bar; json: every update as one JSON line on stdout")
+      ->check(table_json)
+      ->capture_default_str();
+  watch_cmd->callback([&] {
+    run = [&](cli::Stub& stub) { return cli::RunWatch(stub, id, cli::ParseFormat(format), console); };
+  });
 
   CLI::App* get_cmd = app.add_subcommand("get", "Show a job");
   get_cmd->add_option("id", id, "Job id")->required();
@@ -124,8 +131,13 @@ int main(int argc, char** argv) {
   activations_cmd->add_option("job", activations.job, "Job id")->required();
   activations_cmd->add_option("--nozzle", activations.nozzle, "Only this nozzle's commands (0-based along y)")
       ->check(CLI::NonNegativeNumber);
-  activations_cmd->add_flag("--csv", activations.csv, "CSV with the proto field names (times in s)");
+  std::string activations_format = "table";
+  activations_cmd->add_option("--format", activations_format, "table, or csv with the proto field names (times in s)")
+      ->check(CLI::IsMember({"table", "csv"}))
+      ->capture_default_str();
+  activations_cmd->add_flag("--csv", activations.csv, "the same as --format csv (kept for scripts)");
   activations_cmd->callback([&] {
+    activations.csv = activations.csv || activations_format == "csv";
     run = [&](cli::Stub& stub) { return cli::RunActivations(stub, global, activations, console); };
   });
 

@@ -1,5 +1,5 @@
-// Protobuf's JSON mapping for --format json: indented, proto field names, default values
-// printed (a script sees every field).
+// Protobuf's JSON mapping for --format json: indented, lowerCamelCase field names (the same
+// as the HTTP API's and sorter-sim's), default values printed (a script sees every field).
 #pragma once
 
 #include <google/protobuf/message.h>
@@ -10,5 +10,7 @@ namespace sorter::cli {
 
 // Ends in a newline.
 std::string ToJson(const google::protobuf::Message& message);
+// The same on one line (JSON Lines, for a stream of messages such as `watch --format json`).
+std::string ToJsonLine(const google::protobuf::Message& message);
 
 }  // namespace sorter::cli

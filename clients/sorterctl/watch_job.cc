@@ -7,6 +7,7 @@
 
 #include "clients/sorterctl/job_format.h"
 #include "clients/sorterctl/progress_bar.h"
+#include "clients/sorterctl/proto_json.h"
 
 namespace sorter::cli {
 namespace {
@@ -64,24 +65,26 @@ int ExitCodeForJob(const v1::Job& job) {
   }
 }
 
-WatchOutcome WatchToEnd(v1::SorterService::StubInterface& stub, const std::string& id, const Console& console,
-                        std::ostream& final_line) {
+namespace {
+
+// Reads the stream to its end, handing every update to `on_update`; then reports a broken
+// stream. `after_stream` runs between the stream's end and any report.
+template <typename OnUpdate, typename AfterStream>
+WatchOutcome ReadWatch(v1::SorterService::StubInterface& stub, const std::string& id, const Console& console,
+                       OnUpdate on_update, AfterStream after_stream) {
   WatchOutcome outcome;
   grpc::ClientContext context;  // no deadline: a run may take hours
   v1::WatchJobRequest request;
   request.set_id(id);
   std::unique_ptr<grpc::ClientReaderInterface<v1::Job>> reader = stub.WatchJob(&context, request);
-
-  ProgressDisplay display(console);
   v1::Job job;
   while (reader->Read(&job)) {
-    display.Update(job);
+    on_update(job);
     outcome.job = job;
     if (IsTerminal(job.state())) outcome.finished = true;
   }
   const grpc::Status status = reader->Finish();
-  display.End();
-
+  after_stream();
   if (!outcome.finished) {
     if (!status.ok()) {
       outcome.exit_code = ReportRpcError(console.err, "WatchJob", status);
@@ -92,8 +95,25 @@ WatchOutcome WatchToEnd(v1::SorterService::StubInterface& stub, const std::strin
     }
     return outcome;
   }
-  final_line << FormatFinalLine(outcome.job) << '\n' << std::flush;
   outcome.exit_code = ExitCodeForJob(outcome.job);
+  return outcome;
+}
+
+}  // namespace
+
+WatchOutcome WatchToEndAsJsonLines(v1::SorterService::StubInterface& stub, const std::string& id,
+                                   const Console& console) {
+  return ReadWatch(
+      stub, id, console, [&](const v1::Job& job) { console.out << ToJsonLine(job) << std::flush; }, [] {});
+}
+
+WatchOutcome WatchToEnd(v1::SorterService::StubInterface& stub, const std::string& id, const Console& console,
+                        std::ostream& final_line) {
+  ProgressDisplay display(console);
+  WatchOutcome outcome = ReadWatch(
+      stub, id, console, [&](const v1::Job& job) { display.Update(job); }, [&] { display.End(); });
+  if (!outcome.finished) return outcome;
+  final_line << FormatFinalLine(outcome.job) << '\n' << std::flush;
   return outcome;
 }
 

@@ -24,5 +24,10 @@ int ExitCodeForJob(const v1::Job& job);
 // on console.err; a stream that ends before a terminal state counts as a transport error.
 WatchOutcome WatchToEnd(v1::SorterService::StubInterface& stub, const std::string& id, const Console& console,
                         std::ostream& final_line);
+// For scripts (`watch --format json`): every Job the stream brings as one JSON line
+// (lowerCamelCase, ToJsonLine) on console.out, no progress bar and no final line (the last
+// line is the terminal state); errors and exit codes as WatchToEnd.
+WatchOutcome WatchToEndAsJsonLines(v1::SorterService::StubInterface& stub, const std::string& id,
+                                   const Console& console);
 
 }  // namespace sorter::cli

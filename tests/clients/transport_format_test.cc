@@ -74,10 +74,12 @@ TEST(TransportFormat, EdgeTablesPerMassFlowAndPointSummary) {
 
 TEST(TransportFormat, JsonCarriesTheRows) {
   const std::string json = ToJson(Sample());
-  for (const char* part : {"\"transport\"", "\"edge\"", "\"mean_velocity\"", "\"points\"", "\"sphere_steps_per_second\"",
-                           "\"time_series\"", "\"NaN\""}) {
+  // lowerCamelCase, as the HTTP API and sorter-sim print.
+  for (const char* part : {"\"transport\"", "\"edge\"", "\"meanVelocity\"", "\"points\"", "\"sphereStepsPerSecond\"",
+                           "\"timeSeries\"", "\"NaN\""}) {
     EXPECT_NE(json.find(part), std::string::npos) << part << " in " << json;
   }
+  EXPECT_EQ(json.find("\"mean_velocity\""), std::string::npos) << json;
 }
 
 TEST(TransportFormat, CsvIsTheEdgeTable) {

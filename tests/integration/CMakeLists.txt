@@ -152,3 +152,14 @@ if(TARGET sorterd AND TARGET sorter-worker AND TARGET sorter-sim)
     SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
   gtest_discover_tests(e2e_checkpoint_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 600)
 endif()
+# --version on every binary: name, engine version, the checkout's commit.
+if(SORTER_WITH_SERVER AND SORTER_WITH_CLIENTS)
+  set(SORTER_VERSIONED_BINARIES $<TARGET_FILE:sorterd> $<TARGET_FILE:sorter-worker> $<TARGET_FILE:sorter-sim>
+      $<TARGET_FILE:sorterctl> $<TARGET_FILE:sorter-loadgen> $<TARGET_FILE:sorter-clump-library>)
+  if(TARGET sorter-field-import)
+    list(APPEND SORTER_VERSIONED_BINARIES $<TARGET_FILE:sorter-field-import>)
+  endif()
+  add_test(NAME binaries_print_version
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/version_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION}
+      ${SORTER_VERSIONED_BINARIES})
+endif()

@@ -97,9 +97,13 @@ TEST(EndToEndSorting, SmallRunThroughTheServiceAndItsNozzleLog) {
   EXPECT_NE(out.find("TNR"), std::string::npos) << out;
   EXPECT_EQ(RunCommand({SORTERCTL_PATH, "--server", server.address(), "results", job.id(), "--format", "csv"}, &out), 0);
   EXPECT_EQ(out.rfind("particle_class,with_fate,", 0), 0u) << out;
-  EXPECT_EQ(RunCommand({SORTERCTL_PATH, "--server", server.address(), "activations", job.id(), "--csv"}, &out), 0)
+  EXPECT_EQ(RunCommand({SORTERCTL_PATH, "--server", server.address(), "activations", job.id(), "--format", "csv"}, &out),
+            0)
       << out;
   EXPECT_EQ(CountLines(out), static_cast<size_t>(file.rows()) + 1) << out;
+  std::string legacy;  // --csv, kept for scripts, prints the same
+  EXPECT_EQ(RunCommand({SORTERCTL_PATH, "--server", server.address(), "activations", job.id(), "--csv"}, &legacy), 0);
+  EXPECT_EQ(legacy, out);
   const int nozzle = all[0].nozzle();
   int64_t of_nozzle = 0;
   for (const v1::NozzleLogRow& row : all) of_nozzle += row.nozzle() == nozzle;

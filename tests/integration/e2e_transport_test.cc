@@ -74,7 +74,25 @@ TEST(EndToEndTransport, SmallStudyGivesPlausibleEdgeRows) {
   const int json = RunCommand({SORTERCTL_PATH, "--server", server.address(), "results", job.id(), "--format", "json"},
                               &out);
   EXPECT_EQ(json, 0) << out;
-  EXPECT_NE(out.find("\"mean_velocity\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"meanVelocity\""), std::string::npos) << out;
+  // watch --format json: the job as JSON lines (a finished job: its one terminal state).
+  const int watched = RunCommand({SORTERCTL_PATH, "--server", server.address(), "watch", job.id(), "--format", "json"},
+                                 &out);
+  EXPECT_EQ(watched, 0) << out;
+  std::istringstream lines(out);
+  std::string line, last_line;
+  int parsed = 0;
+  while (std::getline(lines, line)) {
+    if (line.empty()) continue;
+    v1::Job update;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(line, &update).ok()) << line;
+    EXPECT_EQ(update.id(), job.id());
+    EXPECT_NE(line.find("\"runKind\""), std::string::npos) << line;
+    last_line = line;
+    ++parsed;
+  }
+  ASSERT_GE(parsed, 1) << out;
+  EXPECT_NE(last_line.find("JOB_STATE_SUCCEEDED"), std::string::npos) << last_line;
   EXPECT_EQ(server.Stop(), 0);
   std::filesystem::remove_all(data);
 }

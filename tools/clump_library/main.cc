@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "engine/core/build_info.h"
 #include "engine/dem/clump/clump_generator.h"
 #include "engine/dem/clump/mass_properties.h"
 #include "engine/dem/clump/shape_data.h"
@@ -20,7 +21,7 @@ namespace {
 using namespace sorter::engine;
 
 int Usage() {
-  std::fprintf(stderr, "usage: sorter-clump-library [--seed N] [--out DIR] [--report]\n");
+  std::fprintf(stderr, "usage: sorter-clump-library [--seed N] [--out DIR] [--report] [--version]\n");
   return 2;
 }
 
@@ -65,6 +66,9 @@ int main(int argc, char** argv) {
       out = argv[++i];
     } else if (arg == "--report") {
       report = true;
+    } else if (arg == "--version") {
+      std::printf("%s\n", sorter::engine::VersionLine("sorter-clump-library").c_str());
+      return 0;
     } else {
       return Usage();
     }

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/build_info.h"
 #include "engine/fluid/csv_field_import.h"
 #include "storage/grid_field_file.h"
 
@@ -44,6 +45,7 @@ double MaxSpeed(const GridFieldData& d) {
 
 int main(int argc, char** argv) {
   CLI::App app{"sorter-field-import: a CFD export (CSV) of one nozzle's air field -> grid field file (HDF5)"};
+  app.set_version_flag("--version", sorter::engine::VersionLine("sorter-field-import"));
   std::string in_path, out_path, format_name = "auto", axis_name = "x", across_name, source;
   double scale = 1.0, slab_width = 5e-3, tolerance = 1e-6;
   std::vector<double> origin;
