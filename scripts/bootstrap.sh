@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev
   python3 python3-numpy python3-h5py python3-matplotlib
+  python3-venv python3-pip python3-setuptools python3-wheel
+  python3-nbclient python3-nbformat python3-ipykernel python3-nbconvert
   libcpp-httplib-dev chromium python3-grpcio python3-protobuf
   libssl-dev openssl
   python3-yaml python3-kubernetes docker-compose

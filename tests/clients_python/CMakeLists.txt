@@ -30,3 +30,11 @@ if(TARGET sorterd AND TARGET sorter_python_stubs)
   set_tests_properties(python_sorter_client python_nightly_regression python_auth_client PROPERTIES TIMEOUT 120
     ENVIRONMENT "${_sorter_py_env}")
 endif()
+
+# The package installed with pip into a fresh venv, then the example notebook executed in
+# it against a real sorterd (clients/python/pyproject.toml, examples/fig14_sweep.ipynb).
+if(TARGET sorterd)
+  add_test(NAME python_package_notebook
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/notebook_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:sorterd>)
+  set_tests_properties(python_package_notebook PROPERTIES TIMEOUT 900)
+endif()
