@@ -25,8 +25,23 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# Linters from the npm registry, at the versions tools/lint/package-lock.json pins, with
+# the machine's Node.js and npm (test openapi_lint).
+npm_tools() {
+  local here
+  here="$(cd "$(dirname "$0")/.." && pwd)"
+  if [ -x "$here/tools/lint/node_modules/.bin/redocly" ]; then return; fi
+  if ! command -v npm >/dev/null; then
+    echo "bootstrap: npm is missing: the OpenAPI lint test (openapi_lint) will fail" >&2
+    return
+  fi
+  echo "bootstrap: npm ci in tools/lint"
+  (cd "$here/tools/lint" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "bootstrap: all ${#packages[@]} packages present"
+  npm_tools
   exit 0
 fi
 
@@ -36,4 +51,5 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get -o DPkg::Lock::Timeout=300 update -qq
 $SUDO apt-get install -y -qq --no-install-recommends -o DPkg::Lock::Timeout=300 "${missing[@]}"
+npm_tools
 echo "bootstrap: done"

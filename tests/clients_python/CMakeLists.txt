@@ -38,3 +38,12 @@ if(TARGET sorterd)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/notebook_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:sorterd>)
   set_tests_properties(python_package_notebook PROPERTIES TIMEOUT 900)
 endif()
+
+# The HTTP API's OpenAPI description: linted (@redocly/cli from tools/lint) and checked
+# against a live sorterd (every documented operation answers as described).
+add_test(NAME openapi_lint COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/lint_openapi.sh)
+if(TARGET sorterd AND TARGET sorter_python_stubs)
+  add_test(NAME openapi_live COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/openapi_live_test.py)
+  set_tests_properties(openapi_live PROPERTIES TIMEOUT 300
+    ENVIRONMENT "${_sorter_py_env};SORTER_OPENAPI=${PROJECT_SOURCE_DIR}/docs/openapi.yaml")
+endif()
