@@ -14,7 +14,7 @@ packages=(
   python3-nbclient python3-nbformat python3-ipykernel python3-nbconvert
   libcpp-httplib-dev chromium python3-grpcio python3-protobuf
   libssl-dev openssl
-  python3-yaml python3-kubernetes docker-compose
+  python3-yaml python3-kubernetes docker-compose python3-prometheus-client
   clang-14 libclang-rt-14-dev libomp-14-dev
 )
 

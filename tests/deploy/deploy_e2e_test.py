@@ -2,8 +2,9 @@
 """The observability and remote-worker setup of docker/ on real processes, on loopback:
 
 - a sorterd with --log-format json, --metrics-port and one local worker runs a small
-  sorting job; its /metrics scrape is parsed by the rules of the text format 0.0.4 (and
-  checked by `promtool check metrics` when Debian's prometheus is installed) and its
+  sorting job; its /metrics scrape is parsed by the rules of the text format 0.0.4, read
+  by Debian's python3-prometheus-client parser with the same samples (and checked by
+  `promtool check metrics` when Debian's prometheus is installed) and its
   numbers checked: job gauges, creates by result, the duration histogram, the worker's
   sphere-steps rate; every log line of sorterd and its worker is a JSON object with ts,
   level, component and event;
@@ -28,6 +29,7 @@ import unittest
 import urllib.error
 import urllib.request
 
+from prometheus_client.parser import text_string_to_metric_families
 from sorter.v1 import job_pb2
 from sorter_client import SorterClient
 from sorter_client.local_server import LocalServer
@@ -136,6 +138,24 @@ class MetricsAndLogs(unittest.TestCase):
 
     def test_sorterd_exits_cleanly(self):
         self.assertEqual(self.exit_code, 0)
+
+    def test_prometheus_client_reads_the_same_samples(self):
+        # Debian's python3-prometheus-client, the parser a Python scraper would use, reads
+        # every series with the value and labels the strict reading above finds.
+        samples, types = parse_exposition(self.text)
+        theirs, kinds = {}, {}
+        for family in text_string_to_metric_families(self.text):
+            kinds[family.name] = family.type
+            for sample in family.samples:
+                theirs[(sample.name, frozenset(sample.labels.items()))] = sample.value
+        self.assertEqual(set(theirs), set(samples))
+        for key, v in samples.items():
+            self.assertTrue(theirs[key] == v or (math.isnan(v) and math.isnan(theirs[key])), key)
+        self.assertEqual(kinds.get("sorter_job_duration_seconds"), "histogram")
+        self.assertEqual(kinds.get("sorter_jobs"), "gauge")
+        # The library names a counter family without its _total suffix.
+        self.assertEqual(kinds.get("sorter_creates"), "counter")
+        self.assertGreaterEqual(len(theirs), 10)
 
     def test_scrape_is_the_text_format(self):
         self.assertEqual(self.scrape_status, 200)
