@@ -26,11 +26,11 @@ for p in "${packages[@]}"; do
 done
 
 # Linters from the npm registry, at the versions tools/lint/package-lock.json pins, with
-# the machine's Node.js and npm (test openapi_lint).
+# the machine's Node.js and npm (tests openapi_lint, proto_lint).
 npm_tools() {
   local here
   here="$(cd "$(dirname "$0")/.." && pwd)"
-  if [ -x "$here/tools/lint/node_modules/.bin/redocly" ]; then return; fi
+  if [ -x "$here/tools/lint/node_modules/.bin/redocly" ] && [ -x "$here/tools/lint/node_modules/.bin/buf" ]; then return; fi
   if ! command -v npm >/dev/null; then
     echo "bootstrap: npm is missing: the OpenAPI lint test (openapi_lint) will fail" >&2
     return
