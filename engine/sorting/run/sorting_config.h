@@ -246,7 +246,8 @@ struct SortingSubsystems {
 // Where a run's wall time went (the step profile): the DEM world's stages, the sorter's
 // own stages inside the world's control stage (control.sense, control.actuate,
 // control.fates), the arrangement optimisation and the rest (rate samples, progress,
-// checkpoints, snapshots, the flight recheck before Finish).
+// checkpoints, snapshots; the flight recheck runs after the wall time is taken and has its
+// own, SortingErrorBudget::wall_time_seconds).
 struct StageTimeRow {
   std::string stage;
   double seconds = 0.0;
