@@ -34,6 +34,7 @@
 #include "engine/sorting/run/sorting_shapes.h"
 #include "engine/sorting/valves/valve_bank.h"
 #include "engine/core/format.h"
+#include "engine/core/scoped_seconds.h"
 
 namespace sorter::engine::sorting {
 namespace {
@@ -501,16 +502,7 @@ void SortingRunner::SenseLine(double t_prev, double t) {
 void SortingRunner::Actuate(const ArrivalPrediction& p, double now) {
   if (p.particle < info_.size()) info_[p.particle].predicted = true;
   if (!p.reject) return;
-  const auto t0 = Clock::now();
-  struct Charge {  // into the actuate stage, and out of the sense stage that called it
-    std::array<double, static_cast<size_t>(SorterStage::kCount)>* s;
-    Clock::time_point t0;
-    ~Charge() {
-      const double d = std::chrono::duration<double>(Clock::now() - t0).count();
-      (*s)[static_cast<size_t>(SorterStage::kActuate)] += d;
-      (*s)[static_cast<size_t>(SorterStage::kSense)] -= d;
-    }
-  } charge{&sorter_seconds_, t0};
+  ScopedSeconds timer(&sorter_seconds_[static_cast<size_t>(SorterStage::kActuate)]);
   const std::vector<int> nozzles = ChooseNozzles(layout_, p.y_at_arrival, p.y_extent, c_.detection.max_nozzles);
   const double start = std::max(p.arrival_time, now);
   if (!nozzles.empty()) EnsureJets(now);
@@ -593,26 +585,22 @@ void SortingRunner::DecideFates(double t_prev, double t) {
 }
 
 EngineError SortingRunner::Control(double t_prev, double t, dem::DemWorld*) {
-  auto lap = [this, start = Clock::now()](SorterStage stage) mutable {
-    const auto now = Clock::now();
-    sorter_seconds_[static_cast<size_t>(stage)] += std::chrono::duration<double>(now - start).count();
-    start = now;
-  };
-  NoteNewParticles();
-  if (!c_.valves.permanently_open) Sense(t_prev, t);
-  lap(SorterStage::kSense);
+  double& sense = sorter_seconds_[static_cast<size_t>(SorterStage::kSense)];
+  const double& actuate = sorter_seconds_[static_cast<size_t>(SorterStage::kActuate)];
+  const double actuate_before = actuate;
+  {
+    ScopedSeconds timer(&sense);
+    NoteNewParticles();
+    if (!c_.valves.permanently_open) Sense(t_prev, t);
+  }
+  sense -= actuate - actuate_before;  // the valve commands inside sensing are timed apart (Actuate)
+  ScopedSeconds timer(&sorter_seconds_[static_cast<size_t>(SorterStage::kFates)]);
   DecideFates(t_prev, t);
-  lap(SorterStage::kFates);
   return EngineError::Ok();
 }
 
 EngineError SortingRunner::Optimise(SortingRunResult* out) {
-  const auto t0 = Clock::now();
-  struct Charge {
-    double* seconds;
-    Clock::time_point t0;
-    ~Charge() { *seconds += std::chrono::duration<double>(Clock::now() - t0).count(); }
-  } charge{&optimise_seconds_, t0};
+  ScopedSeconds timer(&optimise_seconds_);
   // The measured mean edge velocity per material during the warm-up's second half; a
   // material that did not cross takes the mean of all, and with no crossings at all the
   // belt velocity stands in (explicit single particles).
