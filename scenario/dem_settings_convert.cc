@@ -9,7 +9,11 @@ bool ToDemSettings(const v1::DemSettings& in, engine::dem::DemSettings* out, std
   const v1::ContactModels& m = in.contact_models();
   if (!m.normal().empty()) d.contact_models.normal = m.normal();
   if (!m.normal_variant().empty()) d.contact_models.normal_variant = m.normal_variant();
-  if (!m.tangential().empty()) d.contact_models.tangential = m.tangential();
+  if (!m.tangential().empty()) {
+    d.contact_models.tangential = m.tangential();
+  } else if (d.contact_models.normal == "hertz_mindlin") {
+    d.contact_models.tangential = "mindlin_no_slip";  // Hertz-Mindlin is the pair (dem.proto)
+  }
   if (!m.rolling().empty()) d.contact_models.rolling = m.rolling();
   engine::ContactLaw probe;
   if (const engine::EngineError e = engine::MakeContactLaw(d.contact_models, &probe); !e.ok()) {
@@ -24,6 +28,11 @@ bool ToDemSettings(const v1::DemSettings& in, engine::dem::DemSettings* out, std
   d.min_steps_per_contact = SORTER_OR(in, min_steps_per_contact, d.min_steps_per_contact);
   d.skin = SORTER_OR(in, skin, d.skin);
   d.poisson_ratio = SORTER_OR(in, poisson_ratio, d.poisson_ratio);
+  d.young_modulus = SORTER_OR(in, young_modulus, d.young_modulus);
+  d.hertz_check_speed = SORTER_OR(in, hertz_check_speed, d.hertz_check_speed);
+  for (const v1::MaterialElasticity& e : in.elasticity()) {
+    d.elasticity.push_back({e.material(), e.young_modulus(), SORTER_OR(e, poisson_ratio, d.poisson_ratio)});
+  }
   *out = std::move(d);
   return true;
 }
@@ -48,6 +57,14 @@ v1::DemSettings FromDemSettings(const engine::dem::DemSettings& d) {
   out.set_min_steps_per_contact(d.min_steps_per_contact);
   out.set_skin(d.skin);
   out.set_poisson_ratio(d.poisson_ratio);
+  out.set_young_modulus(d.young_modulus);
+  out.set_hertz_check_speed(d.hertz_check_speed);
+  for (const engine::dem::MaterialElasticity& e : d.elasticity) {
+    v1::MaterialElasticity* m = out.add_elasticity();
+    m->set_material(e.material);
+    m->set_young_modulus(e.young_modulus);
+    m->set_poisson_ratio(e.poisson_ratio);
+  }
   return out;
 }
 

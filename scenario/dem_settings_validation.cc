@@ -6,11 +6,13 @@
 
 #include "engine/dem/transport/dem_settings.h"
 #include "engine/dem/contact/contact_model_registry.h"
+#include "engine/dem/contact/material_pairs.h"
 
 namespace sorter::scenario {
 namespace {
 
 constexpr int kMaxPairs = 256;
+constexpr int kMaxElasticity = 64;
 // The defaults of dem.proto are the engine's (engine/dem/transport/dem_settings.h).
 double DefaultContactTime() {  // s, the engine's default
   static const double v = engine::dem::DemSettings{}.contact_time;
@@ -49,6 +51,11 @@ void CheckDemSettings(Checker& c, const std::string& p, const v1::DemSettings& d
             engine::NormalModelVariants(m.normal().empty() ? "linear_spring_dashpot" : m.normal()));
   CheckName(c, Field(mp, "tangential"), m.tangential(), engine::TangentialModelNames());
   CheckName(c, Field(mp, "rolling"), m.rolling(), engine::RollingModelNames());
+  const bool hertz = m.normal() == "hertz_mindlin";
+  if (m.tangential() == "mindlin_no_slip" && !hertz) {
+    c.Fail(Field(mp, "tangential"), "\"mindlin_no_slip\" needs normal \"hertz_mindlin\", got \"" +
+                                        (m.normal().empty() ? std::string("linear_spring_dashpot") : m.normal()) + "\"");
+  }
 
   const std::string pp = Field(p, "pairs");
   if (c.MaxSize(pp, d.pairs_size(), kMaxPairs, "pairs")) {
@@ -80,7 +87,33 @@ void CheckDemSettings(Checker& c, const std::string& p, const v1::DemSettings& d
   }
   if (d.has_skin()) c.Real(Field(p, "skin"), d.skin(), OC(0, 0.01), "m");
   if (d.has_poisson_ratio()) c.Real(Field(p, "poisson_ratio"), d.poisson_ratio(), CO(0, 0.5), "");
-  if (steps_ok) {
+  if (d.has_young_modulus()) c.Real(Field(p, "young_modulus"), d.young_modulus(), CC(1e5, 1e12), "Pa");
+  if (d.has_hertz_check_speed()) c.Real(Field(p, "hertz_check_speed"), d.hertz_check_speed(), CC(0.01, 100), "m/s");
+  const std::string ep = Field(p, "elasticity");
+  if (c.MaxSize(ep, d.elasticity_size(), kMaxElasticity, "materials")) {
+    std::set<std::string> seen, known;
+    const engine::MaterialPairTable seed = engine::SeedMaterialPairTable();
+    for (const engine::MaterialPairEntry& e : seed.entries()) known.insert({e.a, e.b});
+    for (const v1::MaterialPair& pair : d.pairs()) known.insert({pair.a(), pair.b()});
+    for (int i = 0; i < d.elasticity_size(); ++i) {
+      const v1::MaterialElasticity& e = d.elasticity(i);
+      const std::string path = Index(ep, i);
+      if (!IsMaterialName(e.material())) {
+        c.Fail(Field(path, "material"), "must match [A-Za-z0-9_-]{1,64}, got \"" + e.material() + "\"");
+      } else if (!seen.insert(e.material()).second) {
+        c.Fail(Field(path, "material"), "\"" + e.material() + "\" appears more than once");
+      } else if (!known.count(e.material())) {
+        c.Fail(Field(path, "material"), "\"" + e.material() + "\" is in no material pair; known: " +
+                                            Join(std::vector<std::string>(known.begin(), known.end())));
+      }
+      c.Real(Field(path, "young_modulus"), e.young_modulus(), CC(1e5, 1e12), "Pa");
+      if (e.has_poisson_ratio()) c.Real(Field(path, "poisson_ratio"), e.poisson_ratio(), CO(0, 0.5), "");
+    }
+  }
+  // A Hertz contact's duration depends on the particles and the impact speed: the engine
+  // checks the step against the shortest one when it builds the scene (dem_model.h), and
+  // the linear law's contact_time does not apply.
+  if (steps_ok && !hertz) {
     const double tc = d.has_contact_time() ? d.contact_time() : DefaultContactTime();
     const double dt = d.has_time_step() ? d.time_step() : DefaultTimeStep();
     const double n = d.has_min_steps_per_contact() ? d.min_steps_per_contact() : DefaultMinStepsPerContact();

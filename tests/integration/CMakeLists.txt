@@ -152,6 +152,13 @@ if(TARGET sorterd AND TARGET sorter-worker AND TARGET sorter-sim)
     SORTER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
   gtest_discover_tests(e2e_checkpoint_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS e2e TIMEOUT 600)
 endif()
+# One sorting run with Hertz-Mindlin contacts through sorter-sim, and its step check.
+if(TARGET sorter-sim)
+  add_test(NAME hertz_sorting_run
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hertz_sorting_test.py $<TARGET_FILE:sorter-sim>
+      ${PROJECT_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_BINARY_DIR}/hertz_sorting)
+  set_tests_properties(hertz_sorting_run PROPERTIES LABELS physics TIMEOUT 600)
+endif()
 # --version on every binary: name, engine version, the checkout's commit.
 if(SORTER_WITH_SERVER AND SORTER_WITH_CLIENTS)
   set(SORTER_VERSIONED_BINARIES $<TARGET_FILE:sorterd> $<TARGET_FILE:sorter-worker> $<TARGET_FILE:sorter-sim>

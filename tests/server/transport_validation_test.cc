@@ -230,6 +230,38 @@ TEST(TransportValidation, DemSettings) {
   ExpectInvalid(spec, {"transport.dem.time_step: too large for the contact time"});
 }
 
+TEST(TransportValidation, HertzMindlinFields) {
+  v1::JobSpec spec = TransportSpec();
+  v1::DemSettings* d = Tr(spec)->mutable_dem();
+  d->mutable_contact_models()->set_normal("hertz_mindlin");
+  // The linear law's step check does not apply to Hertz (the engine checks the shortest
+  // Hertz contact when it builds the scene).
+  d->set_time_step(1e-4);
+  ExpectOk(spec);
+  d->set_young_modulus(1e3);
+  d->set_hertz_check_speed(0);
+  v1::MaterialElasticity* e = d->add_elasticity();
+  e->set_material("B");
+  e->set_young_modulus(2e13);
+  e->set_poisson_ratio(0.5);
+  d->add_elasticity()->set_material("B");
+  d->mutable_elasticity(1)->set_young_modulus(1e8);
+  d->add_elasticity()->set_material("granite");
+  d->mutable_elasticity(2)->set_young_modulus(1e8);
+  d->mutable_contact_models()->set_normal_variant("tsuji");
+  ExpectInvalid(spec, {"transport.dem.young_modulus: must be in [100000, 1e+12] Pa, got 1000",
+                       "transport.dem.hertz_check_speed: must be in [0.01, 100] m/s, got 0",
+                       "transport.dem.elasticity[0].young_modulus: must be in [100000, 1e+12] Pa, got 2e+13",
+                       "transport.dem.elasticity[0].poisson_ratio: must be in [0, 0.5), got 0.5",
+                       "transport.dem.elasticity[1].material: \"B\" appears more than once",
+                       "transport.dem.elasticity[2].material: \"granite\" is in no material pair; known: B, CB, SB, SW",
+                       "transport.dem.contact_models.normal_variant: unknown model \"tsuji\"; allowed: corrected, edem"});
+  v1::JobSpec mindlin = TransportSpec();
+  Tr(mindlin)->mutable_dem()->mutable_contact_models()->set_tangential("mindlin_no_slip");
+  ExpectInvalid(mindlin, {"transport.dem.contact_models.tangential: \"mindlin_no_slip\" needs normal \"hertz_mindlin\", "
+                          "got \"linear_spring_dashpot\""});
+}
+
 TEST(TransportValidation, FeedBoxMustLieAboveTheChute) {
   auto with_box = [](double x0, double y0, double z0, double x1, double y1, double z1) {
     v1::JobSpec spec = TransportSpec();

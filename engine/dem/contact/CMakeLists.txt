@@ -3,6 +3,7 @@
 add_library(sorter_dem_contact STATIC
   contact_geometry.cc
   normal_linear.cc
+  normal_hertz.cc
   tangential_coulomb.cc
   rolling_constant_torque.cc
   rolling_elastic_plastic.cc

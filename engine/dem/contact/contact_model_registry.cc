@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "engine/dem/contact/normal_hertz.h"
 #include "engine/dem/contact/normal_linear.h"
 #include "engine/dem/contact/rolling_constant_torque.h"
 #include "engine/dem/contact/rolling_elastic_plastic.h"
@@ -35,7 +36,7 @@ struct RollingRow {
 };
 
 // The registry table.
-const std::array<NormalRow, 2> kNormal = {{
+const std::array<NormalRow, 4> kNormal = {{
     {"linear_spring_dashpot", "corrected",
      []() -> std::unique_ptr<NormalModel> {
        return std::make_unique<LinearSpringDashpotNormal>(NormalConvention::kCorrected);
@@ -44,10 +45,16 @@ const std::array<NormalRow, 2> kNormal = {{
      []() -> std::unique_ptr<NormalModel> {
        return std::make_unique<LinearSpringDashpotNormal>(NormalConvention::kUncorrected);
      }},
+    {"hertz_mindlin", "corrected",
+     []() -> std::unique_ptr<NormalModel> { return std::make_unique<HertzMindlinNormal>(HertzDamping::kCorrected); }},
+    {"hertz_mindlin", "edem",
+     []() -> std::unique_ptr<NormalModel> { return std::make_unique<HertzMindlinNormal>(HertzDamping::kEdem); }},
 }};
-const std::array<TangentialRow, 1> kTangential = {{
+const std::array<TangentialRow, 2> kTangential = {{
     {"coulomb_spring",
      []() -> std::unique_ptr<TangentialModel> { return std::make_unique<CoulombSpringTangential>(); }},
+    {"mindlin_no_slip",
+     []() -> std::unique_ptr<TangentialModel> { return std::make_unique<MindlinNoSlipTangential>(); }},
 }};
 const std::array<RollingRow, 3> kRolling = {{
     {"constant_torque",
@@ -132,6 +139,11 @@ EngineError MakeContactLaw(const ContactModelNames& names, ContactLaw* out) {
   std::unique_ptr<RollingModel> rolling;
   if (EngineError e = MakeNormalModel(names.normal, names.normal_variant, &normal); !e.ok()) return e;
   if (EngineError e = MakeTangentialModel(names.tangential, &tangential); !e.ok()) return e;
+  // Mindlin's damping and stiffness come from the Hertz contact radius and eta.
+  if (tangential->name() == "mindlin_no_slip" && normal->name() != "hertz_mindlin") {
+    return EngineError::Invalid("tangential contact model \"mindlin_no_slip\" needs the normal model "
+                                "\"hertz_mindlin\", got \"" + names.normal + "\"");
+  }
   if (EngineError e = MakeRollingModel(names.rolling, &rolling); !e.ok()) return e;
   *out = ContactLaw(std::move(normal), std::move(tangential), std::move(rolling));
   return EngineError::Ok();

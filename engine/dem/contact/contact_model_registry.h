@@ -2,7 +2,8 @@
 // LAMMPS gran_sub_mod_register). Adding a model = one file plus one row here.
 //
 //   normal:     "linear_spring_dashpot"  variants "corrected" (default), "uncorrected"
-//   tangential: "coulomb_spring"
+//               "hertz_mindlin"          variants "corrected" (default), "edem"
+//   tangential: "coulomb_spring", "mindlin_no_slip" (with hertz_mindlin only)
 //   rolling:    "constant_torque" (seed), "elastic_plastic", "none"
 //
 // An unknown name is a user error (it comes from the job spec): InvalidConfig, and the

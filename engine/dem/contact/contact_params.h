@@ -27,6 +27,10 @@ struct ContactPairParams {
   // Rolling viscous damping ratio of the elastic-plastic model (Ai et al. 2011, eta_r) [-].
   // Default 0.3 (the paper's recommended value). Unused by the other rolling models.
   double rolling_damping_ratio = 0.3;
+  // E* and G* of the pair [Pa], from both materials' Young's modulus and Poisson ratio
+  // (normal_hertz.h). Used by hertz_mindlin and mindlin_no_slip only; 0 = not given.
+  double effective_young_modulus = 0.0;
+  double effective_shear_modulus = 0.0;
 };
 
 inline ContactPairParams DefaultContactPairParams() { return ContactPairParams{}; }

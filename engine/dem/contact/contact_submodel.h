@@ -24,6 +24,8 @@ struct PairCoefficients {
   ContactPairParams params;
   double k_n_per_mass = 0.0;      // 1/s^2: k_n = m* k_n_per_mass
   double gamma_n_per_mass = 0.0;  // 1/s:   gamma_n = m* gamma_n_per_mass
+  // Hertz-Mindlin's damping constant eta [-] (normal_hertz.h); 0 for the linear law.
+  double hertz_damping = 0.0;
 };
 
 struct NormalResult {

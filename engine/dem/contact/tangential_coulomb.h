@@ -11,6 +11,13 @@
 //      gamma_t = eta_t 2 sqrt(m* k_t) (eta_t = 0 by default: off);
 //   4. if |F_t| > mu |F_n|: scale F_t to mu |F_n| and set xi = -(F_t + gamma_t v_t)/k_t,
 //      so the spring holds exactly the capped force and sliding stores no extra energy.
+//
+// Mindlin's no-slip tangential force of the Hertz-Mindlin model (EDEM, LIGGGHTS) is the same
+// step with a stiffness that grows with the contact radius and the normal model's damping:
+//
+//   k_t = S_t = 8 G* sqrt(R* delta),   gamma_t = eta sqrt(S_t m*)     (normal_hertz.h)
+//
+// For like materials S_t / S_n = 2(1-nu)/(2-nu), the ratio the linear law uses.
 #pragma once
 
 #include "engine/dem/contact/contact_submodel.h"
@@ -23,9 +30,23 @@ inline double TangentialStiffnessRatio(double nu) { return 2.0 * (1.0 - nu) / (2
 // Rotates xi into the plane normal to unit n, keeping |xi|.
 Eigen::Vector3d RotateIntoTangentPlane(const Eigen::Vector3d& xi, const Eigen::Vector3d& n);
 
+// Steps 1, 2, 3 and 4 for given k_t [N/m], gamma_t [N s/m] and cap mu |F_n| [N]: the one
+// copy of the history update every tangential model shares.
+TangentialResult CoulombSpringStep(const ContactGeometry& g, double k_t, double gamma_t, double cap,
+                                   ContactState* state);
+
 class CoulombSpringTangential final : public TangentialModel {
  public:
   std::string_view name() const override { return "coulomb_spring"; }
+  TangentialResult Compute(const ContactGeometry& g, const PairCoefficients& c,
+                           const NormalResult& normal, ContactState* state) const override;
+};
+
+// REQUIRES the hertz_mindlin normal model (its Prepare derives eta; MakeContactLaw refuses
+// other pairings).
+class MindlinNoSlipTangential final : public TangentialModel {
+ public:
+  std::string_view name() const override { return "mindlin_no_slip"; }
   TangentialResult Compute(const ContactGeometry& g, const PairCoefficients& c,
                            const NormalResult& normal, ContactState* state) const override;
 };

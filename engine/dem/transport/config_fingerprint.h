@@ -32,6 +32,12 @@ inline void WriteDemSettingsFingerprint(const DemSettings& d, double gravity, St
     o.Pod(e.values.rolling_friction);
   });
   for (double v : {d.contact_time, d.time_step, d.min_steps_per_contact, d.skin, d.poisson_ratio, gravity}) w->Pod(v);
+  for (double v : {d.young_modulus, d.hertz_check_speed}) w->Pod(v);
+  w->Vector(d.elasticity, [](StateWriter& o, const MaterialElasticity& e) {
+    o.String(e.material);
+    o.Pod(e.young_modulus);
+    o.Pod(e.poisson_ratio);
+  });
 }
 
 }  // namespace sorter::engine::dem

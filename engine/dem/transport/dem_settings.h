@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "engine/dem/contact/contact_model_registry.h"
 #include "engine/dem/contact/material_pairs.h"
@@ -26,6 +27,11 @@ struct DemSettings {
   // the same for any skin.
   double skin = 2e-3;
   double poisson_ratio = 0.25;          // for k_t (PHYSICS.md §3, our choice)
+  // Hertz-Mindlin only (dem_model.h): every material's E unless listed, the per-material
+  // E and nu, and the impact speed of the step check.
+  double young_modulus = 5e7;           // Pa
+  std::vector<MaterialElasticity> elasticity;
+  double hertz_check_speed = 3.0;       // m/s
 };
 
 // Copies the settings and gravity into a model config; materials, shapes, walls and the
@@ -39,6 +45,9 @@ inline void ApplyDemSettings(const DemSettings& d, const Eigen::Vector3d& gravit
   m->time_step = d.time_step;
   m->min_steps_per_contact = d.min_steps_per_contact;
   m->skin = d.skin;
+  m->young_modulus = d.young_modulus;
+  m->elasticity = d.elasticity;
+  m->hertz_check_speed = d.hertz_check_speed;
 }
 
 }  // namespace sorter::engine::dem

@@ -30,6 +30,13 @@ struct ClumpShape {
 // One sphere of radius r and density rho as a clump.
 ClumpShape SingleSphere(double radius, double density, int material);
 
+// A material's elastic constants, for the Hertz-Mindlin contact (normal_hertz.h).
+struct MaterialElasticity {
+  std::string material;        // code, as in DemModelConfig::materials
+  double young_modulus = 0.0;  // Pa, E > 0
+  double poisson_ratio = 0.25; // [-], [0, 0.5)
+};
+
 struct DemModelConfig {
   // Material codes of particles and walls, e.g. "SB", "B", "CB", "SW" (seed Tab. 1). Walls
   // name theirs in WallProperties::material.
@@ -40,6 +47,17 @@ struct DemModelConfig {
   ContactModelNames contact_models;
   double contact_time = 5e-4;               // s, t_c of every pair (seed §3.3)
   double poisson_ratio = 0.25;              // for k_t (PHYSICS.md §3, our choice)
+  // Hertz-Mindlin only: every material's E (and nu = poisson_ratio) unless listed in
+  // `elasticity`. The default, 5e7 Pa, is a reduced modulus as DEM practice uses (real
+  // brick is ~1e10 Pa and would need a ~30x smaller step): at 3 m/s it gives the seed's
+  // particles contacts of roughly the linear law's 5e-4 s.
+  double young_modulus = 5e7;
+  std::vector<MaterialElasticity> elasticity;
+  // m/s, Hertz-Mindlin only: a Hertz contact is shorter the faster the impact
+  // (t_c ~ v^-1/5), so the step is checked against the shortest contact of any two shapes
+  // (and any shape and wall) at this impact speed. 3 m/s: a particle thrown off a 2.9 m/s
+  // belt.
+  double hertz_check_speed = 3.0;
   Eigen::Vector3d gravity{0.0, 0.0, -9.81}; // m/s^2
   double time_step = 1e-5;                  // s (seed: 50 steps per contact)
   double min_steps_per_contact = 20.0;      // t_c / dt must reach this

@@ -2,6 +2,7 @@
 # history, rolling stability, registry and the seed's pair table.
 add_executable(dem_contact_tests
   normal_linear_test.cc
+  normal_hertz_test.cc
   collision_test.cc
   tangential_coulomb_test.cc
   rolling_test.cc

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 
 #include "engine/geometry/plate.h"
 #include "tests/engine/dem/world/box_plates.h"
@@ -71,22 +72,69 @@ TEST(DemWorld, RollsWithoutSlippingAtFiveSeventhsGSin) {
   EXPECT_NEAR(DownhillAcceleration(20.0, 0.9) / (5.0 / 7.0 * 9.81 * std::sin(theta)), 1.0, 0.01);
 }
 
+// A sphere dropped at 0.5 m/s on a floor without gravity, at 2.5e-7 s: its rebound speed
+// over the approach speed, and the steps from first overlap to separation.
+struct Bounce {
+  double restitution = 0.0;
+  int contact_steps = 0;
+};
+Bounce BounceOnAFloor(double e, const std::string& normal = "linear_spring_dashpot",
+                      const std::string& tangential = "coulomb_spring") {
+  DemModelConfig c = Config(e, 0.0, 0.0, 2.5e-7);
+  c.contact_models.normal = normal;
+  c.contact_models.tangential = tangential;
+  c.gravity.setZero();
+  c.walls.plates = {Floor(0.0)};
+  DemModel model;
+  Bounce b;
+  if (!DemModel::Build(c, &model).ok()) return b;
+  DemWorld world(model);
+  EXPECT_TRUE(world.AddClump(0, {0, 0, kRadius + 1e-5}, {0, 0, -0.5}, Eigen::Quaterniond::Identity(),
+                             Eigen::Vector3d::Zero()).ok());
+  for (int k = 0; k < 8000 && world.contact_count() == 0; ++k) EXPECT_TRUE(world.Step().ok());
+  while (world.contact_count() > 0 && b.contact_steps < 100000) {
+    EXPECT_TRUE(world.Step().ok());
+    ++b.contact_steps;
+  }
+  b.restitution = world.state().velocity[0].z() / 0.5;
+  return b;
+}
+
 TEST(DemWorld, BounceOnAWallHasTheRequestedRestitution) {
   // 2000 steps per contact, so the onset within a step does not matter (PHYSICS.md §3:
   // its error falls as 1/steps and is ~8 % for e = 0.1 at the seed's 50).
-  for (double e : {0.1, 0.5, 0.9}) {
-    DemModelConfig c = Config(e, 0.0, 0.0, 2.5e-7);
-    c.gravity.setZero();
-    c.walls.plates = {Floor(0.0)};
-    DemModel model;
-    ASSERT_TRUE(DemModel::Build(c, &model).ok());
-    DemWorld world(model);
-    ASSERT_TRUE(world.AddClump(0, {0, 0, kRadius + 1e-5}, {0, 0, -0.5}, Eigen::Quaterniond::Identity(),
-                               Eigen::Vector3d::Zero()).ok());
-    for (int k = 0; k < 8000 && world.state().velocity[0].z() <= 0.0; ++k) ASSERT_TRUE(world.Step().ok());
-    while (world.contact_count() > 0) ASSERT_TRUE(world.Step().ok());
-    EXPECT_NEAR(world.state().velocity[0].z() / 0.5, e, 0.005 * e) << "e = " << e;
+  for (double e : {0.1, 0.5, 0.9}) EXPECT_NEAR(BounceOnAFloor(e).restitution, e, 0.005 * e) << "e = " << e;
+}
+
+// The same bounce with Hertz-Mindlin through the world (its general path): the corrected
+// damping gives the requested COR, and the elastic contact (e = 1, where the overlap and the
+// force end together) lasts Hertz's t_c = 2.9433 delta_max / v0 with
+// delta_max = (15 m v0^2 / (16 E* sqrt(r)))^(2/5) against the wall (m* = m, R* = r). The
+// default E = 5e7 Pa on both materials: E* = E / (2 (1 - nu^2)). Tolerance 0.5 % as above
+// (>= 1000 steps per contact).
+TEST(DemWorld, HertzBounceOnAWallHasTheRequestedRestitutionAndHertzsContactTime) {
+  for (double e : {0.3, 0.8}) {
+    EXPECT_NEAR(BounceOnAFloor(e, "hertz_mindlin", "mindlin_no_slip").restitution, e, 0.005 * e) << "e = " << e;
   }
+  const Bounce elastic = BounceOnAFloor(1.0, "hertz_mindlin", "mindlin_no_slip");
+  EXPECT_NEAR(elastic.restitution, 1.0, 0.005);
+  const double m = SingleSphere(kRadius, kDensity, 0).mass, e_star = 5e7 / (2.0 * (1.0 - 0.25 * 0.25));
+  const double d_max = std::pow(15.0 * m * 0.25 / (16.0 * e_star * std::sqrt(kRadius)), 0.4);
+  EXPECT_NEAR(elastic.contact_steps * 2.5e-7 / (2.9433 * d_max / 0.5), 1.0, 5e-3);
+}
+
+TEST(DemModel, RefusesAStepTooLargeForTheShortestHertzContactNamingIt) {
+  DemModelConfig c = Config(0.5, 0.5, 0.0, 1e-4);
+  c.contact_models.normal = "hertz_mindlin";
+  c.walls.plates = {Floor(0.0)};
+  DemModel model;
+  const EngineError e = DemModel::Build(c, &model);
+  EXPECT_EQ(e.kind, EngineErrorKind::kNumerical);
+  EXPECT_NE(e.message.find("shortest Hertz contact, shapes 'sphere' and 'sphere'"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("dem.hertz_check_speed = 3 m/s"), std::string::npos) << e.message;
+  c.elasticity = {{"Q", 1e8, 0.3}};
+  c.time_step = 1e-6;
+  EXPECT_NE(DemModel::Build(c, &model).message.find("dem.elasticity: unknown material 'Q'"), std::string::npos);
 }
 
 TEST(DemWorld, EnergyIsConservedWithoutDissipation) {
