@@ -208,6 +208,17 @@ JobCost SortingCost(const engine::sorting::SortingRunConfig& s) {
                                         kNozzleLogRowBytes * 2.0 * fed * std::max(reject_share, 0.5) +
                                         kTableRowBytes * std::ceil(s.duration / s.rate_sample_interval) +
                                         (s.shadow_predictions ? 3.0 * kPredictionRowBytes * fed : 0.0));
+  if (s.snapshot_interval > 0.0) {
+    // Every sphere alive, each frame, and the jet grid once (at most 80^3/4 points, 12 B each).
+    double spheres_per_clump = 0.0, templates = 0.0;
+    for (const auto& m : s.materials) {
+      for (const auto& t : m.library.templates) spheres_per_clump += t.sphere_count(), templates += 1.0;
+    }
+    spheres_per_clump = templates > 0.0 ? spheres_per_clump / templates : 1.0;
+    c.output_bytes = Count(static_cast<double>(c.output_bytes) + 128e3 * 12.0 +
+                           std::ceil(s.duration / s.snapshot_interval) * kParticleRowBytes * spheres_per_clump *
+                               static_cast<double>(c.peak_particles));
+  }
   return c;
 }
 

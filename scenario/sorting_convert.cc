@@ -229,6 +229,7 @@ bool ToSortingRunConfig(const v1::Scenario& s, es::SortingRunConfig* out, std::s
   c.target_interval_width = SORTER_OR(r, target_interval_width, c.target_interval_width);
   c.recheck_sample = static_cast<int>(SORTER_OR(r, recheck_sample, static_cast<uint32_t>(c.recheck_sample)));
   c.shadow_predictions = SORTER_OR(r, shadow_predictions, c.shadow_predictions);
+  c.snapshot_interval = SORTER_OR(r, snapshot_interval, c.snapshot_interval);
   c.containers = r.containers() == v1::CONTAINER_MODEL_WALLED ? es::ContainerModel::kWalled
                                                               : es::ContainerModel::kCapturePlanes;
   // A run that can never fire a valve never reads its air field (PHYSICS.md §7), so a
@@ -339,6 +340,7 @@ v1::Scenario FromSortingRunConfig(const es::SortingRunConfig& c, const v1::Scena
   r->set_target_interval_width(c.target_interval_width);
   r->set_recheck_sample(static_cast<uint32_t>(c.recheck_sample));
   r->set_shadow_predictions(c.shadow_predictions);
+  r->set_snapshot_interval(c.snapshot_interval);
   r->set_containers(c.containers == es::ContainerModel::kWalled ? v1::CONTAINER_MODEL_WALLED
                                                                 : v1::CONTAINER_MODEL_CAPTURE_PLANES);
   for (const es::SortingParticle& p : c.particles) {

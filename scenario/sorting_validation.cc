@@ -12,6 +12,9 @@
 #include "scenario/transport_validation.h"
 
 namespace sorter::scenario {
+
+// Snapshot frames of one sorting run (each up to a few MB at 500 g/s).
+constexpr double kMaxSortingSnapshotFrames = 1e4;
 namespace {
 
 // The engine's config is the single source of defaults (header-only use).
@@ -95,6 +98,12 @@ void CheckScalars(Checker& c, const std::string& p, const v1::SortingRun& run, d
     c.Real(Field(p, "rate_sample_interval"), run.rate_sample_interval(), CC(1e-3, *duration), "s (up to duration)");
   }
   if (run.has_recheck_sample()) c.Int(Field(p, "recheck_sample"), run.recheck_sample(), 0, 1000);
+  if (run.has_snapshot_interval() && run.snapshot_interval() != 0.0 &&
+      c.Real(Field(p, "snapshot_interval"), run.snapshot_interval(), OC(0, *duration), "s (up to duration)") &&
+      *duration / run.snapshot_interval() > kMaxSortingSnapshotFrames) {
+    c.Fail(Field(p, "snapshot_interval"), "at most " + Num(kMaxSortingSnapshotFrames) + " frames, got " +
+                                              Num(std::ceil(*duration / run.snapshot_interval())));
+  }
   if (run.has_target_interval_width()) {
     c.Real(Field(p, "target_interval_width"), run.target_interval_width(), CC(0, 1), "");
   }

@@ -15,6 +15,7 @@ packages=(
   libcpp-httplib-dev chromium python3-grpcio python3-protobuf
   libssl-dev openssl
   python3-yaml python3-kubernetes docker-compose python3-prometheus-client
+  python3-paraview xvfb xauth
   clang-14 libclang-rt-14-dev libomp-14-dev
 )
 

@@ -18,7 +18,7 @@ add_library(sorter_result_tables STATIC result_tables.cc)
 target_link_libraries(sorter_result_tables PUBLIC sorter_storage sorter_proto)
 
 # Particle snapshots (HDF5 frames + XDMF index for ParaView), written by the worker.
-add_library(sorter_snapshot_file STATIC snapshot_file.cc)
+add_library(sorter_snapshot_file STATIC snapshot_file.cc snapshot_scene.cc snapshot_xdmf.cc)
 target_link_libraries(sorter_snapshot_file PUBLIC sorter_storage PRIVATE hdf5::hdf5 Threads::Threads)
 
 add_subdirectory(${PROJECT_SOURCE_DIR}/tools/field_import ${CMAKE_BINARY_DIR}/tools/field_import)

@@ -2,6 +2,7 @@
 
 #include "storage/hdf5_handle.h"
 #include "storage/hdf5_io.h"
+#include "storage/snapshot_names.h"
 
 #include <fcntl.h>
 #include <hdf5.h>
@@ -21,69 +22,6 @@ namespace {
 
 constexpr int kSnapshotFormatVersion = 1;
 
-
-Status ReadNumberAttribute(hid_t obj, const char* name, double* out) {
-  Hid attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
-  if (!attr.ok() || H5Aread(attr.get(), H5T_NATIVE_DOUBLE, out) < 0) return H5Error(std::string("read attribute ") + name);
-  return Status::Ok();
-}
-
-Status ReadStringAttribute(hid_t obj, const char* name, std::string* out) {
-  Hid attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
-  if (!attr.ok()) return H5Error(std::string("open attribute ") + name);
-  Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type.get(), H5T_VARIABLE);
-  H5Tset_cset(type.get(), H5T_CSET_UTF8);
-  char* text = nullptr;
-  if (H5Aread(attr.get(), type.get(), &text) < 0) return H5Error(std::string("read attribute ") + name);
-  *out = text ? text : "";
-  H5free_memory(text);
-  return Status::Ok();
-}
-
-// A rows x cols (cols 0 = 1-D) dataset, contiguous.
-Status WriteDataset(hid_t group, const char* name, hid_t file_type, hid_t mem_type, const void* data, size_t rows,
-                    size_t cols) {
-  const hsize_t dims[2] = {rows, cols};
-  Hid space(H5Screate_simple(cols == 0 ? 1 : 2, dims, nullptr), H5Sclose);
-  Hid set(H5Dcreate2(group, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-  if (!set.ok()) return H5Error(std::string("create dataset ") + name);
-  if (rows > 0 && H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    return H5Error(std::string("write dataset ") + name);
-  return Status::Ok();
-}
-
-template <class T>
-Status ReadDataset(hid_t group, const char* name, hid_t mem_type, size_t values, std::vector<T>* out) {
-  Hid set(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
-  if (!set.ok()) return H5Error(std::string("open dataset ") + name);
-  Hid space(H5Dget_space(set.get()), H5Sclose);
-  if (static_cast<size_t>(H5Sget_simple_extent_npoints(space.get())) != values)
-    return Status::Corruption(std::string("dataset ") + name + " has the wrong size");
-  out->assign(values, T{});
-  if (values > 0 && H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()) < 0)
-    return H5Error(std::string("read dataset ") + name);
-  return Status::Ok();
-}
-
-std::string Join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const std::string& n : names) s += (s.empty() ? "" : ",") + n;
-  return s;
-}
-
-std::vector<std::string> Split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) out.push_back(item);
-  return out;
-}
-
-std::string FrameName(size_t index) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "frame_%06zu", index);
-  return buf;
-}
 
 herr_t CollectFrame(hid_t, const char* name, const H5L_info_t*, void* data) {
   if (std::strncmp(name, "frame_", 6) == 0) static_cast<std::vector<std::string>*>(data)->push_back(name);
@@ -120,7 +58,7 @@ Status SnapshotFileWriter::Create(const std::string& path, const std::vector<std
   material_count_ = static_cast<int>(materials.size());
   if (Status s = WriteStringAttribute(group.get(), "format", "sorter-snapshots"); !s.ok()) return s;
   if (Status s = WriteNumberAttribute(group.get(), "format_version", kSnapshotFormatVersion); !s.ok()) return s;
-  return WriteStringAttribute(group.get(), "materials", Join(materials));
+  return WriteStringAttribute(group.get(), "materials", JoinNames(materials));
 }
 
 Status SnapshotFileWriter::Append(const SnapshotFrame& f) {
@@ -131,8 +69,10 @@ Status SnapshotFileWriter::Append(const SnapshotFrame& f) {
   for (int32_t m : f.material) {
     if (m < 0 || m >= material_count_) return Status::InvalidArgument("snapshot frame: material index out of range");
   }
+  if ((!f.particle_class.empty() && f.particle_class.size() != n) || (!f.target_nozzle.empty() && f.target_nozzle.size() != n))
+    return Status::InvalidArgument("snapshot frame: particle_class or target_nozzle of another length than the spheres");
   Hdf5Lock lock;
-  const std::string name = "/snapshots/" + FrameName(times_.size());
+  const std::string name = "/snapshots/" + SnapshotFrameName(times_.size());
   Hid g(H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
   if (!g.ok()) return H5Error("create " + name);
   if (Status s = WriteNumberAttribute(g.get(), "time", f.time); !s.ok()) return s;
@@ -144,6 +84,17 @@ Status SnapshotFileWriter::Append(const SnapshotFrame& f) {
     return s;
   if (Status s = WriteDataset(g.get(), "material", H5T_STD_I32LE, H5T_NATIVE_INT32, f.material.data(), n, 0); !s.ok())
     return s;
+  for (const auto& [label, values] : {std::pair<const char*, const std::vector<int32_t>*>{"particle_class", &f.particle_class},
+                                      {"target_nozzle", &f.target_nozzle}}) {
+    if (values->empty()) continue;
+    if (Status s = WriteDataset(g.get(), label, H5T_STD_I32LE, H5T_NATIVE_INT32, values->data(), n, 0); !s.ok()) return s;
+  }
+  if (!f.nozzle_open.empty()) {
+    if (Status s = WriteDataset(g.get(), "nozzle_open", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.nozzle_open.data(),
+                                f.nozzle_open.size(), 0);
+        !s.ok())
+      return s;
+  }
   times_.push_back(f.time);
   return Status::Ok();
 }
@@ -176,7 +127,7 @@ Status ListSnapshotFrames(const std::string& h5_path, std::vector<SnapshotFrameI
   if (!group.ok()) return Status::NotFound(h5_path + ": no /snapshots group");
   std::string names;
   if (Status s = ReadStringAttribute(group.get(), "materials", &names); !s.ok()) return s;
-  if (materials) *materials = Split(names);
+  if (materials) *materials = SplitNames(names);
   std::vector<std::string> children;
   // Frame names are zero-padded, so name order is frame order.
   if (H5Literate(group.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, CollectFrame, &children) < 0)
@@ -191,6 +142,14 @@ Status ListSnapshotFrames(const std::string& h5_path, std::vector<SnapshotFrameI
     if (!set.ok()) return Status::Corruption(info.group + ": no radius dataset");
     Hid space(H5Dget_space(set.get()), H5Sclose);
     info.spheres = static_cast<size_t>(H5Sget_simple_extent_npoints(space.get()));
+    for (const char* label : kSnapshotLabels) {
+      if (H5Lexists(g.get(), label, H5P_DEFAULT) > 0) info.labels.emplace_back(label);
+    }
+    if (H5Lexists(g.get(), "nozzle_open", H5P_DEFAULT) > 0) {
+      Hid open(H5Dopen2(g.get(), "nozzle_open", H5P_DEFAULT), H5Dclose);
+      Hid open_space(H5Dget_space(open.get()), H5Sclose);
+      info.nozzles = static_cast<size_t>(H5Sget_simple_extent_npoints(open_space.get()));
+    }
     frames->push_back(std::move(info));
   }
   return Status::Ok();
@@ -212,76 +171,38 @@ Status ReadSnapshotFrame(const std::string& h5_path, const std::string& group, S
   if (Status s = ReadDataset(g.get(), "velocity", H5T_NATIVE_DOUBLE, 3 * n, &f.velocity); !s.ok()) return s;
   if (Status s = ReadDataset(g.get(), "clump_id", H5T_NATIVE_UINT32, n, &f.clump_id); !s.ok()) return s;
   if (Status s = ReadDataset(g.get(), "material", H5T_NATIVE_INT32, n, &f.material); !s.ok()) return s;
+  for (const auto& [label, values] : {std::pair<const char*, std::vector<int32_t>*>{"particle_class", &f.particle_class},
+                                      {"target_nozzle", &f.target_nozzle}}) {
+    if (H5Lexists(g.get(), label, H5P_DEFAULT) <= 0) continue;
+    if (Status s = ReadDataset(g.get(), label, H5T_NATIVE_INT32, n, values); !s.ok()) return s;
+  }
+  if (H5Lexists(g.get(), "nozzle_open", H5P_DEFAULT) > 0) {
+    Hid open(H5Dopen2(g.get(), "nozzle_open", H5P_DEFAULT), H5Dclose);
+    Hid open_space(H5Dget_space(open.get()), H5Sclose);
+    const size_t nozzles = static_cast<size_t>(H5Sget_simple_extent_npoints(open_space.get()));
+    if (Status s = ReadDataset(g.get(), "nozzle_open", H5T_NATIVE_DOUBLE, nozzles, &f.nozzle_open); !s.ok()) return s;
+  }
   *out = std::move(f);
   return Status::Ok();
 }
 
-Status WriteXdmfIndex(const std::string& h5_path, const std::string& xdmf_path, const std::string& h5_name) {
-  std::vector<SnapshotFrameInfo> frames;
-  std::vector<std::string> materials;
-  if (Status s = ListSnapshotFrames(h5_path, &frames, &materials); !s.ok()) return s;
-  if (h5_name.find_first_of("<>&\"") != std::string::npos)
-    return Status::InvalidArgument("XDMF: HDF5 file name \"" + h5_name + "\" needs XML escaping");
-  std::ostringstream x;
-  x.precision(17);
-  x << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
-    << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
-    << "  <Domain>\n"
-    << "    <Information Name=\"materials\" Value=\"" << Join(materials) << "\"/>\n"
-    << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  auto item = [&](const std::string& frame, const char* name, size_t n, int cols, const char* type, int precision) {
-    x << "          <DataItem Dimensions=\"" << n << (cols > 1 ? " " + std::to_string(cols) : "") << "\" NumberType=\""
-      << type << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << h5_name << ":" << frame << "/" << name
-      << "</DataItem>\n";
-  };
-  auto attribute = [&](const std::string& frame, const char* name, const char* kind, size_t n, int cols,
-                       const char* type, int precision) {
-    x << "        <Attribute Name=\"" << name << "\" AttributeType=\"" << kind << "\" Center=\"Node\">\n";
-    item(frame, name, n, cols, type, precision);
-    x << "        </Attribute>\n";
-  };
-  for (const SnapshotFrameInfo& f : frames) {
-    const std::string name = f.group.substr(f.group.find_last_of('/') + 1);
-    // One polyvertex cell holding every sphere centre: a point cloud that ParaView draws
-    // with the Point Gaussian representation or a Glyph filter scaled by radius.
-    x << "      <Grid Name=\"" << name << "\" GridType=\"Uniform\">\n"
-      << "        <Time Value=\"" << f.time << "\"/>\n"
-      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"1\" NodesPerElement=\"" << f.spheres << "\"/>\n"
-      << "        <Geometry GeometryType=\"XYZ\">\n";
-    item(f.group, "centre", f.spheres, 3, "Float", 8);
-    x << "        </Geometry>\n";
-    attribute(f.group, "radius", "Scalar", f.spheres, 1, "Float", 8);
-    attribute(f.group, "velocity", "Vector", f.spheres, 3, "Float", 8);
-    attribute(f.group, "clump_id", "Scalar", f.spheres, 1, "UInt", 4);
-    attribute(f.group, "material", "Scalar", f.spheres, 1, "Int", 4);
-    x << "      </Grid>\n";
-  }
-  x << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-
-  const std::string tmp = xdmf_path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << x.str();
-    out.close();
-    if (!out) return ErrnoError("write " + tmp);
-  }
-  return PublishFile(tmp, xdmf_path);
+Status CopySnapshotsInto(const std::string& staged_result, const std::string& snapshot_h5) {
+  Hdf5Lock lock;
+  Hid src(H5Fopen(snapshot_h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!src.ok()) return Status::NotFound("cannot open " + snapshot_h5 + " as HDF5");
+  Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI);
+  const hid_t dst = H5Fopen(staged_result.c_str(), H5F_ACC_RDWR, fapl.get());
+  if (dst < 0) return H5Error("open " + staged_result + " for writing");
+  const herr_t copied = H5Ocopy(src.get(), "/snapshots", dst, "/snapshots", H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t flushed = copied < 0 ? -1 : H5Fflush(dst, H5F_SCOPE_GLOBAL);
+  if (H5Fclose(dst) < 0 || copied < 0 || flushed < 0) return H5Error("copy /snapshots into " + staged_result);
+  return Status::Ok();
 }
 
 Status PublishWithSnapshots(const std::string& staged_result, const std::string& snapshot_h5,
                             const std::string& final_path) {
-  {
-    Hdf5Lock lock;
-    Hid src(H5Fopen(snapshot_h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-    if (!src.ok()) return Status::NotFound("cannot open " + snapshot_h5 + " as HDF5");
-    Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-    H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI);
-    const hid_t dst = H5Fopen(staged_result.c_str(), H5F_ACC_RDWR, fapl.get());
-    if (dst < 0) return H5Error("open " + staged_result + " for writing");
-    const herr_t copied = H5Ocopy(src.get(), "/snapshots", dst, "/snapshots", H5P_DEFAULT, H5P_DEFAULT);
-    const herr_t flushed = copied < 0 ? -1 : H5Fflush(dst, H5F_SCOPE_GLOBAL);
-    if (H5Fclose(dst) < 0 || copied < 0 || flushed < 0) return H5Error("copy /snapshots into " + staged_result);
-  }
+  if (Status s = CopySnapshotsInto(staged_result, snapshot_h5); !s.ok()) return s;
   return PublishFile(staged_result, final_path);
 }
 

@@ -1,6 +1,6 @@
 include(GoogleTest)
 # Each folder mirrors a source layer and builds one test executable.
-set(SORTER_TEST_DIRS storage engine scenario worker integration clients_python deploy proto)
+set(SORTER_TEST_DIRS storage engine scenario worker integration clients_python clients_paraview deploy proto)
 foreach(part ${SORTER_ENGINE_PARTS})
   list(APPEND SORTER_TEST_DIRS engine/${part})
 endforeach()

@@ -5,11 +5,14 @@
 // It continues from RunRequest::resume_state when given (docs/checkpoints.md).
 #include <algorithm>
 #include <filesystem>
+#include <memory>
 #include <thread>
 
 #include "engine/sorting/run/sorting_run.h"
 #include "storage/nozzle_log_file.h"
+#include "storage/snapshot_file.h"
 #include "worker/run_common.h"
+#include "worker/snapshot_output.h"
 #include "scenario/sorting_convert.h"
 #include "worker/sorting_result_convert.h"
 
@@ -69,8 +72,16 @@ Status RunSortingJob(RunConfig& compiled, const v1::Scenario& scenario, const Ru
       }
     }
   }
-  if (!resumed) e = engine::sorting::RunSorting(config, observer, &run);
+  // Snapshots (snapshot_interval > 0) go to a sidecar file while the run goes and are
+  // copied into the result before it is published (worker/snapshot_output.h). Such a run
+  // takes no checkpoints, so it is never resumed.
+  std::unique_ptr<SnapshotOutput> snapshots;
+  if (config.snapshot_interval > 0.0 && !resumed) snapshots = std::make_unique<SnapshotOutput>(request.output_path);
+  if (!resumed) e = engine::sorting::RunSorting(config, observer, &run, snapshots.get(), config.snapshot_interval);
   if (Status s = ToStatus(e); !s.ok()) return s;
+  if (snapshots && snapshots->started()) {
+    if (Status s = snapshots->Finish(); !s.ok()) return s;
+  }
 
   v1::Results out;
   *out.mutable_sorting() = ToSortingResult(run);
@@ -84,11 +95,23 @@ Status RunSortingJob(RunConfig& compiled, const v1::Scenario& scenario, const Ru
   staged.output_path = request.output_path + ".staged";
   // The file records the effective scenario: every default the run used is spelled out.
   Status s = WriteRunResults(staged, "sorting", FromSortingRunConfig(config, scenario), &out);
+  const bool with_frames = snapshots && snapshots->started();
+  if (s.ok() && with_frames) s = storage::CopySnapshotsInto(staged.output_path, snapshots->h5_path());
   if (s.ok()) s = WriteNozzleLog(run.nozzle_log, config.nozzle_count, staged.output_path, request.output_path);
   std::error_code ignored;
   std::filesystem::remove(staged.output_path, ignored);
+  if (with_frames) {
+    std::filesystem::remove(snapshots->h5_path(), ignored);
+    std::filesystem::remove(snapshots->xdmf_path(), ignored);
+  }
   if (!s.ok()) return s;
-  out.set_result_file(std::filesystem::path(request.output_path).filename().string());
+  const std::string result_name = std::filesystem::path(request.output_path).filename().string();
+  // Offline (sorter-sim) the index goes next to the file; the server writes its own when
+  // the file is downloaded with its companions.
+  if (with_frames && request.job_id == "offline") {
+    if (Status x = storage::WriteXdmfIndex(request.output_path, snapshots->xdmf_path(), result_name); !x.ok()) return x;
+  }
+  out.set_result_file(result_name);
   *results = std::move(out);
   return Status::Ok();
 }

@@ -27,6 +27,9 @@ class SnapshotOutput : public engine::dem::SnapshotSink {
 
   engine::EngineError Begin(const std::vector<std::string>& material_names) override;
   engine::EngineError Write(const engine::dem::ParticleSnapshot& frame) override;
+  engine::EngineError WriteScene(const engine::dem::SnapshotScene& scene) override;
+  engine::EngineError LabelParticles(const std::string& name, const std::vector<std::string>& names,
+                                     const std::vector<std::pair<uint32_t, int>>& by_clump) override;
 
   // Publishes the HDF5 file and writes the XDMF next to it.
   Status Finish();

@@ -126,6 +126,19 @@ TEST(SortingValidation, WalledContainersNeedAKnownValueAndAnExplicitArrangement)
   ExpectOk(spec);
 }
 
+TEST(SortingValidation, SnapshotIntervalIsBoundedByTheDurationAndTheFrameCount) {
+  v1::JobSpec spec = SortingSpec();
+  SortingRunOf(spec)->set_duration(2.0);
+  SortingRunOf(spec)->set_snapshot_interval(0.05);
+  ExpectOk(spec);
+  SortingRunOf(spec)->set_snapshot_interval(3.0);
+  ExpectInvalid(spec, {"spec.scenario.sorting_run.snapshot_interval: must be in (0, 2] s (up to duration), got 3"});
+  SortingRunOf(spec)->set_snapshot_interval(-1.0);
+  ExpectInvalid(spec, {"spec.scenario.sorting_run.snapshot_interval: must be in (0, 2] s (up to duration), got -1"});
+  SortingRunOf(spec)->set_snapshot_interval(1e-4);
+  ExpectInvalid(spec, {"spec.scenario.sorting_run.snapshot_interval: at most 10000 frames, got 20000"});
+}
+
 TEST(SortingValidation, TrackingFrameRateMustSeeAParticleTwice) {
   // v_max = 1.5 * 1.1 + 0.5 = 2.15 m/s over 0.1 m: 43 Hz.
   EXPECT_DOUBLE_EQ(TrackingMaxParticleVelocity(1.1), 2.15);

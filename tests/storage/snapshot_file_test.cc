@@ -127,6 +127,69 @@ TEST(SnapshotFileTest, XdmfIndexNamesTheDatasets) {
   EXPECT_NE(std::system((cmd + " >/dev/null").c_str()), 0);
 }
 
+// A sorting run's additions: per-frame labels and valve openings, the scene, the nozzle
+// quads and the jet grid, fates added after the last frame, and the index's four top-level
+// grids (ParaView reads it in tests/clients_paraview).
+TEST(SnapshotFileTest, SortingSceneLabelsAndTheirIndex) {
+  test_util::TempDir dir;
+  const std::string path = dir.File("run.particles.h5");
+  SnapshotFileWriter w;
+  ASSERT_TRUE(w.Create(path, {"B", "SB"}).ok());
+  for (int i = 0; i < 3; ++i) {
+    SnapshotFrame f = Frame(0.1 * i, 4);
+    f.particle_class = {0, 0, 1, 1};
+    f.target_nozzle = {-1, -1, 5, 5};
+    f.nozzle_open = {0.0, 0.5, 1.0};
+    ASSERT_TRUE(w.Append(f).ok());
+  }
+  SnapshotScene scene;
+  scene.parts = {"belt", "reject_container"};
+  scene.quad_corners.assign(24, 0.0);
+  scene.quad_part = {0, 1};
+  scene.nozzle_corners.assign(36, 0.0);
+  scene.jet_origin[0] = 0.01;
+  scene.jet_spacing[0] = scene.jet_spacing[1] = scene.jet_spacing[2] = 0.002;
+  scene.jet_dims[0] = 4, scene.jet_dims[1] = 3, scene.jet_dims[2] = 2;
+  scene.jet_velocity.assign(3 * 24, 1.5f);
+  SnapshotScene bad = scene;
+  bad.quad_part = {0, 2};
+  EXPECT_EQ(w.WriteScene(bad).code(), Status::Code::kInvalidArgument);
+  ASSERT_TRUE(w.WriteScene(scene).ok());
+  // Clump ids of Frame(): sphere i belongs to clump i / 2.
+  ASSERT_TRUE(w.LabelFrames("fate", {"accept_container", "reject_container", "lost", "in_flight"}, {{0, 0}, {1, 1}}).ok());
+  ASSERT_TRUE(w.Close().ok());
+
+  std::vector<SnapshotFrameInfo> frames;
+  ASSERT_TRUE(ListSnapshotFrames(path, &frames, nullptr).ok());
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[2].labels, (std::vector<std::string>{"particle_class", "target_nozzle", "fate"}));
+  EXPECT_EQ(frames[2].nozzles, 3u);
+  SnapshotFrame back;
+  ASSERT_TRUE(ReadSnapshotFrame(path, frames[1].group, &back).ok());
+  EXPECT_EQ(back.target_nozzle, (std::vector<int32_t>{-1, -1, 5, 5}));
+  EXPECT_EQ(back.nozzle_open, (std::vector<double>{0.0, 0.5, 1.0}));
+  SnapshotSceneInfo info;
+  ASSERT_TRUE(ReadSnapshotSceneInfo(path, &info).ok());
+  EXPECT_EQ(info.parts, scene.parts);
+  EXPECT_EQ(info.quads, 2u);
+  EXPECT_EQ(info.nozzles, 3u);
+  EXPECT_EQ(info.jet_dims[0], 4);
+  EXPECT_EQ(info.jet_dims[2], 2);
+  EXPECT_DOUBLE_EQ(info.jet_origin[0], 0.01);
+
+  const std::string xdmf = dir.File("run.particles.xdmf");
+  ASSERT_TRUE(WriteXdmfIndex(path, xdmf, "run.particles.h5").ok());
+  std::ifstream in(xdmf);
+  std::stringstream text;
+  text << in.rdbuf();
+  for (const char* want : {"<Grid Name=\"nozzles\" GridType=\"Collection\" CollectionType=\"Temporal\">", "<Grid Name=\"sorter\"", "run.particles.h5:/snapshots/frame_000002/fate",
+                           "TopologyType=\"3DCoRectMesh\" Dimensions=\"2 3 4\"", "Dimensions=\"2 3 4 3\"",
+                           "run.particles.h5:/snapshots/frame_000001/nozzle_open", "NumberOfElements=\"3\"",
+                           "<Information Name=\"parts\" Value=\"belt,reject_container\"/>"}) {
+    EXPECT_NE(text.str().find(want), std::string::npos) << want;
+  }
+}
+
 TEST(SnapshotFileTest, PublishCopiesFramesIntoTheResultFile) {
   test_util::TempDir dir;
   const std::string snapshots = dir.File("run.particles.h5");

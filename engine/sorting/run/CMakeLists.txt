@@ -10,6 +10,7 @@ add_library(sorter_sorting_run STATIC
   jet_drag_forcing.cc
   feed_occupancy.cc
   shadow_predictions.cc
+  snapshot_scene.cc
   sorting_run.cc)
 target_include_directories(sorter_sorting_run PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_sorting_run PUBLIC sorter_dem_transport sorter_fluid sorter_sorting_valves

@@ -145,6 +145,8 @@ struct SortingRunConfig {
   // Particles flown again alone at dt and dt/2 for the error budget (flight_recheck.h),
   // drawn from those that left the belt after the warm-up; 0 = no recheck.
   int recheck_sample = 32;
+  // s, particle snapshots (RunSorting's sink; the worker writes them); 0 = none.
+  double snapshot_interval = 0.0;
   // Evaluate line scan, tracking and ICV on the same particles whichever model fires
   // (shadow_predictions.h): builds the tracker and the line crossings for all three.
   bool shadow_predictions = true;

@@ -30,6 +30,7 @@
 #include "engine/sorting/run/container_capture.h"
 #include "engine/sorting/run/jet_drag_forcing.h"
 #include "engine/sorting/run/shadow_predictions.h"
+#include "engine/sorting/run/snapshot_scene.h"
 #include "engine/sorting/run/sorting_setup.h"
 #include "engine/sorting/run/sorting_shapes.h"
 #include "engine/sorting/valves/valve_bank.h"
@@ -267,6 +268,8 @@ class SortingRunner final : public dem::StepControl {
   void RecordFate(uint32_t id, Fate fate, double t);
   void SampleRates(double t, SortingRunResult* out);
   EngineError Snapshot(dem::SnapshotSink* sink);
+  // After the last frame: the scene (snapshot_scene.h) and every particle's final fate.
+  EngineError SnapshotEnd(dem::SnapshotSink* sink);
   Measurement Measure(size_t c, uint32_t id, std::mt19937_64* rng);
   std::string ProgressDetail(double t) const;
   void Finish(double wall_seconds, SortingRunResult* out);
@@ -292,6 +295,9 @@ class SortingRunner final : public dem::StepControl {
   std::unique_ptr<fluid::NozzleBar> bar_;
   double jets_built_at_ = kNaN;
   std::unique_ptr<ContainerCapture> capture_;
+  // By particle id: the nozzle of its latest valve command (-1 none), for snapshots only.
+  // Not in checkpoints: a run that writes snapshots takes none.
+  std::vector<int> target_nozzle_;
   ValveBank valves_;
   NozzleBarLayout layout_;
   std::optional<LineScanPredictor> line_scan_;
@@ -512,6 +518,8 @@ void SortingRunner::Actuate(const ArrivalPrediction& p, double now) {
     if (valves_.Command(n, p.particle, start, start + arrangement_.activation_duration, now).ok() &&
         p.particle < info_.size()) {
       ++info_[p.particle].commands;
+      if (target_nozzle_.size() <= p.particle) target_nozzle_.resize(p.particle + 1, -1);
+      target_nozzle_[p.particle] = n;
     }
   }
 }
@@ -670,9 +678,36 @@ EngineError SortingRunner::Snapshot(dem::SnapshotSink* sink) {
       f.velocity.push_back(s.velocity[c] + w.cross(r));
       f.clump_id.push_back(s.id[c]);
       f.material.push_back(shapes_.material_of_shape[s.shape[c]]);
+      f.particle_class.push_back(s.id[c] < info_.size() && info_[s.id[c]].reject ? 1 : 0);
+      f.target_nozzle.push_back(s.id[c] < target_nozzle_.size() ? target_nozzle_[s.id[c]] : -1);
     }
   }
+  valves_.Fractions(s.time, &f.nozzle_open);
   return sink->Write(f);
+}
+
+EngineError SortingRunner::SnapshotEnd(dem::SnapshotSink* sink) {
+  // The bar as it stands at the end; a run that never fired has built no jets, so the
+  // scene gets a bar of its own (the same config and field).
+  std::unique_ptr<fluid::NozzleBar> own;
+  const fluid::NozzleBar* bar = bar_.get();
+  if (!bar) {
+    std::shared_ptr<const fluid::SingleNozzleField> field = c_.field;
+    if (!field) field = std::make_shared<fluid::AnalyticTwinJetField>(c_.jet);
+    own = std::make_unique<fluid::NozzleBar>(bar_config_, std::move(field));
+    bar = own.get();
+  }
+  const dem::SnapshotScene scene = BuildSortingSnapshotScene(
+      model_.config(), capture_->config(), c_.containers == ContainerModel::kWalled, *bar);
+  if (EngineError e = sink->WriteScene(scene); !e.ok()) return e;
+  std::vector<std::string> names;
+  for (int f = 0; f < kFateCount; ++f) names.emplace_back(FateName(static_cast<Fate>(f)));
+  std::vector<std::pair<uint32_t, int>> fates;
+  for (uint32_t id = 0; id < info_.size(); ++id) {
+    if (info_[id].shape < 0) continue;
+    fates.emplace_back(id, static_cast<int>(info_[id].has_fate ? info_[id].fate : Fate::kInFlight));
+  }
+  return sink->LabelParticles("fate", names, fates);
 }
 
 EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapshots, double snapshot_interval,
@@ -755,6 +790,9 @@ EngineError SortingRunner::Run(RunObserver& observer, dem::SnapshotSink* snapsho
     }
     // A safe point: step k is complete, and the next iteration reads nothing else.
     if (can_checkpoint && k < steps && observer.ShouldCheckpoint()) observer.OnCheckpoint(SaveState(k, steps, *out), t);
+  }
+  if (snapshots) {
+    if (EngineError e = SnapshotEnd(snapshots); !e.ok()) return e;
   }
   Finish(std::chrono::duration<double>(Clock::now() - t0).count(), out);
   return Recheck(out);
