@@ -318,6 +318,54 @@ function showSweep(body, sweep) {
   body.append(h("div", { class: "charts" },
     figure(Charts.heatMap(vs, ms, cell("tnr"), { id: "heat-tnr", title: "TNR (%)", xLabel: "belt velocity (m/s)", yLabel: "mass flow (kg/s)" }), "TNR over belt velocity × mass flow." + note),
     figure(Charts.heatMap(vs, ms, cell("tpr"), { id: "heat-tpr", title: "TPR (%)", xLabel: "belt velocity (m/s)", yLabel: "mass flow (kg/s)" }), "TPR over belt velocity × mass flow." + note)));
+  showSeedFigures(body, rows);
+}
+
+// The sweep as the seed draws it. Figs. 13-18: one panel per sorting model × scenario
+// (mixture, mass flow, valve mode), over belt velocity a TNR and a TPR bar each, stacked
+// correct / wrong container / lost with the Wilson 95 % interval on the rate. Fig. 19:
+// valve activations and the narrowed share over belt velocity, a line per valve mode and
+// model, one chart per mixture and mass flow. Points without a class draw no bar.
+function showSeedFigures(body, rows) {
+  const done = rows.filter((r) => Number.isFinite(num(r.beltVelocity)));
+  const key = (r) => [r.model, r.mixture || "-", num(r.massFlow), r.valveMode].join("|");
+  const panels = [...new Set(done.map(key))];
+  if (!panels.length) return;
+  const parts = (rate, lost, good) => [
+    { name: "correct", value: rate, color: good },
+    { name: "wrong container", value: Number.isFinite(rate) ? Math.max(0, 1 - rate - (Number.isFinite(lost) ? lost : 0)) : NaN, color: "#e0a030" },
+    { name: "lost", value: lost, color: "#9e9e9e" }];
+  const figs = panels.map((p, i) => {
+    const [model, mixture, massFlow, valveMode] = p.split("|");
+    const points = done.filter((r) => key(r) === p).sort((a, b) => num(a.beltVelocity) - num(b.beltVelocity));
+    const bars = [];
+    for (const r of points) {
+      const v = num(r.beltVelocity).toFixed(1);
+      if (Number.isFinite(num(r.tnr))) bars.push({ label: v, metric: "tnr", lo: num(r.tnrLo), hi: num(r.tnrHi), parts: parts(num(r.tnr), num(r.rejectLostShare), "#b3261e") });
+      if (Number.isFinite(num(r.tpr))) bars.push({ label: v, metric: "tpr", lo: num(r.tprLo), hi: num(r.tprHi), parts: parts(num(r.tpr), num(r.acceptLostShare), "#1b7a2e") });
+    }
+    const title = `${model}, ${mixture}, ${(1000 * Number(massFlow)).toFixed(0)} g/s, ${valveMode}`;
+    const svg = Charts.shareBars(bars, { id: `seed-fig-${i}`, title, width: Math.max(360, 46 * bars.length + 120), height: 260, xLabel: "belt velocity (m/s): TNR (red), TPR (green)" });
+    for (const [k, v] of Object.entries({ model, mixture, "mass-flow": massFlow, "valve-mode": valveMode })) svg.setAttribute("data-" + k, v);
+    return figure(svg, `TNR and TPR over belt velocity, ${title}: correct, wrong container and lost shares; whiskers are Wilson 95 % intervals (as seed Figs. 13-18).`);
+  });
+  body.append(h("h2", {}, "Rates as in the seed's Figs. 13-18"), h("div", { class: "charts", id: "seed-figures" }, figs));
+
+  const scen = [...new Set(done.map((r) => [r.mixture || "-", num(r.massFlow)].join("|")))];
+  const series = (rowsOf, field) => [...new Set(rowsOf.map((r) => `${r.valveMode}, ${r.model}`))].map((name) => ({ name,
+    points: rowsOf.filter((r) => `${r.valveMode}, ${r.model}` === name).sort((a, b) => num(a.beltVelocity) - num(b.beltVelocity))
+      .map((r) => [num(r.beltVelocity), field(r)]) }));
+  const charts = scen.flatMap((sc, i) => {
+    const [mixture, massFlow] = sc.split("|");
+    const of = done.filter((r) => (r.mixture || "-") === mixture && num(r.massFlow) === Number(massFlow));
+    const label = `${mixture}, ${(1000 * Number(massFlow)).toFixed(0)} g/s`;
+    return [
+      figure(Charts.lines(series(of, (r) => num(r.activations)), { id: `fig19-activations-${i}`, title: `Activations, ${label}`, xLabel: "belt velocity (m/s)", yLabel: "valve activations", markers: true, width: 420, height: 260 }),
+             `Valve activations over belt velocity, ${label}, per valve mode and model (seed Fig. 19).`),
+      figure(Charts.lines(series(of, (r) => 100 * num(r.narrowedShare)), { id: `fig19-narrowed-${i}`, title: `Narrowed (%), ${label}`, xLabel: "belt velocity (m/s)", yLabel: "narrowed share of commands (%)", markers: true, width: 420, height: 260 }),
+             `Share of valve commands narrowed by a neighbouring command, ${label} (seed Fig. 19).`)];
+  });
+  body.append(h("h2", {}, "Valves as in the seed's Fig. 19"), h("div", { class: "charts", id: "fig19" }, charts));
 }
 
 // Adjustment curves over belt velocity per material (seed Figs. 11-12), and the flight

@@ -235,6 +235,52 @@ def check_sweep_page(dom, results, checks):
                         abs(got - want) <= 1e-12 or same_number(got, want))  # summation order may differ
 
 
+def check_seed_figures(dom, results, checks):
+    """The sweep laid out like seed Figs. 13-18 (app.js showSeedFigures): a panel per model x
+    mixture x mass flow x valve mode, in each over belt velocity a TNR and a TPR bar whose
+    correct, wrong and lost parts are the row's rate, 1 - rate - lost, and lost share, with
+    the Wilson interval; and Fig. 19's activation and narrowed-share charts."""
+    rows = results.sweep.rows
+    # By identity: two bars of one panel can be equal as dicts (same attributes, same parents).
+    def inside(e, parent):
+        return any(x is parent for x in e["ancestors"])
+    panels = [e for e in dom.elements if e["tag"] == "svg" and e["attrs"].get("id", "").startswith("seed-fig-")]
+    combos = {(r.model, r.mixture or "-", r.mass_flow, r.valve_mode) for r in rows}
+    checks.equal("seed figure panels", len(panels), len(combos))
+    for panel in panels:
+        a = panel["attrs"]
+        mine = sorted((r for r in rows if (r.model, r.mixture or "-", r.mass_flow, r.valve_mode) ==
+                       (a["data-model"], a["data-mixture"], float(a["data-mass-flow"]), a["data-valve-mode"])),
+                      key=lambda r: r.belt_velocity)
+        want = []
+        for r in mine:
+            for rate, lo, hi, lost in ((r.tnr, r.tnr_lo, r.tnr_hi, r.reject_lost_share), (r.tpr, r.tpr_lo, r.tpr_hi, r.accept_lost_share)):
+                if math.isfinite(rate):
+                    want.append((rate, max(0.0, 1.0 - rate - (lost if math.isfinite(lost) else 0.0)), lost, lo, hi))
+        bars = [e for e in dom.elements if e["tag"] == "g" and e["attrs"].get("class") == "bar" and inside(e, panel)]
+        checks.equal(f"{a['id']} bars", len(bars), len(want))
+        for k, (bar, (rate, wrong, lost, lo, hi)) in enumerate(zip(bars, want)):
+            parts = {e["attrs"]["data-part"]: as_float(e["attrs"]["data-value"]) for e in dom.elements
+                     if e["tag"] == "rect" and inside(e, bar) and "data-part" in e["attrs"]}
+            checks.true(f"{a['id']} bar {k} correct {parts.get('correct')!r} vs {rate!r}", same_number(parts.get("correct"), rate))
+            checks.true(f"{a['id']} bar {k} wrong {parts.get('wrong container')!r} vs {wrong!r}",
+                        abs(parts.get("wrong container", float("nan")) - wrong) <= 1e-12)
+            checks.true(f"{a['id']} bar {k} lost {parts.get('lost')!r} vs {lost!r}", same_number(parts.get("lost"), lost))
+            err = [e for e in dom.elements if e["tag"] == "g" and e["attrs"].get("class") == "errorbar" and inside(e, bar)]
+            checks.true(f"{a['id']} bar {k} interval", len(err) == 1 and same_number(as_float(err[0]["attrs"]["data-lo"]), lo)
+                        and same_number(as_float(err[0]["attrs"]["data-hi"]), hi))
+    # Fig. 19: one activations chart per (mixture, mass flow); a line per valve mode and model
+    # ending at the activations of its fastest point.
+    scen = {(r.mixture or "-", r.mass_flow) for r in rows}
+    charts = [e for e in dom.elements if e["tag"] == "svg" and e["attrs"].get("id", "").startswith("fig19-activations-")]
+    checks.equal("Fig. 19 activation charts", len(charts), len(scen))
+    for chart in charts:
+        for line in [e for e in dom.elements if e["tag"] == "g" and e["attrs"].get("class") == "series" and inside(e, chart)]:
+            mode, model = line["attrs"]["data-series"].split(", ")
+            fastest = max((r for r in rows if r.valve_mode == mode and r.model == model), key=lambda r: r.belt_velocity)
+            checks.true(f"Fig. 19 {mode}, {model} last activations", as_float(line["attrs"].get("data-last")) == fastest.activations)
+
+
 def check_convergence_page(dom, results, checks):
     """The fitted and formal orders as shown (app.js showConvergence) against ConvergenceResult,
     and both log-log charts with a line per quantity and integrator."""
@@ -298,7 +344,9 @@ def main():
             browse(base + "#/jobs/" + conv.id, os.path.join(args.out, "dashboard_convergence.png"))
         if "sweep" in views:
             sweep = run_job(client, os.path.join(args.scenarios, "small_sweep.json"), "small sweep", timeout=300)
-            check_sweep_page(TreeDom(browse(base + "#/jobs/" + sweep.id)), client.results(sweep.id), checks)
+            sweep_dom = TreeDom(browse(base + "#/jobs/" + sweep.id))
+            check_sweep_page(sweep_dom, client.results(sweep.id), checks)
+            check_seed_figures(sweep_dom, client.results(sweep.id), checks)
             browse(base + "#/jobs/" + sweep.id, os.path.join(args.out, "dashboard_sweep.png"))
         results = client.results(job.id)
         rows = list(client.activations(job.id))
