@@ -2,13 +2,14 @@ openapi: 3.1.0
 info:
   title: sorter HTTP/JSON API
   version: 0.1.0
-  summary: Read-only HTTP view of the optical belt sorter simulation service.
+  summary: HTTP/JSON access to the optical belt sorter simulation service.
   description: |
     sorterd serves this API with `--http-port` (server/http_api.cc), beside the dashboard.
     Every body is protobuf's JSON mapping of a sorter.v1 message (proto/sorter/v1/) in
     lowerCamelCase with every field printed, the same as `sorterctl --format json` and
-    `sorter-sim`. Jobs are created, cancelled and retried over gRPC (SorterService); this
-    API reads. With `--auth-config` every /api route needs the tenant's bearer token, the
+    `sorter-sim`. Each route is one SorterService call. Three POSTs create, cancel and retry
+    jobs; they need `Content-Type: application/json`, which a page on another origin cannot
+    send without the CORS preflight (answered only for `--http-cors-origin`). With `--auth-config` every /api route needs the tenant's bearer token, the
     same as gRPC's `authorization` metadata, and another tenant's job is NOT_FOUND.
     Errors are `{"error": {"code", "status", "message"}}` with the gRPC status name and a
     message that names the field or the cause.
@@ -78,6 +79,76 @@ paths:
         "400":
           $ref: "#/components/responses/Error"
         "401":
+          $ref: "#/components/responses/Error"
+    post:
+      tags: [jobs]
+      operationId: createJob
+      summary: Queue a job (CreateJob), validated and priced as over gRPC
+      requestBody:
+        required: true
+        description: 'sorter.v1.CreateJobRequest, e.g. `{"spec": {"scenario": <a scenarios/*.json file>}}`'
+        content:
+          application/json:
+            schema:
+              $ref: "#/components/schemas/ProtoMessage"
+      responses:
+        "200":
+          description: sorter.v1.Job, QUEUED (or the cached or idempotent earlier job)
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/ProtoMessage"
+        "400":
+          $ref: "#/components/responses/Error"
+        "401":
+          $ref: "#/components/responses/Error"
+        "415":
+          $ref: "#/components/responses/Error"
+        "429":
+          $ref: "#/components/responses/Error"
+  /api/v1/jobs/{id}:cancel:
+    post:
+      tags: [jobs]
+      operationId: cancelJob
+      summary: Cancel a queued or running job (CancelJob); no body
+      parameters:
+        - $ref: "#/components/parameters/JobId"
+      responses:
+        "200":
+          description: sorter.v1.Job
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/ProtoMessage"
+        "400":
+          $ref: "#/components/responses/Error"
+        "401":
+          $ref: "#/components/responses/Error"
+        "404":
+          $ref: "#/components/responses/Error"
+        "415":
+          $ref: "#/components/responses/Error"
+  /api/v1/jobs/{id}:retry:
+    post:
+      tags: [jobs]
+      operationId: retryJob
+      summary: Queue a FAILED or DEAD_LETTER job again (RetryJob); no body
+      parameters:
+        - $ref: "#/components/parameters/JobId"
+      responses:
+        "200":
+          description: sorter.v1.Job, QUEUED
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/ProtoMessage"
+        "400":
+          $ref: "#/components/responses/Error"
+        "401":
+          $ref: "#/components/responses/Error"
+        "404":
+          $ref: "#/components/responses/Error"
+        "415":
           $ref: "#/components/responses/Error"
   /api/v1/jobs/{id}:
     get:

@@ -93,11 +93,12 @@ HttpResponse HttpApi::Handle(const HttpRequest& request) const {
   }
   path.remove_prefix(kPrefix.size());
   if (!path.empty() && path.back() == '/') path.remove_suffix(1);
+  if (request.method == "POST") return Post(request, path);
   if (request.method != "GET" && request.method != "HEAD") {
-    HttpResponse r = Error(grpc::StatusCode::UNIMPLEMENTED, "method " + request.method +
-                                                                " not allowed: the HTTP API is read-only, "
-                                                                "create and cancel jobs over gRPC");
+    HttpResponse r = Error(grpc::StatusCode::UNIMPLEMENTED,
+                           "method " + request.method + " not allowed: GET and HEAD read, POST creates, cancels and retries");
     r.status = 405;
+    r.allow = "GET, HEAD, POST";
     return r;
   }
   if (path == "capabilities") {
@@ -121,6 +122,59 @@ HttpResponse HttpApi::Handle(const HttpRequest& request) const {
     if (!id.empty() && view.find('/') == std::string::npos) return JobRoute(request, id, view);
   }
   return Error(grpc::StatusCode::NOT_FOUND, "no such API route: " + request.path);
+}
+
+HttpResponse HttpApi::Post(const HttpRequest& request, std::string_view path) const {
+  HttpResponse error;
+  if (!CheckQuery(request, {}, &error)) return error;
+  constexpr std::string_view kJobs = "jobs/";
+  const auto action = [&](std::string_view suffix) -> std::string {
+    if (path.substr(0, kJobs.size()) != kJobs || path.size() <= kJobs.size() + suffix.size() ||
+        path.substr(path.size() - suffix.size()) != suffix) {
+      return "";
+    }
+    const std::string_view id = path.substr(kJobs.size(), path.size() - kJobs.size() - suffix.size());
+    return id.find('/') == std::string_view::npos ? std::string(id) : "";
+  };
+  const std::string cancel = action(":cancel"), retry = action(":retry");
+  if (path != "jobs" && cancel.empty() && retry.empty()) {
+    HttpResponse r = Error(grpc::StatusCode::UNIMPLEMENTED,
+                           "POST is for /api/v1/jobs, /api/v1/jobs/{id}:cancel and /api/v1/jobs/{id}:retry; got " + request.path);
+    r.status = 405;
+    r.allow = "GET, HEAD";
+    return r;
+  }
+  // application/json only (with any parameters): the CORS guard in http_api.h.
+  const std::string_view type = std::string_view(request.content_type).substr(0, request.content_type.find(';'));
+  if (type != "application/json") {
+    HttpResponse r = Error(grpc::StatusCode::INVALID_ARGUMENT,
+                           "Content-Type must be application/json, got \"" + request.content_type + "\"");
+    r.status = 415;
+    return r;
+  }
+  v1::Job job;
+  auto ctx = CallContext(request);
+  if (path == "jobs") {
+    v1::CreateJobRequest req;
+    const auto parsed = google::protobuf::util::JsonStringToMessage(request.body, &req);
+    if (!parsed.ok()) {
+      return Error(grpc::StatusCode::INVALID_ARGUMENT,
+                   "body: not a sorter.v1.CreateJobRequest in JSON: " + std::string(parsed.message()));
+    }
+    return FromCall(stub_->CreateJob(ctx.get(), req, &job), job);
+  }
+  // The actions take no body ("" or "{}").
+  if (request.body.find_first_not_of(" \t\r\n{}") != std::string::npos) {
+    return Error(grpc::StatusCode::INVALID_ARGUMENT, "body: " + request.path + " takes no body (or {})");
+  }
+  if (!cancel.empty()) {
+    v1::CancelJobRequest req;
+    req.set_id(cancel);
+    return FromCall(stub_->CancelJob(ctx.get(), req, &job), job);
+  }
+  v1::RetryJobRequest req;
+  req.set_id(retry);
+  return FromCall(stub_->RetryJob(ctx.get(), req, &job), job);
 }
 
 HttpResponse HttpApi::ListJobs(const HttpRequest& request) const {

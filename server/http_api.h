@@ -8,7 +8,7 @@
 // (server/tenant.h) reads the bearer token: HTTP has the same auth as gRPC by
 // construction. Another tenant's job is 404, as NOT_FOUND is in gRPC.
 //
-// Routes (GET only; other methods are 405: jobs are created and cancelled over gRPC):
+// Routes (GET and HEAD, except the three POSTs; another method is 405 with Allow):
 //   /api/v1/capabilities                  -> sorter.v1.Capabilities
 //   /api/v1/jobs?page_size&page_token&filter&parent
 //                                         -> sorter.v1.ListJobsResponse
@@ -18,6 +18,14 @@
 //                                         -> sorter.v1.ListActivationsResponse
 //   /api/v1/jobs/{id}/rate_series         -> sorter.v1.SortingResult, only rate_series
 //   /api/v1/jobs/{id}/sweep_table         -> sorter.v1.SweepResult
+//   POST /api/v1/jobs                     body sorter.v1.CreateJobRequest -> sorter.v1.Job
+//   POST /api/v1/jobs/{id}:cancel         -> sorter.v1.Job (CancelJob)
+//   POST /api/v1/jobs/{id}:retry          -> sorter.v1.Job (RetryJob)
+//     A POST needs Content-Type: application/json (415 otherwise): a page on another
+//     origin cannot send that without the CORS preflight, which sorterd answers only for
+//     --http-cors-origin, so a local install without tokens cannot be driven by a site the
+//     user visits. Bodies use protobuf's JSON mapping; an unknown field is 400 naming it.
+//     The custom-method suffix ":cancel" follows Google's REST transcoding.
 //   /api/v1/jobs/{id}/files/{name}        -> the bytes of the job's file {name} (its
 //                                            result_file, or a companion): GetResultFile
 //                                            read whole, application/x-hdf5 (or XML for
@@ -34,6 +42,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -46,6 +55,8 @@ struct HttpRequest {
   std::string path;                             // without the query, e.g. "/api/v1/jobs/ab12"
   std::multimap<std::string, std::string> query;  // decoded query parameters
   std::string authorization;                    // the Authorization header; "" when absent
+  std::string content_type;                     // the Content-Type header; "" when absent
+  std::string body;                             // POST bodies
 };
 
 struct HttpResponse {
@@ -57,6 +68,7 @@ struct HttpResponse {
   // If-None-Match with 304.
   bool ranges = false;
   std::string etag;
+  std::string allow;  // the Allow header of a 405 ("" = "GET, HEAD")
 };
 
 // Each call's deadline: the dashboard's requests are all single reads.
@@ -72,6 +84,7 @@ class HttpApi {
 
  private:
   HttpResponse ListJobs(const HttpRequest& request) const;
+  HttpResponse Post(const HttpRequest& request, std::string_view path) const;
   HttpResponse FileRoute(const HttpRequest& request, const std::string& id, const std::string& name) const;
   HttpResponse JobRoute(const HttpRequest& request, const std::string& id, const std::string& view) const;
 

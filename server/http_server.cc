@@ -19,6 +19,8 @@ HttpRequest ToApiRequest(const httplib::Request& req) {
   out.path = req.path;
   for (const auto& [key, value] : req.params) out.query.emplace(key, value);
   out.authorization = req.get_header_value("Authorization");
+  out.content_type = req.get_header_value("Content-Type");
+  out.body = req.body;
   return out;
 }
 
@@ -72,14 +74,14 @@ Status HttpServer::Start(int* bound_port) {
     }
     if (!cors.empty()) {
       res.set_header("Access-Control-Allow-Origin", cors);
-      res.set_header("Access-Control-Allow-Headers", "Authorization");
+      res.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type");
       res.set_header("Vary", "Origin");
     }
     if (req.path.rfind("/api/", 0) == 0) {
       HttpResponse r = api->Handle(ToApiRequest(req));
       res.status = r.status;
       res.set_header("Cache-Control", "no-store");
-      if (r.status == 405) res.set_header("Allow", "GET, HEAD");
+      if (r.status == 405) res.set_header("Allow", r.allow.empty() ? "GET, HEAD" : r.allow);
       // RFC 7235: a 401 names the scheme the client should use (the tenant's bearer token).
       if (r.status == 401) res.set_header("WWW-Authenticate", "Bearer realm=\"sorter\"");
       if (r.status >= 500) {
@@ -132,7 +134,8 @@ Status HttpServer::Start(int* bound_port) {
     // The browser's preflight for a request with an Authorization header.
     server_->Options(".*", [cors](const httplib::Request&, httplib::Response& res) {
       res.set_header("Access-Control-Allow-Origin", cors);
-      res.set_header("Access-Control-Allow-Headers", "Authorization");
+      res.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type");
+      res.set_header("Access-Control-Allow-Methods", "GET, HEAD, POST");
       res.set_header("Access-Control-Allow-Methods", "GET, HEAD");
       res.status = 204;
     });

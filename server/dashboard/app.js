@@ -19,8 +19,11 @@ function h(tag, attrs, ...children) {
   return node;
 }
 
-async function api(path) {
-  const res = await fetch("/api/v1/" + path, { headers: authHeaders() });
+async function api(path, post) {
+  // A POST sends JSON (the API refuses other types: the CORS guard, server/http_api.h).
+  const init = post === undefined ? { headers: authHeaders() }
+    : { method: "POST", headers: Object.assign({ "Content-Type": "application/json" }, authHeaders()), body: JSON.stringify(post) };
+  const res = await fetch("/api/v1/" + path, init);
   const body = await res.json();
   if (res.status === 401) {
     showTokenState();
@@ -118,7 +121,7 @@ async function showJobs(view, params) {
     return o;
   }));
   select.onchange = () => { location.hash = "#/?" + new URLSearchParams(select.value ? { filter: select.value } : {}); };
-  const controls = h("div", { class: "controls" }, "Show ", select);
+  const controls = h("div", { class: "controls" }, "Show ", select, " · ", newJobForm());
   if (page.nextPageToken) {
     const next = new URLSearchParams(params);
     next.set("page_token", page.nextPageToken);
@@ -131,6 +134,54 @@ async function showJobs(view, params) {
   pollTimer = setTimeout(route, POLL_MS);
 }
 
+// A scenario file (scenarios/*.json, a sorter.v1.Scenario in JSON) becomes a job: POST
+// /api/v1/jobs with {spec: {scenario}}. The server validates it as over gRPC; its error
+// (the field and the allowed range) is shown as it comes.
+function newJobForm() {
+  const file = h("input", { type: "file", id: "new-job-file", accept: ".json,application/json" });
+  const label = h("input", { type: "text", id: "new-job-label", placeholder: "label (optional)" });
+  const out = h("span", { id: "new-job-result" });
+  const submit = h("button", { type: "submit", id: "new-job-submit" }, "Create job");
+  const form = h("form", { id: "new-job" }, "New job from a scenario file ", file, label, submit, out);
+  form.onsubmit = async (ev) => {
+    ev.preventDefault();
+    if (!file.files.length) { out.textContent = " choose a scenario file first"; return; }
+    try {
+      const scenario = JSON.parse(await file.files[0].text());
+      const spec = { scenario };
+      if (label.value.trim()) spec.label = label.value.trim();
+      const job = await api("jobs", { spec });
+      location.hash = "#/jobs/" + job.name.split("/").pop();
+    } catch (e) {
+      out.textContent = " " + e.message;
+      out.className = "error";
+    }
+  };
+  return form;
+}
+
+// Cancel (queued or running) and retry (failed or dead-lettered): the job page's actions.
+function jobActions(job) {
+  const out = h("span", { id: "job-action-result" });
+  const button = (id, text, verb) => {
+    const b = h("button", { type: "button", id }, text);
+    b.onclick = async () => {
+      try {
+        await api(`jobs/${encodeURIComponent(job.id)}:${verb}`, {});
+        route();
+      } catch (e) {
+        out.textContent = " " + e.message;
+        out.className = "error";
+      }
+    };
+    return b;
+  };
+  const live = job.state === "JOB_STATE_QUEUED" || job.state === "JOB_STATE_RUNNING";
+  const failed = job.state === "JOB_STATE_FAILED" || job.state === "JOB_STATE_DEAD_LETTER";
+  return h("div", { class: "controls", id: "job-actions" },
+    live ? button("job-cancel", "Cancel job", "cancel") : "", failed ? button("job-retry", "Retry job", "retry") : "", out);
+}
+
 // ---- one job -------------------------------------------------------------------------
 
 async function showJob(view, id) {
@@ -138,7 +189,8 @@ async function showJob(view, id) {
   const fraction = num(job.progress && job.progress.fraction) || 0;
   const head = [h("h1", {}, `Job ${job.id} · ${job.runKind} · `, h("span", stateAttrs(job.state, { id: "job-state" }), short(job.state))),
     h("div", {}, h("span", { class: "progress" }, h("div", { style: `width:${100 * fraction}%` })), ` ${(100 * fraction).toFixed(0)} % `,
-      (job.progress && job.progress.detail) || "", job.error ? h("span", { class: "error" }, " " + job.error.message) : "")];
+      (job.progress && job.progress.detail) || "", job.error ? h("span", { class: "error" }, " " + job.error.message) : ""),
+    jobActions(job)];
   if (job.state === "JOB_STATE_QUEUED" || job.state === "JOB_STATE_RUNNING") {
     view.replaceChildren(...head);
     setStatus("live: refreshing every second");

@@ -16,6 +16,7 @@ import urllib.request
 
 import yaml
 
+from sorter.v1 import job_pb2
 from sorter_client import SorterClient
 from sorter_client.local_server import LocalServer
 
@@ -24,8 +25,8 @@ SCENARIOS = os.environ["SORTER_SCENARIOS"]
 SPEC = os.environ["SORTER_OPENAPI"]
 
 
-def call(address, path, method="GET", headers=None):
-    request = urllib.request.Request(f"http://{address}{path}", method=method, headers=headers or {})
+def call(address, path, method="GET", headers=None, body=None):
+    request = urllib.request.Request(f"http://{address}{path}", data=body, method=method, headers=headers or {})
     try:
         with urllib.request.urlopen(request, timeout=30) as r:
             return r.status, r.headers, r.read()
@@ -91,7 +92,8 @@ class OpenApiLive(unittest.TestCase):
 
     def test_unknown_routes_and_methods_are_documented_errors(self):
         for method, path, expected in [("GET", "/api/v1/nope", 404), ("GET", "/api/v1/jobs/jnope0000000000", 404),
-                                       ("POST", "/api/v1/jobs", 405), ("DELETE", f"/api/v1/jobs/{self.job.id}", 405)]:
+                                       ("PUT", "/api/v1/jobs", 405), ("DELETE", f"/api/v1/jobs/{self.job.id}", 405),
+                                       ("POST", f"/api/v1/jobs/{self.job.id}/results", 405)]:
             status, headers, body = call(self.server.http_address, path, method)
             with self.subTest(method=method, path=path):
                 self.assertEqual(status, expected, body[:200])
@@ -104,7 +106,30 @@ class OpenApiLive(unittest.TestCase):
         self.assertEqual(documented, {
             "/api/v1/capabilities", "/api/v1/jobs", "/api/v1/jobs/{id}", "/api/v1/jobs/{id}/results",
             "/api/v1/jobs/{id}/rate_series", "/api/v1/jobs/{id}/sweep_table", "/api/v1/jobs/{id}/activations",
-            "/api/v1/jobs/{id}/files/{name}"})
+            "/api/v1/jobs/{id}/files/{name}", "/api/v1/jobs/{id}:cancel", "/api/v1/jobs/{id}:retry"})
+
+    def test_create_cancel_and_retry_answer_as_described(self):
+        with open(os.path.join(SCENARIOS, "small_sorting.json")) as f:
+            # skipCache: the class's own small_sorting job has SUCCEEDED, and would be returned.
+            body = json.dumps({"spec": {"scenario": json.load(f)}, "skipCache": True}).encode()
+        json_type = {"Content-Type": "application/json"}
+        ops = self.spec["paths"]
+        status, _, created = call(self.server.http_address, "/api/v1/jobs", "POST", json_type, body)
+        self.assertIn(str(status), ops["/api/v1/jobs"]["post"]["responses"])
+        self.assertEqual(status, 200, created[:300])
+        job_id = json.loads(created)["name"].split("/")[-1]
+        status, _, cancelled = call(self.server.http_address, f"/api/v1/jobs/{job_id}:cancel", "POST", json_type)
+        self.assertEqual(status, 200, cancelled[:300])
+        cancelled = json.loads(cancelled)
+        self.assertTrue(cancelled["state"] == "JOB_STATE_CANCELLED" or cancelled["cancelRequested"], cancelled)
+        with SorterClient(self.server.grpc_address) as client:
+            for _ in client.watch(job_id, timeout=120):
+                pass
+            self.assertEqual(client.get(job_id).state, job_pb2.JOB_STATE_CANCELLED)
+        status, _, refused = call(self.server.http_address, f"/api/v1/jobs/{job_id}:retry", "POST", json_type)
+        self.assertIn(str(status), ops["/api/v1/jobs/{id}:retry"]["post"]["responses"])
+        self.assertEqual(status, 400, refused[:300])
+        self.assertEqual(json.loads(refused)["error"]["status"], "FAILED_PRECONDITION")
 
 
 if __name__ == "__main__":

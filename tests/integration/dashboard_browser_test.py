@@ -24,8 +24,11 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import urllib.error
+import urllib.request
 
 from sorter_client import SorterClient
+from sorter_client.client import JobFailed
 from sorter_client.local_server import LocalServer
 
 # Virtual time for the page's fetches and scripts; the wall-clock cap on one Chromium run.
@@ -310,6 +313,68 @@ def check_job_list(dom, job, checks):
         checks.true("progress 100 % in the job list", "100 %" in rows[0]["text"])
 
 
+def http_post(base, path, body):
+    """A POST as the dashboard sends it (app.js api(): JSON with its content type)."""
+    request = urllib.request.Request(base + "api/v1/" + path, data=json.dumps(body).encode(), method="POST",
+                                     headers={"Content-Type": "application/json"})
+    try:
+        with urllib.request.urlopen(request, timeout=30) as r:
+            return r.status, json.loads(r.read())
+    except urllib.error.HTTPError as e:
+        return e.code, json.loads(e.read())
+
+
+def check_actions(base, client, scenarios, checks):
+    """Create, cancel and retry over HTTP, with the dashboard's buttons where they apply: the
+    job list's form for a scenario file; a running job's Cancel; a failed job's Retry. The
+    failed job is real: Hertz-Mindlin contacts at the linear law's step pass validation and
+    are refused by the engine when it builds the scene (the step resolves the shortest Hertz
+    contact too coarsely)."""
+    page = TreeDom(browse(base + "#/"))
+    ids = {e["attrs"].get("id") for e in page.elements}
+    checks.true("job list has the new-job form", {"new-job", "new-job-file", "new-job-submit"} <= ids)
+    with open(os.path.join(scenarios, "seed_sorting_100gs.json")) as f:
+        long_run = json.load(f)
+    status, job = http_post(base, "jobs", {"spec": {"scenario": long_run, "label": "cancel me"}})
+    checks.equal("HTTP create status", status, 200)
+    job_id = job["name"].split("/")[-1]
+    page = TreeDom(browse(base + "#/jobs/" + job_id))
+    buttons = {e["attrs"].get("id") for e in page.elements if e["tag"] == "button"}
+    checks.true(f"a queued or running job has Cancel and no Retry ({sorted(buttons)})",
+                "job-cancel" in buttons and "job-retry" not in buttons)
+    status, cancelled = http_post(base, f"jobs/{job_id}:cancel", {})
+    # A queued job is cancelled at once; a running one is asked to stop (its worker ends it).
+    checks.true(f"HTTP cancel: {status} {cancelled.get('state')} {cancelled.get('cancelRequested')}",
+                status == 200 and (cancelled.get("state") == "JOB_STATE_CANCELLED" or
+                                   (cancelled.get("state") == "JOB_STATE_RUNNING" and cancelled.get("cancelRequested"))))
+    try:
+        client.wait(job_id, timeout=120)
+    except JobFailed as e:
+        checks.true(f"the cancelled job ends CANCELLED ({e})", "JOB_STATE_CANCELLED" in str(e))
+
+    with open(os.path.join(scenarios, "small_sorting_hertz.json")) as f:
+        hertz = json.load(f)
+    hertz["sortingRun"]["dem"]["timeStep"] = 2.5e-5
+    status, job = http_post(base, "jobs", {"spec": {"scenario": hertz, "label": "fails"}})
+    checks.equal("HTTP create (a run the engine refuses) status", status, 200)
+    job_id = job["name"].split("/")[-1]
+    try:
+        client.wait(job_id, timeout=120)
+        checks.true("the refused run ends FAILED, not SUCCEEDED", False)
+    except JobFailed as e:
+        checks.true(f"the refused run ends FAILED naming the step ({e})",
+                    "JOB_STATE_FAILED" in str(e) and "shortest Hertz contact" in str(e))
+    page = TreeDom(browse(base + "#/jobs/" + job_id))
+    buttons = {e["attrs"].get("id") for e in page.elements if e["tag"] == "button"}
+    checks.true(f"a failed job has Retry and no Cancel ({sorted(buttons)})", "job-retry" in buttons and "job-cancel" not in buttons)
+    status, retried = http_post(base, f"jobs/{job_id}:retry", {})
+    checks.true(f"HTTP retry: {status} {retried.get('state')}",
+                status == 200 and retried.get("state") in ("JOB_STATE_QUEUED", "JOB_STATE_RUNNING"))
+    status, refused = http_post(base, "jobs", {"spec": {"scenario": {"name": "no run kind"}}})
+    checks.true(f"HTTP create of a bad scenario is 400 with the message ({status})",
+                status == 400 and refused["error"]["status"] == "INVALID_ARGUMENT")
+
+
 def run_job(client, scenario, label, timeout=120):
     job = client.submit(scenario, label=label)
     return client.wait(job.id, timeout=timeout)
@@ -320,8 +385,8 @@ def main():
     p.add_argument("--sorterd", required=True)
     p.add_argument("--scenarios", required=True, help="the repository's scenarios/ folder")
     p.add_argument("--out", required=True, help="folder for the screenshots")
-    p.add_argument("--views", default="sorting,jobs,sweep,convergence",
-                   help="comma list of sorting, jobs, sweep, adjustment, convergence")
+    p.add_argument("--views", default="sorting,jobs,sweep,convergence,actions",
+                   help="comma list of sorting, jobs, sweep, adjustment, convergence, actions")
     args = p.parse_args()
     if chromium() is None:
         print("chromium not found (scripts/bootstrap.sh installs Debian's chromium)", file=sys.stderr)
@@ -356,6 +421,8 @@ def main():
         if "jobs" in views:
             check_job_list(TreeDom(browse(base + "#/")), job, checks)
             browse(base + "#/", os.path.join(args.out, "dashboard_jobs.png"))
+        if "actions" in views:
+            check_actions(base, client, args.scenarios, checks)
     finally:
         code = server.stop()
         shutil.rmtree(data, ignore_errors=True)

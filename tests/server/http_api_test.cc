@@ -227,9 +227,66 @@ TEST_F(HttpApiTest, UnknownRoutesAre404AndWritesAre405) {
   ExpectError(api_.Handle(Get("/api/v1/nothing")), 404, "NOT_FOUND", "/api/v1/nothing");
   ExpectError(api_.Handle(Get("/api/v2/jobs")), 404, "NOT_FOUND", "/api/v2/jobs");
   ExpectError(api_.Handle(Get("/api/v1/jobs/a/b/c")), 404, "NOT_FOUND", "/api/v1/jobs/a/b/c");
-  HttpRequest post = Get("/api/v1/jobs");
+  HttpRequest put = Get("/api/v1/jobs");
+  put.method = "PUT";
+  EXPECT_EQ(api_.Handle(put).status, 405);
+  EXPECT_EQ(api_.Handle(put).allow, "GET, HEAD, POST");
+  HttpRequest post = Get("/api/v1/jobs/x/results");
   post.method = "POST";
+  post.content_type = "application/json";
   EXPECT_EQ(api_.Handle(post).status, 405);
+}
+
+HttpRequest Post(const std::string& path, const std::string& body, const std::string& type = "application/json") {
+  HttpRequest r;
+  r.method = "POST";
+  r.path = path;
+  r.body = body;
+  r.content_type = type;
+  return r;
+}
+
+// Create, cancel and retry over HTTP are the gRPC calls: the job appears in the store as
+// CreateJob queues it, the errors are CreateJob's (a field named), and cancel and retry
+// move it as CancelJob and RetryJob do.
+TEST_F(HttpApiTest, CreateCancelAndRetryAreTheGrpcCalls) {
+  v1::CreateJobRequest create;
+  *create.mutable_spec() = SortingSpec();
+  std::string body;
+  ASSERT_TRUE(google::protobuf::util::MessageToJsonString(create, &body).ok());
+  const HttpResponse created = api_.Handle(Post("/api/v1/jobs", body));
+  ASSERT_EQ(created.status, 200) << created.body;
+  const v1::Job job = Parse<v1::Job>(created);
+  EXPECT_EQ(job.state(), v1::JOB_STATE_QUEUED);
+  const std::string id = job.name().substr(job.name().find('/') + 1);
+  EXPECT_EQ(Parse<v1::Job>(api_.Handle(Get("/api/v1/jobs/" + id))).name(), job.name());
+
+  const v1::Job cancelled = Parse<v1::Job>(api_.Handle(Post("/api/v1/jobs/" + id + ":cancel", "")));
+  EXPECT_EQ(cancelled.state(), v1::JOB_STATE_CANCELLED);
+  // RetryJob's own rule comes through: a cancelled job is not retried.
+  ExpectError(api_.Handle(Post("/api/v1/jobs/" + id + ":retry", "")), 400, "FAILED_PRECONDITION",
+              "only FAILED and DEAD_LETTER jobs can be retried");
+  // A second job that a worker failed is queued again.
+  const v1::Job second = Parse<v1::Job>(api_.Handle(Post("/api/v1/jobs", body)));
+  const std::string second_id = second.name().substr(second.name().find('/') + 1);
+  std::optional<storage::JobRecord> leased;
+  ASSERT_OK(server_.store()->LeaseNext("w1", 60'000'000, NowMicros(), &leased));
+  ASSERT_TRUE(leased.has_value());
+  ASSERT_EQ(leased->id, second_id);
+  ASSERT_OK(server_.store()->Fail(second_id, leased->lease_token, 13, "worker failed", NowMicros()));
+  const v1::Job retried = Parse<v1::Job>(api_.Handle(Post("/api/v1/jobs/" + second_id + ":retry", "{}")));
+  EXPECT_EQ(retried.state(), v1::JOB_STATE_QUEUED);
+
+  ExpectError(api_.Handle(Post("/api/v1/jobs", body, "text/plain")), 415, "INVALID_ARGUMENT", "application/json");
+  ExpectError(api_.Handle(Post("/api/v1/jobs", "{\"spek\": {}}")), 400, "INVALID_ARGUMENT", "spek");
+  v1::CreateJobRequest bad = create;
+  bad.mutable_spec()->mutable_scenario()->mutable_sorting_run()->set_duration(-1);
+  body.clear();  // MessageToJsonString appends
+  ASSERT_TRUE(google::protobuf::util::MessageToJsonString(bad, &body).ok());
+  ExpectError(api_.Handle(Post("/api/v1/jobs", body)), 400, "INVALID_ARGUMENT", "sorting_run.duration");
+  ExpectError(api_.Handle(Post("/api/v1/jobs/nosuch:cancel", "")), 404, "NOT_FOUND", "nosuch");
+  ExpectError(api_.Handle(Post("/api/v1/jobs/" + second_id + ":retry", "{\"force\": true}")), 400, "INVALID_ARGUMENT",
+              "takes no body");
 }
 
 TEST_F(HttpApiTest, CapabilitiesListTheRunKinds) {

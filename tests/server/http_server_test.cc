@@ -60,7 +60,11 @@ TEST_F(HttpServerTest, ServesTheApiAndTheDashboard) {
     EXPECT_EQ(r->status, 200) << asset;
     EXPECT_FALSE(r->body.empty()) << asset;
   }
-  r = client_->Post("/api/v1/jobs", "{}", "application/json");
+  r = client_->Put("/api/v1/jobs", "{}", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 405);
+  EXPECT_EQ(r->get_header_value("Allow"), "GET, HEAD, POST");
+  r = client_->Post("/api/v1/jobs/j1/results", "{}", "application/json");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 405);
   EXPECT_EQ(r->get_header_value("Allow"), "GET, HEAD");
@@ -94,7 +98,8 @@ TEST_F(HttpServerTest, CorsIsOffByDefaultAndOnForTheConfiguredOrigin) {
   r = client_->Options("/api/v1/jobs");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 204);
-  EXPECT_EQ(r->get_header_value("Access-Control-Allow-Headers"), "Authorization");
+  EXPECT_EQ(r->get_header_value("Access-Control-Allow-Headers"), "Authorization, Content-Type");
+  EXPECT_EQ(r->get_header_value("Access-Control-Allow-Methods"), "GET, HEAD, POST");
 }
 
 // A job's file over HTTP: the bytes whole with their ETag, a Range request resumed (206 with
