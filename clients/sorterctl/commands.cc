@@ -7,6 +7,7 @@
 #include <iterator>
 #include <random>
 
+#include "clients/sorterctl/csv_quote.h"
 #include "clients/sorterctl/job_format.h"
 #include "clients/sorterctl/proto_json.h"
 #include "clients/sorterctl/result_tables_format.h"
@@ -90,14 +91,24 @@ int RunSubmit(Stub& stub, const GlobalOptions& global, const SubmitOptions& opti
   if (!status.ok()) return ReportRpcError(console.err, "CreateJob", status);
 
   const bool json = options.format == Format::kJson;
-  std::ostream& human = json ? console.err : console.out;
+  const bool csv = options.format == Format::kCsv;
+  // Machine-readable output owns stdout; the human lines go to stderr.
+  std::ostream& human = json || csv ? console.err : console.out;
+  auto print_job = [&](const v1::Job& j) {
+    if (json) console.out << ToJson(j);
+    if (csv) {
+      google::protobuf::RepeatedPtrField<v1::Job> one;
+      *one.Add() = j;
+      console.out << FormatJobsCsv(one);
+    }
+  };
   if (!job.cached_from().empty()) {
     human << "job " << job.id() << " served from the result cache (" << job.cached_from() << ")\n" << std::flush;
   } else {
     human << "job " << job.id() << " queued\n" << std::flush;
   }
   if (!options.watch && !options.results) {
-    if (json) console.out << ToJson(job);
+    print_job(job);
     return exit_code::kOk;
   }
 
@@ -107,11 +118,11 @@ int RunSubmit(Stub& stub, const GlobalOptions& global, const SubmitOptions& opti
   const bool has_results = outcome.job.state() == v1::JOB_STATE_SUCCEEDED ||
                            (outcome.job.run_kind() == "sweep" && !outcome.job.result_file().empty());
   if (options.results && has_results) {
-    if (!json) console.out << '\n';
+    if (!json && !csv) console.out << '\n';
     const int rc = FetchAndPrintResults(stub, global, job.id(), options.format, console);
     if (rc != exit_code::kOk) return rc;
-  } else if (json) {
-    console.out << ToJson(outcome.job);
+  } else {
+    print_job(outcome.job);
   }
   return outcome.exit_code;
 }
@@ -129,6 +140,12 @@ int RunGet(Stub& stub, const GlobalOptions& global, const std::string& id, Forma
   v1::Job job;
   const grpc::Status status = stub.GetJob(&context, request, &job);
   if (!status.ok()) return ReportRpcError(console.err, "GetJob", status);
+  if (format == Format::kCsv) {
+    google::protobuf::RepeatedPtrField<v1::Job> one;
+    *one.Add() = job;
+    console.out << FormatJobsCsv(one);
+    return exit_code::kOk;
+  }
   console.out << (format == Format::kJson ? ToJson(job) : FormatJobDetails(job));
   return exit_code::kOk;
 }
@@ -169,6 +186,11 @@ int RunList(Stub& stub, const GlobalOptions& global, const ListOptions& options,
 
   if (options.format == Format::kJson) {
     console.out << ToJson(all);
+    return exit_code::kOk;
+  }
+  if (options.format == Format::kCsv) {
+    console.out << FormatJobsCsv(all.jobs());
+    if (!all.next_page_token().empty()) console.err << "next page: --page-token " << all.next_page_token() << '\n';
     return exit_code::kOk;
   }
   console.out << FormatJobTable(all.jobs());
@@ -255,11 +277,19 @@ int RunCapabilities(Stub& stub, const GlobalOptions& global, Format format, cons
     console.out << ToJson(caps);
     return exit_code::kOk;
   }
-  auto join = [](const google::protobuf::RepeatedPtrField<std::string>& items) {
+  auto join = [](const google::protobuf::RepeatedPtrField<std::string>& items, const char* sep = ", ") {
     std::string out;
-    for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
+    for (const std::string& item : items) out += (out.empty() ? "" : sep) + item;
     return out;
   };
+  if (format == Format::kCsv) {
+    // One header line and one row, lists joined by ';'.
+    console.out << "engine_version,run_kinds,integrators,max_belt_velocities,max_population\n"
+                << CsvQuote(caps.engine_version()) << ',' << CsvQuote(join(caps.run_kinds(), ";")) << ','
+                << CsvQuote(join(caps.integrators(), ";")) << ',' << caps.max_belt_velocities() << ','
+                << caps.max_population() << '\n';
+    return exit_code::kOk;
+  }
   console.out << "engine version:       " << caps.engine_version() << '\n'
               << "run kinds:            " << join(caps.run_kinds()) << '\n'
               << "integrators:          " << join(caps.integrators()) << '\n'

@@ -1,13 +1,17 @@
 #include "clients/sorterctl/job_format.h"
 
+#include <google/protobuf/util/time_util.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <sstream>
 #include <utility>
 #include <vector>
 
+#include "clients/sorterctl/csv_quote.h"
 #include "clients/sorterctl/progress_bar.h"
 #include "clients/sorterctl/rpc_error.h"
 #include "clients/sorterctl/text_table.h"
@@ -121,6 +125,22 @@ std::string FormatJobTable(const google::protobuf::RepeatedPtrField<v1::Job>& jo
                   FormatTimestamp(job.create_time()), job.spec().label()});
   }
   return table.Render();
+}
+
+std::string FormatJobsCsv(const google::protobuf::RepeatedPtrField<v1::Job>& jobs) {
+  auto when = [](const google::protobuf::Timestamp& t) {
+    return t.seconds() == 0 && t.nanos() == 0 ? std::string() : google::protobuf::util::TimeUtil::ToString(t);
+  };
+  std::ostringstream out;
+  out.precision(17);
+  out << "id,state,run_kind,stage,progress,create_time,start_time,end_time,label,result_file,error\n";
+  for (const v1::Job& job : jobs) {
+    out << CsvQuote(job.id()) << ',' << v1::JobState_Name(job.state()) << ',' << CsvQuote(job.run_kind()) << ','
+        << v1::JobStage_Name(job.stage()) << ',' << job.progress().fraction() << ',' << when(job.create_time()) << ','
+        << when(job.start_time()) << ',' << when(job.end_time()) << ',' << CsvQuote(job.spec().label()) << ','
+        << CsvQuote(job.result_file()) << ',' << CsvQuote(job.error().message()) << '\n';
+  }
+  return out.str();
 }
 
 }  // namespace sorter::cli

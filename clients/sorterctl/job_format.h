@@ -34,4 +34,9 @@ std::string FormatJobDetails(const v1::Job& job);
 // One row per job: id, state, kind, progress %, created, label. "no jobs" when empty.
 std::string FormatJobTable(const google::protobuf::RepeatedPtrField<v1::Job>& jobs);
 
+// `--format csv` of list, get and submit: a header, then one line per job with id, state,
+// run_kind, stage, progress (fraction), create_time, start_time, end_time (RFC 3339, empty
+// when unset), label, result_file, error (the message).
+std::string FormatJobsCsv(const google::protobuf::RepeatedPtrField<v1::Job>& jobs);
+
 }  // namespace sorter::cli

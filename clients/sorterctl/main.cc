@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   const cli::GlobalOptions global;
   std::function<int(cli::Stub&)> run;
   const auto table_json = CLI::IsMember({"table", "json"});
+  const auto table_json_csv = CLI::IsMember({"table", "json", "csv"});
   std::string format = "table";
 
   cli::SubmitOptions submit;
@@ -56,7 +57,9 @@ int main(int argc, char** argv) {
   submit_cmd->add_flag("--results", submit.results, "Print the results when it succeeded (implies --watch)");
   submit_cmd->add_flag("--no-cache", submit.no_cache,
                        "Run the job even if an identical one (same scenario and engine version) already succeeded");
-  submit_cmd->add_option("--format", format, "Output format")->check(table_json)->capture_default_str();
+  submit_cmd->add_option("--format", format, "Output format (csv: the job, or with --results the result tables)")
+      ->check(table_json_csv)
+      ->capture_default_str();
   submit_cmd->callback([&] {
     submit.format = cli::ParseFormat(format);
     run = [&](cli::Stub& stub) { return cli::RunSubmit(stub, global, submit, console); };
@@ -74,7 +77,7 @@ int main(int argc, char** argv) {
 
   CLI::App* get_cmd = app.add_subcommand("get", "Show a job");
   get_cmd->add_option("id", id, "Job id")->required();
-  get_cmd->add_option("--format", format, "Output format")->check(table_json)->capture_default_str();
+  get_cmd->add_option("--format", format, "Output format")->check(table_json_csv)->capture_default_str();
   get_cmd->callback([&] {
     run = [&](cli::Stub& stub) { return cli::RunGet(stub, global, id, cli::ParseFormat(format), console); };
   });
@@ -87,7 +90,7 @@ int main(int argc, char** argv) {
   list_cmd->add_option("--page-size", list.page_size, "Jobs per page (server default 50, at most 1000)");
   list_cmd->add_option("--page-token", list.page_token, "Continue from a previous page");
   list_cmd->add_flag("--all", list.all, "Follow the pages to the end");
-  list_cmd->add_option("--format", format, "Output format")->check(table_json)->capture_default_str();
+  list_cmd->add_option("--format", format, "Output format")->check(table_json_csv)->capture_default_str();
   list_cmd->callback([&] {
     list.format = cli::ParseFormat(format);
     run = [&](cli::Stub& stub) { return cli::RunList(stub, global, list, console); };
@@ -148,7 +151,7 @@ int main(int argc, char** argv) {
   upload_cmd->callback([&] { run = [&](cli::Stub& stub) { return cli::RunUpload(stub, global, upload_path, console); }; });
 
   CLI::App* caps_cmd = app.add_subcommand("capabilities", "Show what the service can run");
-  caps_cmd->add_option("--format", format, "Output format")->check(table_json)->capture_default_str();
+  caps_cmd->add_option("--format", format, "Output format")->check(table_json_csv)->capture_default_str();
   caps_cmd->callback([&] {
     run = [&](cli::Stub& stub) { return cli::RunCapabilities(stub, global, cli::ParseFormat(format), console); };
   });

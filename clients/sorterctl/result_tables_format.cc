@@ -1,5 +1,7 @@
 #include "clients/sorterctl/result_tables_format.h"
 
+#include "clients/sorterctl/csv_quote.h"
+
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 
@@ -45,16 +47,6 @@ std::string Shortest(double value) {
   char buf[64];
   const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
   return ec == std::errc() ? std::string(buf, end) : General(value);
-}
-
-std::string CsvQuote(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
 }
 
 std::string CsvValue(const google::protobuf::Message& m, const FieldDescriptor* f) {

@@ -73,6 +73,29 @@ TEST(JobFormat, TableHasOneRowPerJob) {
   EXPECT_EQ(FormatJobTable({}), "no jobs\n");
 }
 
+// `list --format csv`: the header, then one row per job; unset times are empty, a label
+// with a comma or a quote is quoted (RFC 4180).
+TEST(JobFormat, CsvHasAHeaderAndOneRowPerJob) {
+  google::protobuf::RepeatedPtrField<v1::Job> jobs;
+  v1::Job* a = jobs.Add();
+  *a = FinishedJob(v1::JOB_STATE_SUCCEEDED);
+  a->set_run_kind("sorting");
+  a->set_stage(v1::JOB_STAGE_DONE);
+  a->mutable_progress()->set_fraction(1.0);
+  a->mutable_spec()->set_label("seed, \"fast\"");
+  a->set_result_file("a1b2c3-a1.h5");
+  v1::Job* b = jobs.Add();
+  b->set_id("zz9");
+  b->set_state(v1::JOB_STATE_FAILED);
+  b->mutable_progress()->set_fraction(0.25);
+  b->mutable_error()->set_message("dem.time_step: too large");
+  EXPECT_EQ(FormatJobsCsv(jobs),
+            "id,state,run_kind,stage,progress,create_time,start_time,end_time,label,result_file,error\n"
+            "a1b2c3,JOB_STATE_SUCCEEDED,sorting,JOB_STAGE_DONE,1,2024-05-01T12:00:00Z,2024-05-01T12:00:01.500Z,"
+            "2024-05-01T12:00:05.700Z,\"seed, \"\"fast\"\"\",a1b2c3-a1.h5,\n"
+            "zz9,JOB_STATE_FAILED,,JOB_STAGE_UNSPECIFIED,0.25,,,,,,dem.time_step: too large\n");
+}
+
 TEST(ListFilter, JoinsStateAndKind) {
   EXPECT_EQ(BuildListFilter("", ""), "");
   EXPECT_EQ(BuildListFilter("succeeded", ""), "state=SUCCEEDED");

@@ -51,8 +51,35 @@ def main():
     assert refused.returncode != 0
     assert "resolves the shortest Hertz contact" in refused.stderr, refused.stderr
     assert "use a time step of at most 6.75e-06 s" in refused.stderr, refused.stderr
-    print("hertz sorting: TNR %.3f TPR %.3f, %s steps; coarse step refused"
-          % (rates["reject"]["rate"], rates["accept"]["rate"], summary["steps"]))
+    # The transport run takes the same DEM settings: small_transport.json with Hertz-Mindlin
+    # at 6e-6 s runs, and its particles reach the edge near the linear law's velocity
+    # (within 15 %: the contact law changes the chute's and the belt's friction contacts,
+    # not the belt speed they approach).
+    with open(os.path.join(scenarios, "small_transport.json")) as f:
+        transport = json.load(f)
+    linear_out = subprocess.run([sim, "run", os.path.join(scenarios, "small_transport.json"), "--out",
+                                 os.path.join(work, "linear_transport.h5"), "--quiet"],
+                                capture_output=True, text=True, timeout=600)
+    assert linear_out.returncode == 0, linear_out.stderr
+    transport["transport"]["dem"] = {"timeStep": 6e-6, "contactModels": {"normal": "hertz_mindlin"}}
+    transport_path = os.path.join(work, "hertz_transport.json")
+    with open(transport_path, "w") as f:
+        json.dump(transport, f)
+    hertz_out = subprocess.run([sim, "run", transport_path, "--out", os.path.join(work, "hertz_transport.h5"), "--quiet"],
+                               capture_output=True, text=True, timeout=600)
+    assert hertz_out.returncode == 0, hertz_out.stderr
+
+    def edge_velocity(stdout):
+        # Mean over the materials' edge rows, weighted by the clumps that crossed.
+        rows = json.loads(stdout)["transport"]["edge"]
+        n = sum(int(r["count"]) for r in rows)
+        assert n >= 10, rows
+        return sum(int(r["count"]) * float(r["meanVelocity"]) for r in rows) / n
+
+    v_linear, v_hertz = edge_velocity(linear_out.stdout), edge_velocity(hertz_out.stdout)
+    assert abs(v_hertz / v_linear - 1.0) < 0.15, (v_linear, v_hertz)
+    print("hertz sorting: TNR %.3f TPR %.3f, %s steps; coarse step refused; transport edge velocity %.3f m/s "
+          "(linear %.3f)" % (rates["reject"]["rate"], rates["accept"]["rate"], summary["steps"], v_hertz, v_linear))
 
 
 if __name__ == "__main__":
