@@ -7,7 +7,7 @@
 #include <iterator>
 #include <random>
 
-#include "clients/sorterctl/csv_quote.h"
+#include "clients/sorterctl/number_format.h"
 #include "clients/sorterctl/job_format.h"
 #include "clients/sorterctl/proto_json.h"
 #include "clients/sorterctl/result_tables_format.h"
@@ -285,8 +285,8 @@ int RunCapabilities(Stub& stub, const GlobalOptions& global, Format format, cons
   if (format == Format::kCsv) {
     // One header line and one row, lists joined by ';'.
     console.out << "engine_version,run_kinds,integrators,max_belt_velocities,max_population\n"
-                << CsvQuote(caps.engine_version()) << ',' << CsvQuote(join(caps.run_kinds(), ";")) << ','
-                << CsvQuote(join(caps.integrators(), ";")) << ',' << caps.max_belt_velocities() << ','
+                << CsvText(caps.engine_version()) << ',' << CsvText(join(caps.run_kinds(), ";")) << ','
+                << CsvText(join(caps.integrators(), ";")) << ',' << caps.max_belt_velocities() << ','
                 << caps.max_population() << '\n';
     return exit_code::kOk;
   }

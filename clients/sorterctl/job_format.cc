@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "clients/sorterctl/csv_quote.h"
+#include "clients/sorterctl/number_format.h"
 #include "clients/sorterctl/progress_bar.h"
 #include "clients/sorterctl/rpc_error.h"
 #include "clients/sorterctl/text_table.h"
@@ -19,7 +19,7 @@
 namespace sorter::cli {
 namespace {
 
-std::string Percent(double fraction) {
+std::string ProgressPercent(double fraction) {
   if (!std::isfinite(fraction)) fraction = 0;
   char buf[16];
   std::snprintf(buf, sizeof buf, "%.1f%%", std::clamp(fraction, 0.0, 1.0) * 100.0);
@@ -121,7 +121,7 @@ std::string FormatJobTable(const google::protobuf::RepeatedPtrField<v1::Job>& jo
                    {"created", Align::kLeft},
                    {"label", Align::kLeft}});
   for (const v1::Job& job : jobs) {
-    table.AddRow({job.id(), ShortStateName(job.state()), job.run_kind(), Percent(job.progress().fraction()),
+    table.AddRow({job.id(), ShortStateName(job.state()), job.run_kind(), ProgressPercent(job.progress().fraction()),
                   FormatTimestamp(job.create_time()), job.spec().label()});
   }
   return table.Render();
@@ -135,10 +135,10 @@ std::string FormatJobsCsv(const google::protobuf::RepeatedPtrField<v1::Job>& job
   out.precision(17);
   out << "id,state,run_kind,stage,progress,create_time,start_time,end_time,label,result_file,error\n";
   for (const v1::Job& job : jobs) {
-    out << CsvQuote(job.id()) << ',' << v1::JobState_Name(job.state()) << ',' << CsvQuote(job.run_kind()) << ','
+    out << CsvText(job.id()) << ',' << v1::JobState_Name(job.state()) << ',' << CsvText(job.run_kind()) << ','
         << v1::JobStage_Name(job.stage()) << ',' << job.progress().fraction() << ',' << when(job.create_time()) << ','
-        << when(job.start_time()) << ',' << when(job.end_time()) << ',' << CsvQuote(job.spec().label()) << ','
-        << CsvQuote(job.result_file()) << ',' << CsvQuote(job.error().message()) << '\n';
+        << when(job.start_time()) << ',' << when(job.end_time()) << ',' << CsvText(job.spec().label()) << ','
+        << CsvText(job.result_file()) << ',' << CsvText(job.error().message()) << '\n';
   }
   return out.str();
 }

@@ -1,7 +1,5 @@
 #include "clients/sorterctl/result_tables_format.h"
 
-#include "clients/sorterctl/csv_quote.h"
-
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 
@@ -16,18 +14,12 @@
 #include "clients/sorterctl/sorting_format.h"
 #include "clients/sorterctl/sweep_format.h"
 #include "clients/sorterctl/text_table.h"
+#include "clients/sorterctl/number_format.h"
 
 namespace sorter::cli {
 namespace {
 
 using google::protobuf::FieldDescriptor;
-
-std::string Fixed(double value, int decimals) {
-  if (!std::isfinite(value)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
-  return buf;
-}
 
 std::string Scientific(double value, int digits) {
   if (!std::isfinite(value)) return "-";
@@ -43,17 +35,12 @@ std::string General(double value) {
   return buf;
 }
 
-std::string Shortest(double value) {
-  char buf[64];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
-  return ec == std::errc() ? std::string(buf, end) : General(value);
-}
 
 std::string CsvValue(const google::protobuf::Message& m, const FieldDescriptor* f) {
   const google::protobuf::Reflection* r = m.GetReflection();
   switch (f->cpp_type()) {
     case FieldDescriptor::CPPTYPE_STRING:
-      return CsvQuote(r->GetString(m, f));
+      return CsvText(r->GetString(m, f));
     case FieldDescriptor::CPPTYPE_DOUBLE:
       return Shortest(r->GetDouble(m, f));
     case FieldDescriptor::CPPTYPE_FLOAT:
@@ -92,7 +79,8 @@ std::string RowsCsv(const google::protobuf::Descriptor* d, const Rows& rows) {
   return out;
 }
 
-std::string Percent(double fraction) { return Fixed(100.0 * fraction, 2); }
+// Two decimals, where the adjustment and transport tables need them (Percent has one).
+std::string Percent2(double fraction) { return Fixed(100.0 * fraction, 2); }
 
 std::string Hits(const v1::AdjustmentRow& row) {
   return std::to_string(row.hits_timing()) + "/" + std::to_string(row.particle_count());
@@ -179,8 +167,8 @@ std::string FormatTransportTables(const v1::TransportResult& result) {
       if (row.mass_flow() != flow) continue;
       table.AddRow({Fixed(row.belt_velocity(), 2), row.material(), std::to_string(row.count()),
                     Fixed(row.mean_velocity(), 3), Fixed(row.velocity_std(), 3), Fixed(row.velocity_p05(), 3),
-                    Fixed(row.velocity_p95(), 3), Fixed(row.mean_lateral_velocity(), 3), Percent(row.occupancy()),
-                    Percent(row.slip())});
+                    Fixed(row.velocity_p95(), 3), Fixed(row.mean_lateral_velocity(), 3), Percent2(row.occupancy()),
+                    Percent2(row.slip())});
     }
     if (!out.empty()) out += "\n";
     out += "transport edge (" + General(flow * 1e3) + " g/s)\n" + table.Render();
@@ -199,8 +187,8 @@ std::string FormatTransportTables(const v1::TransportResult& result) {
                      {"wall [s]"},
                      {"Msphere-steps/s"}});
     for (const v1::TransportPointRow& row : result.points()) {
-      table.AddRow({Fixed(row.belt_velocity(), 2), General(row.mass_flow() * 1e3), Percent(row.occupancy()),
-                    Percent(row.occupancy_std()), std::to_string(row.inserted()), std::to_string(row.crossed()),
+      table.AddRow({Fixed(row.belt_velocity(), 2), General(row.mass_flow() * 1e3), Percent2(row.occupancy()),
+                    Percent2(row.occupancy_std()), std::to_string(row.inserted()), std::to_string(row.crossed()),
                     std::to_string(row.lost()), std::to_string(row.inlet_deferred()),
                     std::to_string(row.peak_clumps()), std::to_string(row.steps()),
                     Fixed(row.wall_time_seconds(), 1), Fixed(row.sphere_steps_per_second() * 1e-6, 2)});
