@@ -1,6 +1,7 @@
 #include "engine/sorting/run/snapshot_scene.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include "engine/geometry/plate.h"
