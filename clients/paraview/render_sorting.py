@@ -9,7 +9,10 @@ picture: every sphere as a glyph of its radius, coloured by its particle's class
 blue, reject orange; or by its fate at the end of the run, or by material), the sorter's
 belt, chute, side walls and the two containers as translucent surfaces, the nozzle outlets
 (red while their valve is open), and the jet of the whole bar, all valves open, as the air
-speed on the plane through the bar's middle. Without a display, run it under xvfb-run.
+speed on the plane through the bar's middle. Without a display, run it under
+`xvfb-run -a -s "-noreset -screen 0 1600x1200x24" pvpython ...`: -noreset, because pvpython
+connects more than once and an X server that resets after its last client refuses a
+connection made during the reset.
 
 The functions are importable (tests/clients_paraview/paraview_test.py uses them).
 """
