@@ -97,10 +97,9 @@ double EffectiveShearModulus(double e_i, double nu_i, double e_j, double nu_j) {
   return 1.0 / (2.0 * (2.0 - nu_i) * (1.0 + nu_i) / e_i + 2.0 * (2.0 - nu_j) * (1.0 + nu_j) / e_j);
 }
 
-double HertzContactTime(double e_star, double r_star, double m_star, double v0, double eta) {
+double HertzContactTime(double e_star, double r_star, double m_star, double v0, double scaled_duration) {
   const double k = 4.0 / 3.0 * e_star * std::sqrt(r_star);
-  const double tau = std::pow(m_star / k, 0.4) * std::pow(v0, -0.2);
-  return HertzCutContact(eta).duration * tau;
+  return scaled_duration * std::pow(m_star / k, 0.4) * std::pow(v0, -0.2);
 }
 
 EngineError HertzMindlinNormal::Prepare(PairCoefficients* out) const {

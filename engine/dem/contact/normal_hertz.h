@@ -60,8 +60,9 @@ double EffectiveYoungModulus(double e_i, double nu_i, double e_j, double nu_j);
 double EffectiveShearModulus(double e_i, double nu_i, double e_j, double nu_j);
 
 // s, duration of a head-on contact of effective mass m* [kg] and radius R* [m] at impact
-// speed v0 [m/s] with damping eta. REQUIRES: all > 0 (eta >= 0).
-double HertzContactTime(double e_star, double r_star, double m_star, double v0, double eta);
+// speed v0 [m/s], from the scaled duration T = HertzCutContact(eta).duration (callers that
+// check many pairs of one material pair compute T once). REQUIRES: all > 0.
+double HertzContactTime(double e_star, double r_star, double m_star, double v0, double scaled_duration);
 
 class HertzMindlinNormal final : public NormalModel {
  public:

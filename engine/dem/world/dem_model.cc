@@ -37,9 +37,8 @@ EngineError CheckHertzStep(const DemModelConfig& config, const std::vector<PairC
   auto consider = [&](int mat_a, int mat_b, double m_star, double r_star, const std::string& label) {
     const PairCoefficients& c = pairs[static_cast<size_t>(mat_a) * n + mat_b];
     if (!(c.params.effective_young_modulus > 0.0)) return;
-    const double k = 4.0 / 3.0 * c.params.effective_young_modulus * std::sqrt(r_star);
-    const double t = scaled_duration[static_cast<size_t>(mat_a) * n + mat_b] * std::pow(m_star / k, 0.4) *
-                     std::pow(v0, -0.2);
+    const double t = HertzContactTime(c.params.effective_young_modulus, r_star, m_star, v0,
+                                      scaled_duration[static_cast<size_t>(mat_a) * n + mat_b]);
     if (t < shortest) {
       shortest = t;
       which = label + Format(" (E* = %.3g Pa)", c.params.effective_young_modulus);

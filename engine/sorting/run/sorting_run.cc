@@ -256,6 +256,7 @@ class SortingRunner final : public dem::StepControl {
   EngineError Arrange(const SortingArrangement& a);
   void EnsureJets(double t);
   void BuildJets();
+  std::shared_ptr<const fluid::SingleNozzleField> JetField() const;
   EngineError Optimise(SortingRunResult* out);
   void NoteNewParticles();
   void Sense(double t_prev, double t);
@@ -387,10 +388,14 @@ EngineError SortingRunner::Arrange(const SortingArrangement& a) {
   return EngineError::Ok();
 }
 
+// The imported grid field when the scenario gives one, else the analytic jet.
+std::shared_ptr<const fluid::SingleNozzleField> SortingRunner::JetField() const {
+  if (c_.field) return c_.field;
+  return std::make_shared<fluid::AnalyticTwinJetField>(c_.jet);
+}
+
 void SortingRunner::BuildJets() {
-  std::shared_ptr<const fluid::SingleNozzleField> field = c_.field;
-  if (!field) field = std::make_shared<fluid::AnalyticTwinJetField>(c_.jet);
-  bar_ = std::make_unique<fluid::NozzleBar>(bar_config_, std::move(field));
+  bar_ = std::make_unique<fluid::NozzleBar>(bar_config_, JetField());
   drag_.SetBar(bar_.get());
 }
 
@@ -692,9 +697,7 @@ EngineError SortingRunner::SnapshotEnd(dem::SnapshotSink* sink) {
   std::unique_ptr<fluid::NozzleBar> own;
   const fluid::NozzleBar* bar = bar_.get();
   if (!bar) {
-    std::shared_ptr<const fluid::SingleNozzleField> field = c_.field;
-    if (!field) field = std::make_shared<fluid::AnalyticTwinJetField>(c_.jet);
-    own = std::make_unique<fluid::NozzleBar>(bar_config_, std::move(field));
+    own = std::make_unique<fluid::NozzleBar>(bar_config_, JetField());
     bar = own.get();
   }
   const dem::SnapshotScene scene = BuildSortingSnapshotScene(
