@@ -26,18 +26,25 @@ for p in "${packages[@]}"; do
   fi
 done
 
-# Linters from the npm registry, at the versions tools/lint/package-lock.json pins, with
-# the machine's Node.js and npm (tests openapi_lint, proto_lint).
+# Tools from the npm registry, at the versions each folder's package-lock.json pins, with the
+# machine's Node.js and npm: tools/lint's linters (tests openapi_lint, proto_lint) and
+# tools/browser's puppeteer-core, which drives Debian's Chromium in the dashboard's browser
+# test (it downloads no browser).
 npm_tools() {
   local here
   here="$(cd "$(dirname "$0")/.." && pwd)"
-  if [ -x "$here/tools/lint/node_modules/.bin/redocly" ] && [ -x "$here/tools/lint/node_modules/.bin/buf" ]; then return; fi
   if ! command -v npm >/dev/null; then
-    echo "bootstrap: npm is missing: the OpenAPI lint test (openapi_lint) will fail" >&2
+    echo "bootstrap: npm is missing: the OpenAPI, proto lint and browser tests will fail" >&2
     return
   fi
-  echo "bootstrap: npm ci in tools/lint"
-  (cd "$here/tools/lint" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  if [ ! -x "$here/tools/lint/node_modules/.bin/redocly" ] || [ ! -x "$here/tools/lint/node_modules/.bin/buf" ]; then
+    echo "bootstrap: npm ci in tools/lint"
+    (cd "$here/tools/lint" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  fi
+  if [ ! -f "$here/tools/browser/node_modules/puppeteer-core/package.json" ]; then
+    echo "bootstrap: npm ci in tools/browser"
+    (cd "$here/tools/browser" && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  fi
 }
 
 if [ ${#missing[@]} -eq 0 ]; then

@@ -168,7 +168,9 @@ function jobActions(job) {
     b.onclick = async () => {
       try {
         await api(`jobs/${encodeURIComponent(job.id)}:${verb}`, {});
-        route();
+        await route();
+        // Marks the page as showing the job after the action (the browser test waits for it).
+        document.body.dataset.lastAction = `${verb} ${job.id}`;
       } catch (e) {
         out.textContent = " " + e.message;
         out.className = "error";
@@ -178,8 +180,13 @@ function jobActions(job) {
   };
   const live = job.state === "JOB_STATE_QUEUED" || job.state === "JOB_STATE_RUNNING";
   const failed = job.state === "JOB_STATE_FAILED" || job.state === "JOB_STATE_DEAD_LETTER";
+  // A running job asked to stop keeps running until its worker sees the request at its next
+  // heartbeat: say so instead of offering the button again.
+  const cancel = !live ? "" : job.cancelRequested
+    ? h("span", { id: "job-cancel-requested" }, "cancel requested: the worker stops the run at its next heartbeat")
+    : button("job-cancel", "Cancel job", "cancel");
   return h("div", { class: "controls", id: "job-actions" },
-    live ? button("job-cancel", "Cancel job", "cancel") : "", failed ? button("job-retry", "Retry job", "retry") : "", out);
+    cancel, failed ? button("job-retry", "Retry job", "retry") : "", out);
 }
 
 // ---- one job -------------------------------------------------------------------------

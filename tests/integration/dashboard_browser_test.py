@@ -8,11 +8,13 @@ table and heat maps of scenarios/small_sweep.json. Screenshots of the views are 
 into --out.
 
     dashboard_browser_test.py --sorterd build/bin/sorterd --scenarios scenarios --out DIR
-        [--views sorting,jobs,sweep,adjustment,convergence]   (default sorting,jobs,sweep,convergence)
+        [--views sorting,jobs,sweep,adjustment,convergence,actions]   (default: all but adjustment)
 
-Chromium runs with --dump-dom / --screenshot and a virtual time budget: the page's
-fetches complete and its scripts run before the DOM is taken, with no DevTools client
-to install. Exit status 0 when every check passes, 1 otherwise (each failure printed).
+Chromium runs with --dump-dom / --screenshot and a virtual time budget for the views: the
+page's fetches complete and its scripts run before the DOM is taken. The actions (the New
+job form, Cancel, Retry) are clicked in Chromium by puppeteer-core
+(tools/browser/dashboard_clicks.mjs, installed by scripts/bootstrap.sh), and their effect
+is read back over gRPC. Exit status 0 when every check passes, 1 otherwise (each failure printed).
 """
 import argparse
 import decimal
@@ -29,6 +31,7 @@ import urllib.request
 
 from sorter_client import SorterClient
 from sorter_client.client import JobFailed
+from sorter.v1 import job_pb2  # the stubs sorter_client puts on the path
 from sorter_client.local_server import LocalServer
 
 # Virtual time for the page's fetches and scripts; the wall-clock cap on one Chromium run.
@@ -324,55 +327,95 @@ def http_post(base, path, body):
         return e.code, json.loads(e.read())
 
 
-def check_actions(base, client, scenarios, checks):
-    """Create, cancel and retry over HTTP, with the dashboard's buttons where they apply: the
-    job list's form for a scenario file; a running job's Cancel; a failed job's Retry. The
-    failed job is real: Hertz-Mindlin contacts at the linear law's step pass validation and
-    are refused by the engine when it builds the scene (the step resolves the shortest Hertz
-    contact too coarsely)."""
-    page = TreeDom(browse(base + "#/"))
-    ids = {e["attrs"].get("id") for e in page.elements}
-    checks.true("job list has the new-job form", {"new-job", "new-job-file", "new-job-submit"} <= ids)
-    with open(os.path.join(scenarios, "seed_sorting_100gs.json")) as f:
-        long_run = json.load(f)
-    status, job = http_post(base, "jobs", {"spec": {"scenario": long_run, "label": "cancel me"}})
-    checks.equal("HTTP create status", status, 200)
-    job_id = job["name"].split("/")[-1]
-    page = TreeDom(browse(base + "#/jobs/" + job_id))
-    buttons = {e["attrs"].get("id") for e in page.elements if e["tag"] == "button"}
-    checks.true(f"a queued or running job has Cancel and no Retry ({sorted(buttons)})",
-                "job-cancel" in buttons and "job-retry" not in buttons)
-    status, cancelled = http_post(base, f"jobs/{job_id}:cancel", {})
-    # A queued job is cancelled at once; a running one is asked to stop (its worker ends it).
-    checks.true(f"HTTP cancel: {status} {cancelled.get('state')} {cancelled.get('cancelRequested')}",
-                status == 200 and (cancelled.get("state") == "JOB_STATE_CANCELLED" or
-                                   (cancelled.get("state") == "JOB_STATE_RUNNING" and cancelled.get("cancelRequested"))))
+CLICKS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "browser", "dashboard_clicks.mjs")
+CLICKS_TIMEOUT_S = 120
+
+
+def clicks(base, *action, screenshot=None):
+    """One action in the page by puppeteer-core (tools/browser/dashboard_clicks.mjs): the
+    form filled and submitted, or a button clicked, as a user does; what the page showed."""
+    node = shutil.which("node") or shutil.which("nodejs")
+    args = [node, CLICKS, "--chromium", chromium(), "--base", base, *action]
+    if screenshot:
+        args += ["--screenshot", screenshot]
+    out = subprocess.run(args, capture_output=True, text=True, timeout=CLICKS_TIMEOUT_S)
+    if out.returncode != 0:
+        raise RuntimeError(f"dashboard_clicks {' '.join(action)} exited {out.returncode}: {out.stderr[-2000:]}")
+    shown = json.loads(out.stdout.strip().splitlines()[-1])
+    if shown.get("pageErrors"):
+        raise RuntimeError(f"the page threw during {' '.join(action)}: {shown['pageErrors']}")
+    return shown
+
+
+def check_actions(base, client, scenarios, out_dir, checks):
+    """Create, cancel and retry by the dashboard's own controls, clicked in Chromium: the job
+    list's form with a scenario file, a running job's Cancel, a failed job's Retry; each
+    effect read back over gRPC. The failed job is real: Hertz-Mindlin contacts at the linear
+    law's step pass validation and are refused by the engine when it builds the scene (the
+    step resolves the shortest Hertz contact too coarsely)."""
+    long_run = os.path.join(scenarios, "seed_sorting_100gs.json")
+    created = clicks(base, "create", long_run, "cancel me")
+    job_id = created.get("jobId")
+    checks.true(f"the form creates a job and routes to its page ({created})", bool(job_id))
+    if not job_id:
+        return
+    job = client.get(job_id)
+    checks.equal("the created job's label (typed into the form)", job.spec.label, "cancel me")
+    with open(long_run) as f:
+        checks.equal("the created job's scenario (the file chosen)", job.spec.scenario.name, json.load(f)["name"])
+    clicked = clicks(base, "click", job_id, "job-cancel", screenshot=os.path.join(out_dir, "dashboard_cancel.png"))
+    checks.true(f"a queued or running job has Cancel and no Retry ({clicked.get('buttons')})",
+                "job-cancel" in clicked.get("buttons", []) and "job-retry" not in clicked.get("buttons", []))
+    # A queued job is cancelled at once; a running one is asked to stop, and the page says so.
+    checks.true(f"after Cancel the page shows the job cancelled or the request ({clicked})",
+                clicked.get("state") == "CANCELLED" or
+                (clicked.get("state") == "RUNNING" and clicked.get("cancelRequested")
+                 and "job-cancel" not in clicked.get("buttonsAfter", [])))
     try:
         client.wait(job_id, timeout=120)
+        checks.true("the cancelled job ends CANCELLED, not SUCCEEDED", False)
     except JobFailed as e:
         checks.true(f"the cancelled job ends CANCELLED ({e})", "JOB_STATE_CANCELLED" in str(e))
 
     with open(os.path.join(scenarios, "small_sorting_hertz.json")) as f:
         hertz = json.load(f)
     hertz["sortingRun"]["dem"]["timeStep"] = 2.5e-5
-    status, job = http_post(base, "jobs", {"spec": {"scenario": hertz, "label": "fails"}})
-    checks.equal("HTTP create (a run the engine refuses) status", status, 200)
-    job_id = job["name"].split("/")[-1]
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump(hertz, f)
+        refused_run = f.name
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump({"name": "no run kind"}, f)
+        bad_scenario = f.name
     try:
-        client.wait(job_id, timeout=120)
-        checks.true("the refused run ends FAILED, not SUCCEEDED", False)
-    except JobFailed as e:
-        checks.true(f"the refused run ends FAILED naming the step ({e})",
-                    "JOB_STATE_FAILED" in str(e) and "shortest Hertz contact" in str(e))
-    page = TreeDom(browse(base + "#/jobs/" + job_id))
-    buttons = {e["attrs"].get("id") for e in page.elements if e["tag"] == "button"}
-    checks.true(f"a failed job has Retry and no Cancel ({sorted(buttons)})", "job-retry" in buttons and "job-cancel" not in buttons)
-    status, retried = http_post(base, f"jobs/{job_id}:retry", {})
-    checks.true(f"HTTP retry: {status} {retried.get('state')}",
-                status == 200 and retried.get("state") in ("JOB_STATE_QUEUED", "JOB_STATE_RUNNING"))
-    status, refused = http_post(base, "jobs", {"spec": {"scenario": {"name": "no run kind"}}})
-    checks.true(f"HTTP create of a bad scenario is 400 with the message ({status})",
-                status == 400 and refused["error"]["status"] == "INVALID_ARGUMENT")
+        created = clicks(base, "create", refused_run, "fails")
+        job_id = created.get("jobId")
+        checks.true(f"the form creates the run the engine refuses ({created})", bool(job_id))
+        if job_id:
+            try:
+                client.wait(job_id, timeout=120)
+                checks.true("the refused run ends FAILED, not SUCCEEDED", False)
+            except JobFailed as e:
+                checks.true(f"the refused run ends FAILED naming the step ({e})",
+                            "JOB_STATE_FAILED" in str(e) and "shortest Hertz contact" in str(e))
+            attempts = client.get(job_id).attempts
+            clicked = clicks(base, "click", job_id, "job-retry")
+            checks.true(f"a failed job has Retry and no Cancel ({clicked.get('buttons')})",
+                        "job-retry" in clicked.get("buttons", []) and "job-cancel" not in clicked.get("buttons", []))
+            checks.true(f"after Retry the page shows the job queued or running ({clicked})",
+                        clicked.get("state") in ("QUEUED", "RUNNING", "FAILED") and clicked.get("stateBefore") == "FAILED")
+            retried = client.get(job_id)
+            state = job_pb2.JobState.Name(retried.state)
+            checks.true(f"Retry requeued the job, seen over gRPC (attempts {attempts} -> {retried.attempts}, {state})",
+                        retried.attempts > attempts or state in ("JOB_STATE_QUEUED", "JOB_STATE_RUNNING"))
+        before = len(list(client.list()))
+        shown = clicks(base, "create", bad_scenario)
+        status, refused = http_post(base, "jobs", {"spec": {"scenario": {"name": "no run kind"}}})
+        checks.true(f"the form shows the server's message for a bad scenario ({shown}; HTTP {status})",
+                    status == 400 and shown.get("error") == refused["error"]["message"])
+        checks.equal("a refused scenario creates no job", len(list(client.list())), before)
+    finally:
+        os.unlink(refused_run)
+        os.unlink(bad_scenario)
 
 
 def run_job(client, scenario, label, timeout=120):
@@ -392,6 +435,10 @@ def main():
         print("chromium not found (scripts/bootstrap.sh installs Debian's chromium)", file=sys.stderr)
         return 1
     views = set(args.views.split(","))
+    if "actions" in views and not os.path.exists(os.path.join(os.path.dirname(CLICKS), "node_modules", "puppeteer-core")):
+        print("tools/browser/node_modules/puppeteer-core is missing (scripts/bootstrap.sh installs it with npm ci)",
+              file=sys.stderr)
+        return 1
     os.makedirs(args.out, exist_ok=True)
     checks = Checks()
     data = tempfile.mkdtemp(prefix="sorter-dashboard-")
@@ -422,7 +469,7 @@ def main():
             check_job_list(TreeDom(browse(base + "#/")), job, checks)
             browse(base + "#/", os.path.join(args.out, "dashboard_jobs.png"))
         if "actions" in views:
-            check_actions(base, client, args.scenarios, checks)
+            check_actions(base, client, args.scenarios, args.out, checks)
     finally:
         code = server.stop()
         shutil.rmtree(data, ignore_errors=True)
