@@ -18,6 +18,14 @@ void FinishKinematics(const ContactSide& i, const Eigen::Vector3d& vel_j_at_c,
 
 }  // namespace
 
+void SetPairInertias(const ContactSide& i, const ContactSide& j, ContactGeometry* g) {
+  g->r_eff = i.radius * j.radius / (i.radius + j.radius);
+  g->inertia_eff = i.inertia * j.inertia / (i.inertia + j.inertia);
+  const double ci = i.inertia + i.mass * i.radius * i.radius;
+  const double cj = j.inertia + j.mass * j.radius * j.radius;
+  g->inertia_contact = ci * cj / (ci + cj);
+}
+
 std::optional<ContactGeometry> SphereSphereGeometry(const ContactSide& i, const ContactSide& j,
                                                     double dt) {
   assert(i.radius > 0.0 && j.radius > 0.0 && i.mass > 0.0 && j.mass > 0.0 && dt > 0.0);
@@ -35,12 +43,8 @@ std::optional<ContactGeometry> SphereSphereGeometry(const ContactSide& i, const 
   g.lever_j = g.contact_point - j.com;
   const Eigen::Vector3d vel_j_at_c = j.velocity + j.omega.cross(g.lever_j);
   FinishKinematics(i, vel_j_at_c, j.omega, &g);
-  g.m_eff = i.mass * j.mass / (i.mass + j.mass);
-  g.r_eff = i.radius * j.radius / (i.radius + j.radius);
-  g.inertia_eff = i.inertia * j.inertia / (i.inertia + j.inertia);
-  const double ci = i.inertia + i.mass * i.radius * i.radius;
-  const double cj = j.inertia + j.mass * j.radius * j.radius;
-  g.inertia_contact = ci * cj / (ci + cj);
+  g.m_eff = EffectiveMass(i.mass, j.mass);
+  SetPairInertias(i, j, &g);
   g.dt = dt;
   g.wall = false;
   return g;

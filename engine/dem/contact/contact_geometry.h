@@ -24,6 +24,10 @@
 
 namespace sorter::engine {
 
+// The effective (reduced) mass m* = m_i m_j / (m_i + m_j) of two bodies in contact; a wall
+// has infinite mass, so against a wall m* is the body's mass.
+inline double EffectiveMass(double m_i, double m_j) { return m_i * m_j / (m_i + m_j); }
+
 // One sphere of a rigid body, as the contact sees it. All in the world frame.
 struct ContactSide {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();    // m, sphere centre
@@ -78,6 +82,10 @@ struct ContactState {
 
 // Geometry of sphere i against sphere j; nullopt if they do not overlap.
 // REQUIRES: positive radii, masses and inertias; dt > 0; centres not coincident.
+// The reduced radius, moment of inertia and contact-point inertia of two spheres (the
+// rolling models read them): r_eff, inertia_eff and inertia_contact of g.
+void SetPairInertias(const ContactSide& i, const ContactSide& j, ContactGeometry* g);
+
 std::optional<ContactGeometry> SphereSphereGeometry(const ContactSide& i, const ContactSide& j,
                                                     double dt);
 

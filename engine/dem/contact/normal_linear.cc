@@ -6,6 +6,8 @@
 #include <numbers>
 #include <string>
 
+#include "engine/dem/contact/linear_coulomb_law.h"
+
 namespace sorter::engine {
 namespace {
 
@@ -88,8 +90,7 @@ NormalResult LinearSpringDashpotNormal::Compute(const ContactGeometry& g,
   NormalResult r;
   r.k_n = g.m_eff * c.k_n_per_mass;
   r.gamma_n = g.m_eff * c.gamma_n_per_mass;
-  // -v_n is the overlap rate; a negative total would pull the spheres together: cut it.
-  r.force = std::max(0.0, r.k_n * g.delta - r.gamma_n * g.v_n);
+  r.force = contact_law::LinearNormalForce<contact_law::ScalarLanes>(r.k_n, r.gamma_n, g.delta, g.v_n);
   return r;
 }
 

@@ -2,34 +2,35 @@
 
 #include <cmath>
 
+#include "engine/dem/contact/linear_coulomb_law.h"
+
 namespace sorter::engine {
 
+namespace {
+
+using Lanes = contact_law::ScalarLanes;
+using Vec3 = contact_law::Vec3<Lanes>;
+
+Vec3 Components(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+// xi parallel to n has no tangent direction to keep: the history is lost (cannot happen for
+// small rotations per step, which is what a stable step gives).
 Eigen::Vector3d RotateIntoTangentPlane(const Eigen::Vector3d& xi, const Eigen::Vector3d& n) {
-  const double len2 = xi.squaredNorm();
-  if (len2 == 0.0) return xi;
-  const Eigen::Vector3d proj = xi - xi.dot(n) * n;
-  const double proj2 = proj.squaredNorm();
-  // xi parallel to n has no tangent direction to keep: the history is lost (cannot happen
-  // for small rotations per step, which is what a stable step gives).
-  if (proj2 == 0.0) return Eigen::Vector3d::Zero();
-  return proj * std::sqrt(len2 / proj2);
+  const Vec3 r = contact_law::RotateSpring<Lanes>(Components(xi), Components(n));
+  return {r.x, r.y, r.z};
 }
 
 TangentialResult CoulombSpringStep(const ContactGeometry& g, double k_t, double gamma_t, double cap,
                                    ContactState* state) {
   TangentialResult r;
   r.k_t = k_t;
-  Eigen::Vector3d xi = RotateIntoTangentPlane(state->xi, g.n);
-  xi += g.v_t * g.dt;
-  Eigen::Vector3d f = -k_t * xi - gamma_t * g.v_t;
-  const double f2 = f.squaredNorm();
-  if (f2 > cap * cap) {
-    f *= cap / std::sqrt(f2);
-    r.sliding = true;
-    xi = k_t > 0.0 ? Eigen::Vector3d(-(f + gamma_t * g.v_t) / k_t) : Eigen::Vector3d::Zero();
-  }
-  state->xi = xi;
-  r.force = f;
+  Vec3 spring = contact_law::RotateSpring<Lanes>(Components(state->xi), Components(g.n));
+  Vec3 f;
+  r.sliding = contact_law::CoulombSpring<Lanes>(k_t, gamma_t, cap, Components(g.v_t), g.dt, &spring, &f);
+  state->xi = Eigen::Vector3d(spring.x, spring.y, spring.z);
+  r.force = Eigen::Vector3d(f.x, f.y, f.z);
   return r;
 }
 
@@ -39,8 +40,7 @@ TangentialResult CoulombSpringTangential::Compute(const ContactGeometry& g,
                                                   ContactState* state) const {
   const ContactPairParams& p = c.params;
   const double k_t = normal.k_n * TangentialStiffnessRatio(p.poisson_ratio);
-  const double gamma_t =
-      p.tangential_damping_ratio > 0.0 ? p.tangential_damping_ratio * 2.0 * std::sqrt(g.m_eff * k_t) : 0.0;
+  const double gamma_t = contact_law::LinearTangentialDamping(p.tangential_damping_ratio, g.m_eff, k_t);
   return CoulombSpringStep(g, k_t, gamma_t, p.sliding_friction * normal.force, state);
 }
 

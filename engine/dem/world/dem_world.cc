@@ -112,13 +112,7 @@ DemWorld::DemWorld(const DemModel& model, int threads)
       // A wall has infinite mass: m* = the sphere's (SphereWallGeometry).
       const PairConstants& pc =
           pair_constants_[static_cast<size_t>(shapes[a].material) * m + model.WallMaterial(plate.properties.id.value)];
-      PairKernel k = MakePairKernel(shapes[a].mass, 1.0, pc);
-      k.m_eff = shapes[a].mass;
-      k.k_n = k.m_eff * pc.k_n_per_mass;
-      k.gamma_n = k.m_eff * pc.gamma_n_per_mass;
-      k.k_t = k.k_n * pc.k_t_ratio;
-      k.gamma_t = pc.damping_ratio > 0.0 ? pc.damping_ratio * 2.0 * std::sqrt(k.m_eff * k.k_t) : 0.0;
-      plate_kernel_.push_back(k);
+      plate_kernel_.push_back(MakePairKernel(shapes[a].mass, pc));
     }
   }
   if (shapes.size() <= 256) {
@@ -126,7 +120,7 @@ DemWorld::DemWorld(const DemModel& model, int threads)
     for (size_t a = 0; a < shapes.size(); ++a) {
       for (size_t b = 0; b < shapes.size(); ++b) {
         shape_kernel_[a * shapes.size() + b] =
-            MakePairKernel(shapes[a].mass, shapes[b].mass,
+            MakePairKernel(EffectiveMass(shapes[a].mass, shapes[b].mass),
                            pair_constants_[static_cast<size_t>(shapes[a].material) * m + shapes[b].material]);
       }
     }

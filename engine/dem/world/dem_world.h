@@ -58,6 +58,12 @@
 // themselves (no contact view), scan the list without branches into a buffer of touching
 // candidates, and compute those four at a time in vector lanes (UniformBatches).
 //
+// The contact law is written once. The linear spring-dashpot and Coulomb spring that the
+// fused kernels (FusedRow, FusedPlateContact, PointRow, UniformBatches) evaluate is the
+// template code of engine/dem/contact/linear_coulomb_law.h, instantiated for one contact
+// in doubles and for four in vector lanes, and the sub-models call the same code; the
+// kernels differ only in how they get the geometry and where they sum the forces.
+//
 // Contact history (the tangential spring, the rolling spring) belongs to a contact, named
 // by the stable keys of its two spheres (clump id << 5 | sphere) or of the sphere and the
 // wall feature, so removing clumps does not shift it onto other contacts. It is stored in
@@ -262,7 +268,8 @@ class DemWorld {
   // A Verlet pair's history key. Sphere keys grow with the sphere index, so for a pair
   // i < j this is also list order.
   static uint64_t PairKey(uint64_t key_i, uint64_t key_j) { return (key_i << 32) | key_j; }
-  static PairKernel MakePairKernel(double mass_i, double mass_j, const PairConstants& pc);
+  // m_eff: EffectiveMass of the two shapes, or the shape's mass against a wall.
+  static PairKernel MakePairKernel(double m_eff, const PairConstants& pc);
   // One sphere-wall contact's history, kept sorted by sphere key.
   struct WallHistory {
     uint64_t sphere_key;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "engine/dem/contact/linear_coulomb_law.h"
 #include "engine/dem/contact/tangential_coulomb.h"
 #include "engine/dem/world/dem_world.h"
 
@@ -17,15 +18,10 @@ uint32_t WallFeature(int wall, int triangle) {
   return (static_cast<uint32_t>(wall & 0x3ff) << 20) | (static_cast<uint32_t>(triangle + 1) & 0xfffff);
 }
 
-// RotateIntoTangentPlane (tangential_coulomb.cc), inlined: same expressions, same bits.
-inline Eigen::Vector3d RotateXi(const Eigen::Vector3d& xi, const Eigen::Vector3d& n) {
-  const double len2 = xi.squaredNorm();
-  if (len2 == 0.0) return xi;
-  const Eigen::Vector3d proj = xi - xi.dot(n) * n;
-  const double proj2 = proj.squaredNorm();
-  if (proj2 == 0.0) return Eigen::Vector3d::Zero();
-  return proj * std::sqrt(len2 / proj2);
-}
+using Lanes = contact_law::ScalarLanes;
+using Vec3 = contact_law::Vec3<Lanes>;
+
+inline Vec3 Components(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 struct PairForce {
   Eigen::Vector3d force;     // on i; j gets -force
@@ -36,15 +32,16 @@ struct PairForce {
 }  // namespace
 
 // ContactLaw::ComputeSphereSphere for the linear spring-dashpot normal and the Coulomb
-// spring tangential model, inlined: the same expressions in the same order as
-// SphereSphereGeometry (contact_geometry.cc), LinearSpringDashpotNormal::Compute
-// (normal_linear.cc), CoulombSpringTangential::Compute (tangential_coulomb.cc) and
-// ContactLaw::Compute (contact_law.cc), so the forces are bit-identical to the sub-model
-// calls (checked against them while writing it); the constants that depend only on the
-// two shapes (m_eff, k_n, gamma_n, k_t, gamma_t) come precomputed by MakePairKernel with
-// the same expressions. It leaves out what these models do not read (the rolling
-// inertias unless the rolling model is called) and the call overhead.
-// IF YOU CHANGE ONE OF THOSE MODELS, CHANGE THIS TOO (or drop it from fused_).
+// spring tangential model, inlined. The law itself (the normal force, the spring's rotation,
+// step and cap) is the one copy in linear_coulomb_law.h that the sub-models call too; what
+// the fused kernels write themselves is the contact geometry (the expressions of
+// SphereSphereGeometry, contact_geometry.cc, in the same order) and the constants that
+// depend only on the two shapes (m_eff, k_n, gamma_n, k_t, gamma_t), precomputed by
+// MakePairKernel with the sub-models' expressions. So the forces are bit-identical to the
+// sub-model calls (dem_point_path_test compares the paths). They leave out what these
+// models do not read (the rolling inertias unless the rolling model is called) and the
+// call overhead; a scene with another normal or tangential model takes the sub-model calls
+// (fused_ is off).
 [[gnu::noinline]] static void FusedRolling(const ContactSide& i, const ContactSide& j, double dt, const ContactLaw& law,
                                            const PairCoefficients& coef, const NormalResult& normal,
                                            const TangentialResult& tangential, const Eigen::Vector3d& n, double delta,
@@ -63,11 +60,7 @@ struct PairForce {
   g.v_t = v_t;
   g.omega_rel = i.omega - j.omega;
   g.m_eff = m_eff;
-  g.r_eff = i.radius * j.radius / (i.radius + j.radius);
-  g.inertia_eff = i.inertia * j.inertia / (i.inertia + j.inertia);
-  const double ci = i.inertia + i.mass * i.radius * i.radius;
-  const double cj = j.inertia + j.mass * j.radius * j.radius;
-  g.inertia_contact = ci * cj / (ci + cj);
+  SetPairInertias(i, j, &g);
   g.dt = dt;
   g.wall = false;
   ContactState state;
@@ -77,14 +70,14 @@ struct PairForce {
   out->torque_j -= t;
 }
 
-DemWorld::PairKernel DemWorld::MakePairKernel(double mass_i, double mass_j, const PairConstants& pc) {
+DemWorld::PairKernel DemWorld::MakePairKernel(double m_eff, const PairConstants& pc) {
   // The expressions (and order) of the normal and tangential models' Prepare/Compute.
   PairKernel k;
-  k.m_eff = mass_i * mass_j / (mass_i + mass_j);
+  k.m_eff = m_eff;
   k.k_n = k.m_eff * pc.k_n_per_mass;
   k.gamma_n = k.m_eff * pc.gamma_n_per_mass;
   k.k_t = k.k_n * pc.k_t_ratio;
-  k.gamma_t = pc.damping_ratio > 0.0 ? pc.damping_ratio * 2.0 * std::sqrt(k.m_eff * k.k_t) : 0.0;
+  k.gamma_t = contact_law::LinearTangentialDamping(pc.damping_ratio, k.m_eff, k.k_t);
   k.mu = pc.mu;
   k.rolling = pc.rolling;
   return k;
@@ -521,7 +514,7 @@ void DemWorld::FusedRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torqu
     if (!shape_kernel_.empty()) {
       kc = &shape_kernel_[shape_row + kj.shape];
     } else {
-      local = MakePairKernel(shape_mass_[ki.shape], shape_mass_[kj.shape],
+      local = MakePairKernel(EffectiveMass(shape_mass_[ki.shape], shape_mass_[kj.shape]),
                              pair_constants_[sphere_material_[a] * materials + sphere_material_[b]]);
       kc = &local;
     }
@@ -537,21 +530,15 @@ void DemWorld::FusedRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torqu
     NormalResult normal;
     normal.k_n = kc->k_n;
     normal.gamma_n = kc->gamma_n;
-    normal.force = std::max(0.0, normal.k_n * delta - normal.gamma_n * v_n);
+    normal.force = contact_law::LinearNormalForce<Lanes>(kc->k_n, kc->gamma_n, delta, v_n);
 
     TangentialResult tangential;
     tangential.k_t = kc->k_t;
-    const double gamma_t = kc->gamma_t;
-    Eigen::Vector3d xi = touching[k] ? RotateXi(pxi[k], n) : Eigen::Vector3d::Zero();
-    xi += v_t * dt;
-    Eigen::Vector3d f = -tangential.k_t * xi - gamma_t * v_t;
-    const double cap = kc->mu * normal.force;
-    const double f2 = f.squaredNorm();
-    if (f2 > cap * cap) {
-      f *= cap / std::sqrt(f2);
-      tangential.sliding = true;
-      xi = tangential.k_t > 0.0 ? Eigen::Vector3d(-(f + gamma_t * v_t) / tangential.k_t) : Eigen::Vector3d::Zero();
-    }
+    Vec3 spring = touching[k] ? contact_law::RotateSpring<Lanes>(Components(pxi[k]), Components(n)) : Vec3{0.0, 0.0, 0.0};
+    Vec3 f_t;
+    tangential.sliding = contact_law::CoulombSpring<Lanes>(kc->k_t, kc->gamma_t, kc->mu * normal.force, Components(v_t),
+                                                           dt, &spring, &f_t);
+    const Eigen::Vector3d xi(spring.x, spring.y, spring.z), f(f_t.x, f_t.y, f_t.z);
     pxi[k] = xi;
     tangential.force = f;
 
@@ -671,7 +658,7 @@ bool DemWorld::FusedPlateContact(size_t s, size_t w, const WallHistory* mine, co
   const double vrz = velocity.z() - a * (wx * ny - wy * nx) - pv.surface_velocity.z();
   const double v_n = vrx * nx + vry * ny + vrz * nz;
   const double vtx = vrx - v_n * nx, vty = vry - v_n * ny, vtz = vrz - v_n * nz;
-  const double f_n = std::max(0.0, kc.k_n * delta - kc.gamma_n * v_n);
+  const double f_n = contact_law::LinearNormalForce<Lanes>(kc.k_n, kc.gamma_n, delta, v_n);
   const Eigen::Vector3d* old = nullptr;
   for (const WallHistory* p = mine; p != mine_end; ++p) {
     if (p->feature == pv.feature) {
@@ -679,35 +666,12 @@ bool DemWorld::FusedPlateContact(size_t s, size_t w, const WallHistory* mine, co
       break;
     }
   }
-  // The old spring rotated into the tangent plane, its length kept (RotateXi), plus v_t dt.
-  double ex = 0.0, ey = 0.0, ez = 0.0;
-  if (old) {
-    const double ox = old->x(), oy = old->y(), oz = old->z();
-    const double len2 = ox * ox + oy * oy + oz * oz;
-    if (len2 != 0.0) {
-      const double on = ox * nx + oy * ny + oz * nz;
-      const double px = ox - on * nx, py = oy - on * ny, pz = oz - on * nz;
-      const double p2 = px * px + py * py + pz * pz;
-      if (p2 != 0.0) {
-        const double scale = std::sqrt(len2 / p2);
-        ex = px * scale, ey = py * scale, ez = pz * scale;
-      }
-    }
-  }
-  const double dt = model_.config().time_step;
-  ex += vtx * dt, ey += vty * dt, ez += vtz * dt;
-  double fx = -kc.k_t * ex - kc.gamma_t * vtx, fy = -kc.k_t * ey - kc.gamma_t * vty, fz = -kc.k_t * ez - kc.gamma_t * vtz;
-  const double cap = kc.mu * f_n;
-  const double f2 = fx * fx + fy * fy + fz * fz;
-  if (f2 > cap * cap) {
-    const double scale = cap / std::sqrt(f2);
-    fx *= scale, fy *= scale, fz *= scale;
-    if (kc.k_t > 0.0) {
-      ex = -(fx + kc.gamma_t * vtx) / kc.k_t, ey = -(fy + kc.gamma_t * vty) / kc.k_t, ez = -(fz + kc.gamma_t * vtz) / kc.k_t;
-    } else {
-      ex = ey = ez = 0.0;
-    }
-  }
+  const Vec3 n{nx, ny, nz};
+  Vec3 spring = old ? contact_law::RotateSpring<Lanes>(Components(*old), n) : Vec3{0.0, 0.0, 0.0};
+  Vec3 f_t;
+  contact_law::CoulombSpring<Lanes>(kc.k_t, kc.gamma_t, kc.mu * f_n, {vtx, vty, vtz}, model_.config().time_step, &spring,
+                                    &f_t);
+  const double ex = spring.x, ey = spring.y, ez = spring.z, fx = f_t.x, fy = f_t.y, fz = f_t.z;
   const uint32_t c = sphere_owner_[s];
   double* fo = force[c].data();
   double* to = torque[c].data();
@@ -789,38 +753,12 @@ void DemWorld::PointRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torqu
     const double vrz = (vza - kj.velocity.z()) - (sx * ny - sy * nx);
     const double v_n = vrx * nx + vry * ny + vrz * nz;
     const double vtx = vrx - v_n * nx, vty = vry - v_n * ny, vtz = vrz - v_n * nz;
-    const double f_n = std::max(0.0, kc.k_n * delta - kc.gamma_n * v_n);
-    // Tangential spring: the old one rotated into the new tangent plane (length kept),
-    // plus v_t dt; Coulomb cap mu f_n.
-    double ex = 0.0, ey = 0.0, ez = 0.0;
-    if (touching[k]) {
-      const Eigen::Vector3d& old = pxi[k];
-      const double len2 = old.x() * old.x() + old.y() * old.y() + old.z() * old.z();
-      if (len2 != 0.0) {
-        const double on = old.x() * nx + old.y() * ny + old.z() * nz;
-        const double px = old.x() - on * nx, py = old.y() - on * ny, pz = old.z() - on * nz;
-        const double p2 = px * px + py * py + pz * pz;
-        if (p2 != 0.0) {
-          const double scale = std::sqrt(len2 / p2);
-          ex = px * scale, ey = py * scale, ez = pz * scale;
-        }
-      }
-    }
-    ex += vtx * dt, ey += vty * dt, ez += vtz * dt;
-    double ftx = -kc.k_t * ex - kc.gamma_t * vtx, fty = -kc.k_t * ey - kc.gamma_t * vty,
-           ftz = -kc.k_t * ez - kc.gamma_t * vtz;
-    const double cap = kc.mu * f_n;
-    const double f2 = ftx * ftx + fty * fty + ftz * ftz;
-    if (f2 > cap * cap) {
-      const double scale = cap / std::sqrt(f2);
-      ftx *= scale, fty *= scale, ftz *= scale;
-      if (kc.k_t > 0.0) {
-        ex = -(ftx + kc.gamma_t * vtx) / kc.k_t, ey = -(fty + kc.gamma_t * vty) / kc.k_t,
-        ez = -(ftz + kc.gamma_t * vtz) / kc.k_t;
-      } else {
-        ex = ey = ez = 0.0;
-      }
-    }
+    const double f_n = contact_law::LinearNormalForce<Lanes>(kc.k_n, kc.gamma_n, delta, v_n);
+    Vec3 spring = touching[k] ? contact_law::RotateSpring<Lanes>(Components(pxi[k]), {nx, ny, nz}) : Vec3{0.0, 0.0, 0.0};
+    Vec3 f_t;
+    const bool sliding =
+        contact_law::CoulombSpring<Lanes>(kc.k_t, kc.gamma_t, kc.mu * f_n, {vtx, vty, vtz}, dt, &spring, &f_t);
+    const double ex = spring.x, ey = spring.y, ez = spring.z, ftx = f_t.x, fty = f_t.y, ftz = f_t.z;
     pxi[k] = Eigen::Vector3d(ex, ey, ez);
     const double fx = f_n * nx + ftx, fy = f_n * ny + fty, fz = f_n * nz + ftz;
     // n x F_t: the moment arm of both torques.
@@ -842,7 +780,7 @@ void DemWorld::PointRow(size_t a, Eigen::Vector3d* force, Eigen::Vector3d* torqu
       TangentialResult tangential;
       tangential.k_t = kc.k_t;
       tangential.force = Eigen::Vector3d(ftx, fty, ftz);
-      tangential.sliding = f2 > cap * cap;
+      tangential.sliding = sliding;
       FusedRolling(Side(a), Side(b), dt, model_.law(), model_.Pair(sphere_material_[a], sphere_material_[b]), normal,
                    tangential, n, delta, contact_point, contact_point - hi.centre, contact_point - hj.centre, v_rel,
                    v_n, v_t, kc.m_eff, pxi[k], &out);

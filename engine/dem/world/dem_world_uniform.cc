@@ -23,6 +23,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/dem/contact/linear_coulomb_law.h"
 #include "engine/dem/world/dem_world.h"
 #include "engine/dem/world/vector_lanes.h"
 
@@ -41,6 +42,8 @@ using lanes::Store;
 using lanes::Store2;
 using lanes::V2;
 using lanes::V4;
+using lanes::V4Lanes;
+using Vec3 = contact_law::Vec3<V4Lanes>;
 
 // Touching candidates of a range of list rows, in list order, as structure of arrays: the
 // batch kernel loads four centre differences with one vector load each.
@@ -326,15 +329,8 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
     const V4 oz = Select(carried, V4{o0[2], o1[2], o2[2], o3[2]}, zero);
     const V4 nx = Load(c->nx + q), ny = Load(c->ny + q), nz = Load(c->nz + q);
     // The old spring rotated into the tangent plane, its length kept (zero stays zero).
-    const V4 len2 = ox * ox + oy * oy + oz * oz;
-    const V4 on = ox * nx + oy * ny + oz * nz;
-    const V4 px = ox - on * nx, py = oy - on * ny, pz = oz - on * nz;
-    const V4 p2 = px * px + py * py + pz * pz;
-    const M4 rotate = (len2 != zero) & (p2 != zero);
-    const V4 scale = Sqrt(Select(rotate, len2 / Select(rotate, p2, len2), zero));
-    Store(c->ex + q, Select(rotate, px * scale, zero));
-    Store(c->ey + q, Select(rotate, py * scale, zero));
-    Store(c->ez + q, Select(rotate, pz * scale, zero));
+    const Vec3 e = contact_law::RotateSpring<V4Lanes>({ox, oy, oz}, {nx, ny, nz});
+    Store(c->ex + q, e.x), Store(c->ey + q, e.y), Store(c->ez + q, e.z);
   }
   size_t n_contacts = 0;
   for (int q = 0; q < count; q += 4) {
@@ -367,25 +363,10 @@ void DemWorld::UniformBatches(CandidatePairs* c, int count, Eigen::Vector3d* for
     const V4 vrz = (viz - vjz) - (sx * ny - sy * nx);
     const V4 v_n = vrx * nx + vry * ny + vrz * nz;
     const V4 vtx = vrx - v_n * nx, vty = vry - v_n * ny, vtz = vrz - v_n * nz;
-    const V4 fn_raw = kc.k_n * delta - kc.gamma_n * v_n;
-    const V4 f_n = Select(zero < fn_raw, fn_raw, zero);  // std::max(0.0, fn_raw)
-    V4 ex = Load(c->ex + q), ey = Load(c->ey + q), ez = Load(c->ez + q);
-    ex += vtx * dt, ey += vty * dt, ez += vtz * dt;
-    V4 ftx = -kc.k_t * ex - kc.gamma_t * vtx, fty = -kc.k_t * ey - kc.gamma_t * vty, ftz = -kc.k_t * ez - kc.gamma_t * vtz;
-    const V4 cap = kc.mu * f_n;
-    const V4 f2 = ftx * ftx + fty * fty + ftz * ftz;
-    const M4 slide = f2 > cap * cap;
-    if (Any(slide)) {  // rare in a bed at rest: skip the root and the divisions otherwise
-      const V4 s2 = cap / Sqrt(Select(slide, f2, cap * cap + 1.0));
-      ftx = Select(slide, ftx * s2, ftx), fty = Select(slide, fty * s2, fty), ftz = Select(slide, ftz * s2, ftz);
-      if (kc.k_t > 0.0) {
-        ex = Select(slide, -(ftx + kc.gamma_t * vtx) / kc.k_t, ex);
-        ey = Select(slide, -(fty + kc.gamma_t * vty) / kc.k_t, ey);
-        ez = Select(slide, -(ftz + kc.gamma_t * vtz) / kc.k_t, ez);
-      } else {
-        ex = Select(slide, zero, ex), ey = Select(slide, zero, ey), ez = Select(slide, zero, ez);
-      }
-    }
+    const V4 f_n = contact_law::LinearNormalForce<V4Lanes>(kc.k_n, kc.gamma_n, delta, v_n);
+    Vec3 e{Load(c->ex + q), Load(c->ey + q), Load(c->ez + q)}, f_t;
+    contact_law::CoulombSpring<V4Lanes>(kc.k_t, kc.gamma_t, kc.mu * f_n, {vtx, vty, vtz}, dt, &e, &f_t);
+    const V4 ex = e.x, ey = e.y, ez = e.z, ftx = f_t.x, fty = f_t.y, ftz = f_t.z;
     const V4 fx = f_n * nx + ftx, fy = f_n * ny + fty, fz = f_n * nz + ftz;
     const V4 mx = ny * ftz - nz * fty, my = nz * ftx - nx * ftz, mz = nx * fty - ny * ftx;
     const V4 tix = -ai * mx, tiy = -ai * my, tiz = -ai * mz, tjx = -aj * mx, tjy = -aj * my, tjz = -aj * mz;

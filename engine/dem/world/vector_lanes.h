@@ -77,4 +77,17 @@ typedef long long M2 __attribute__((vector_size(16)));
 #endif
 }
 
+// The lane policy of the contact law (engine/dem/contact/linear_coulomb_law.h): four
+// contacts at once, the same operations per lane as ScalarLanes.
+struct V4Lanes {
+  using T = V4;
+  using M = M4;
+  // (A comparison of V4s gives a vector of long, the same bits as M4.)
+  template <class Mask>
+  [[gnu::always_inline]] static T Select(Mask mask, T a, T b) { return lanes::Select((M)mask, a, b); }
+  template <class Mask>
+  [[gnu::always_inline]] static bool Any(Mask mask) { return lanes::Any((M)mask); }
+  [[gnu::always_inline]] static T Sqrt(T x) { return lanes::Sqrt(x); }
+};
+
 }  // namespace sorter::engine::dem::lanes

@@ -3,9 +3,11 @@
 // uniform path of dem_world_uniform.cc) against the general paths on the same scene: the
 // fused clump kernel (FusedRow, taken when the model also has a clump shape, unused) and
 // the sub-model calls (ContactLaw, taken with a rolling model the fused kernels do not
-// cover, here one that gives no torque). They are
-// the same contact model written with other operations, so they agree to round-off; and
-// the point path is bit-reproducible run to run, for one and two threads.
+// cover, here one that gives no torque). All of them evaluate the one copy of the law
+// (engine/dem/contact/linear_coulomb_law.h). The point path computes the geometry with
+// other operations, so it agrees to round-off; the fused clump kernel writes the geometry
+// as the sub-models do and agrees to the bit; the point path is bit-reproducible run to
+// run, for one and two threads.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -130,6 +132,28 @@ TEST(DemPointPath, ConstantTorqueRollingMatchesTheClumpKernel) {
   ExpectClose(RunScene(s, Path::kPoint), RunScene(s, Path::kFusedClumpKernel));
 }
 
+void ExpectSameBits(const Result& a, const Result& b, const char* what) {
+  ASSERT_EQ(a.position.size(), b.position.size());
+  for (size_t k = 0; k < a.position.size(); ++k) {
+    ASSERT_EQ(a.position[k], b.position[k]) << what << ", sphere " << k;
+    ASSERT_EQ(a.velocity[k], b.velocity[k]) << what << ", sphere " << k;
+    ASSERT_EQ(a.rate[k], b.rate[k]) << what << ", sphere " << k;
+  }
+  EXPECT_GT(a.contacts, a.position.size() / 4) << "the scene must collide";
+}
+
+TEST(DemPointPath, TheFusedClumpKernelHasTheSubModelsBits) {
+  // FusedRow and FusedPlateContact evaluate the law through the same code as the sub-models
+  // (linear_coulomb_law.h) on geometry written with the same operations in the same
+  // order: not close, the same bits, for one and two shape sizes.
+  for (bool two_sizes : {false, true}) {
+    Scene s;
+    s.two_sizes = two_sizes;
+    ExpectSameBits(RunScene(s, Path::kFusedClumpKernel), RunScene(s, Path::kSubModels),
+                   two_sizes ? "two sizes" : "one size");
+  }
+}
+
 TEST(DemPointPath, TwoThreadsMatchTheGeneralLaw) {
   // The uniform path's two-thread split (per-part buffers cut at each part's farthest
   // partner, each part kicking its own clumps) against the sub-model calls, also on two
@@ -150,13 +174,7 @@ TEST(DemPointPath, SameBitsEveryRunOnOneAndTwoThreads) {
     s.spheres_per_side = 16;
     s.steps = 150;
     s.threads = threads;
-    const Result a = RunScene(s, Path::kPoint), b = RunScene(s, Path::kPoint);
-    ASSERT_EQ(a.position.size(), b.position.size());
-    for (size_t k = 0; k < a.position.size(); ++k) {
-      ASSERT_EQ(a.position[k], b.position[k]) << "threads " << threads << " sphere " << k;
-      ASSERT_EQ(a.velocity[k], b.velocity[k]) << "threads " << threads << " sphere " << k;
-      ASSERT_EQ(a.rate[k], b.rate[k]) << "threads " << threads << " sphere " << k;
-    }
+    ExpectSameBits(RunScene(s, Path::kPoint), RunScene(s, Path::kPoint), threads == 1 ? "one thread" : "two threads");
   }
 }
 
