@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/dem/contact/tangential_coulomb.h"
 #include "engine/dem/world/dem_world.h"
 #include "engine/geometry/plate.h"
 
@@ -78,10 +79,50 @@ class ListSource : public engine::dem::ClumpSource {
   std::vector<engine::dem::NewClump> clumps_;
 };
 
+// An open box of plates into c (material "W"): the floor at z = 0 and four walls of
+// `height` at x = +-hx and y = +-hy, all facing inwards.
+inline void AddOpenBox(double hx, double hy, double height, engine::dem::DemModelConfig* c) {
+  namespace geometry = engine::geometry;
+  auto add = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& u, const Eigen::Vector3d& v, double hu,
+                 double hv) {
+    geometry::WallProperties p;
+    p.id = geometry::WallId{static_cast<int>(c->walls.plates.size())};
+    p.name = "wall" + std::to_string(c->walls.plates.size());
+    p.material = std::string("W");  // (not = "W": GCC 12 -O3 warns -Wrestrict falsely on it)
+    c->walls.plates.push_back(geometry::MakePlate(centre, u, v, hu, hv, geometry::PlateSides::kOneSided, p));
+  };
+  const double hz = 0.5 * height;
+  add({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, hx, hy);     // floor, normal +z
+  add({-hx, 0, hz}, {0, 1, 0}, {0, 0, 1}, hy, hz);  // normal +x
+  add({hx, 0, hz}, {0, 0, 1}, {0, 1, 0}, hz, hy);   // normal -x
+  add({0, -hy, hz}, {0, 0, 1}, {1, 0, 0}, hz, hx);  // normal +y
+  add({0, hy, hz}, {1, 0, 0}, {0, 0, 1}, hx, hz);   // normal -y
+}
+
+// Our model's contact coefficients as LAMMPS variables for gran/hooke/history and fix
+// wall/gran (F_n = k_n delta - m* gamma_n v_n, F_t = -k_t xi, gamma_t = 0): k_n = m*
+// k_n_per_mass for the pair's m* (m_pair) and the wall's (m_wall, the body's mass), k_t =
+// k_n 2(1-nu)/(2-nu), gamma_n per unit mass; friction, the box's half widths, skin, step
+// and gravity. Used by dem_bed_driver and clump_bed_driver.
+inline void WriteLammpsContactVars(FILE* v, const engine::dem::DemModel& model, double m_pair, double m_wall,
+                                   double hx, double hy) {
+  const auto& pp = model.Pair(0, 0);
+  const auto& pw = model.Pair(0, 1);
+  const double ratio = engine::TangentialStiffnessRatio(pp.params.poisson_ratio);
+  const double kn = m_pair * pp.k_n_per_mass, kn_wall = m_wall * pw.k_n_per_mass;
+  std::fprintf(v, "variable kn equal %.17g\nvariable kt equal %.17g\nvariable gn equal %.17g\n", kn, kn * ratio,
+               pp.gamma_n_per_mass);
+  std::fprintf(v, "variable kn_wall equal %.17g\nvariable kt_wall equal %.17g\nvariable gn_wall equal %.17g\n",
+               kn_wall, kn_wall * ratio, pw.gamma_n_per_mass);
+  std::fprintf(v, "variable mu equal %.17g\nvariable hx equal %.17g\nvariable hy equal %.17g\n",
+               pp.params.sliding_friction, hx, hy);
+  std::fprintf(v, "variable skin equal %.17g\nvariable dt equal %.17g\nvariable gravity equal %.17g\n",
+               model.config().skin, model.config().time_step, -model.config().gravity.z());
+}
+
 // An empty box for spec: model and world.
 inline std::unique_ptr<Bed> EmptyBed(const BedSpec& spec, int threads) {
   namespace dem = engine::dem;
-  namespace geometry = engine::geometry;
   auto bed = std::make_unique<Bed>();
   bed->spec = spec;
   const double r = 0.5 * spec.diameter, pitch = spec.pitch * spec.diameter;
@@ -100,20 +141,7 @@ inline std::unique_ptr<Bed> EmptyBed(const BedSpec& spec, int threads) {
   c.contact_time = spec.contact_time;
   c.time_step = spec.time_step;
   c.skin = spec.skin;
-  auto add = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& u, const Eigen::Vector3d& v, double hu,
-                 double hv) {
-    geometry::WallProperties p;
-    p.id = geometry::WallId{static_cast<int>(c.walls.plates.size())};
-    p.name = "wall" + std::to_string(c.walls.plates.size());
-    p.material = std::string("W");  // (not = "W": GCC 12 -O3 warns -Wrestrict falsely on it)
-    c.walls.plates.push_back(geometry::MakePlate(centre, u, v, hu, hv, geometry::PlateSides::kOneSided, p));
-  };
-  const double hx = bed->hx, hy = bed->hy, hz = 0.5 * bed->height;
-  add({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, hx, hy);     // floor, normal +z
-  add({-hx, 0, hz}, {0, 1, 0}, {0, 0, 1}, hy, hz);  // normal +x
-  add({hx, 0, hz}, {0, 0, 1}, {0, 1, 0}, hz, hy);   // normal -x
-  add({0, -hy, hz}, {0, 0, 1}, {1, 0, 0}, hz, hx);  // normal +y
-  add({0, hy, hz}, {1, 0, 0}, {0, 0, 1}, hx, hz);   // normal -y
+  AddOpenBox(bed->hx, bed->hy, bed->height, &c);
   if (!dem::DemModel::Build(c, &bed->model).ok()) return nullptr;
   bed->world = std::make_unique<dem::DemWorld>(bed->model, threads);
   return bed;

@@ -36,7 +36,6 @@
 #include <vector>
 
 #include "bench/dem_bed.h"
-#include "engine/dem/contact/tangential_coulomb.h"
 
 namespace {
 
@@ -49,23 +48,11 @@ using sorter::bench::Bed;
 bool WriteLammps(const Bed& bed, const std::string& dir) {
   const auto& model = bed.model;
   const double m = model.config().shapes[0].mass;
-  const auto& pp = model.Pair(0, 0);
-  const auto& pw = model.Pair(0, 1);
-  const double ratio = sorter::engine::TangentialStiffnessRatio(pp.params.poisson_ratio);
-  const double kn = 0.5 * m * pp.k_n_per_mass, kn_wall = m * pw.k_n_per_mass;
   const std::string base = dir + "/bed_" + std::to_string(bed.spec.spheres());
   FILE* v = std::fopen((base + ".vars").c_str(), "w");
   if (!v) return false;
   std::fprintf(v, "# from dem_bed_driver: our model's coefficients for N = %d spheres of mass %.10g kg\n", bed.spec.spheres(), m);
-  std::fprintf(v, "variable kn equal %.17g\nvariable kt equal %.17g\nvariable gn equal %.17g\n", kn, kn * ratio,
-               pp.gamma_n_per_mass);
-  std::fprintf(v, "variable kn_wall equal %.17g\nvariable kt_wall equal %.17g\nvariable gn_wall equal %.17g\n",
-               kn_wall, kn_wall * ratio, pw.gamma_n_per_mass);
-  std::fprintf(v, "variable mu equal %.17g\nvariable hx equal %.17g\nvariable hy equal %.17g\n",
-               pp.params.sliding_friction, bed.hx, bed.hy);
-  std::fprintf(v, "variable skin equal %.17g\n", model.config().skin);
-  std::fprintf(v, "variable dt equal %.17g\nvariable gravity equal %.17g\n", model.config().time_step,
-               -model.config().gravity.z());
+  sorter::bench::WriteLammpsContactVars(v, model, 0.5 * m, m, bed.hx, bed.hy);
   std::fclose(v);
   FILE* d = std::fopen((base + ".data").c_str(), "w");
   if (!d) return false;

@@ -31,36 +31,10 @@ ROUNDS=${ROUNDS:-3}
 SPHERE_STEPS=${SPHERE_STEPS:-20000000}  # per timed run: steps = SPHERE_STEPS / N
 WORK=${WORK:-$BUILD_DIR/bench_dem_vs_lammps}
 
-# --- LAMMPS (idempotent) -------------------------------------------------------------
-if ! command -v lmp >/dev/null 2>&1; then
-  echo "== installing Debian's lammps"
-  SUDO=; [ "$(id -u)" -eq 0 ] || SUDO=sudo
-  $SUDO apt-get install -y -o DPkg::Lock::Timeout=300 lammps >/dev/null || {
-    $SUDO apt-get update -o DPkg::Lock::Timeout=300 >/dev/null
-    $SUDO apt-get install -y -o DPkg::Lock::Timeout=300 lammps >/dev/null
-  }
-fi
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
-if lmp -h | sed -n '/Installed packages/,/^$/p' | grep -qw OPENMP; then
-  LMP2=(lmp -sf omp -pk omp 2); LMP2_MODE="OpenMP (-sf omp -pk omp 2)"
-else
-  LMP2=(mpirun -np 2 lmp); LMP2_MODE="MPI (mpirun -np 2)"
-fi
-LMP_VERSION=$(lmp -h | sed -n 's/.*Simulator - \(.*\)$/\1/p' | head -1)
-
-# --- our driver ----------------------------------------------------------------------
-# DRIVER=path: time that binary as it is (no build), e.g. a copy of a Release build.
-if [ -z "${DRIVER:-}" ]; then
-  if [ ! -f "$BUILD_DIR/build.ninja" ]; then
-    cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSORTER_BUILD_BENCH=ON >/dev/null
-  fi
-  cmake --build "$BUILD_DIR" --target dem_bed_driver >/dev/null
-  DRIVER=$ROOT/$BUILD_DIR/bench/dem_bed_driver
-fi
-mkdir -p "$WORK"
-WORK=$(cd "$WORK" && pwd)
-RESULTS=$WORK/results.txt
-: >"$RESULTS"
+# --- LAMMPS (idempotent) and our driver -----------------------------------------------
+source scripts/bench_lammps_common.sh
+build_driver dem_bed_driver
+fresh_results
 
 echo "== $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg); LAMMPS $LMP_VERSION, 2 threads = $LMP2_MODE"
 echo "== ours: $DRIVER"
@@ -146,9 +120,10 @@ for round in $(seq 1 "$ROUNDS"); do
 done
 for n in "${!TO[@]}"; do echo quit >&"${TO[$n]}"; done
 
-echo "== medians over $ROUNDS rounds, M sphere-steps/s (per core = total / threads)"
 /usr/bin/python3 - "$RESULTS" <<'EOF'
 import statistics, sys
+sys.path.insert(0, "scripts")
+from bench_rate_tables import print_rate_tables
 runs, steps = {}, {}
 for line in open(sys.argv[1]):
     code, n, t, a, b = line.split()
@@ -156,22 +131,7 @@ for line in open(sys.argv[1]):
         steps.setdefault((int(n), int(t)), []).append((float(a), float(b)))
         continue
     runs.setdefault((code, int(n), int(t)), []).append(float(a) / 1e6)
-med = {k: statistics.median(v) for k, v in runs.items()}
-print(f"{'N':>6} {'thr':>3} | {'ours':>7} {'LAMMPS':>7} | {'ours/core':>9} {'LAMMPS/core':>11} | {'ours/LAMMPS':>11}")
-for n in sorted({k[1] for k in med}):
-    for t in (1, 2):
-        o, l = med.get(("ours", n, t)), med.get(("lammps", n, t))
-        if o is None or l is None:
-            continue
-        print(f"{n:>6} {t:>3} | {o:7.2f} {l:7.2f} | {o / t:9.2f} {l / t:11.2f} | {o / l:10.2f}x")
-print()
-print(f"{'N':>6} | {'ours 1->2 threads':>17} {'LAMMPS 1->2 procs':>17}")
-for n in sorted({k[1] for k in med}):
-    o1, o2 = med.get(("ours", n, 1)), med.get(("ours", n, 2))
-    l1, l2 = med.get(("lammps", n, 1)), med.get(("lammps", n, 2))
-    if None in (o1, o2, l1, l2):
-        continue
-    print(f"{n:>6} | {o2 / o1:16.2f}x {l2 / l1:16.2f}x")
+print_rate_tables(runs)
 if steps:
     # The rates above are what counts. This separates our steady step from the steps the
     # machine interrupted (and the few list rebuilds): on a shared VM a synchronised
