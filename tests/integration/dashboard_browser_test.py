@@ -177,6 +177,8 @@ def check_sorting_page(dom, results, rows, checks):
     checks.equal("activations in the summary", summary_cells.get("activations"), str(summary.activations))
     checks.equal("particles inserted in the summary", summary_cells.get("inserted"), str(summary.inserted))
 
+    check_predictions(dom, results, checks)
+
     activity = dom.by_id("nozzle-activity")
     checks.equal("nozzle log rows", activity and activity["attrs"].get("data-total-rows"), str(len(rows)))
     want = {"normal": sum(1 for r in rows if not r.narrowed and not r.blocked),
@@ -187,6 +189,32 @@ def check_sorting_page(dom, results, rows, checks):
         checks.true(f"chart {chart} is drawn", svg is not None)
         if svg:
             checks.equal(f"{chart}: commands per kind", json.loads(svg["attrs"]["data-totals"]), want)
+
+
+def fixed3(v):
+    """app.js's f3: toFixed(3) of a finite value (JavaScript rounds the exact binary value
+    half up, as in pct), an en dash otherwise."""
+    if not math.isfinite(v):
+        return "\u2013"
+    return str(decimal.Decimal(v).quantize(decimal.Decimal("0.001"), rounding=decimal.ROUND_HALF_UP))
+
+
+def check_predictions(dom, results, checks):
+    """The prediction-error table (app.js predictionErrors): a row per model of the run's
+    shadow predictions, with its counts and RMS errors as GetResults has them, and the bars."""
+    rows = results.sorting.prediction_summary
+    checks.true("the run has shadow predictions to show", len(rows) > 0)
+    for r in rows:
+        tr = [e for e in dom.find(data_model=r.model) if e["tag"] == "tr"]
+        checks.true(f"a prediction row for {r.model}", len(tr) == 1)
+        if not tr:
+            continue
+        cells = [e["text"] for e in dom.elements if e["tag"] == "td" and tr[0] in e["ancestors"]]
+        checks.equal(f"{r.model} predictions", cells[1] if len(cells) > 1 else None, str(r.predictions))
+        checks.equal(f"{r.model} with truth", cells[2] if len(cells) > 2 else None, str(r.with_truth))
+        checks.equal(f"{r.model} RMS time error", cells[4] if len(cells) > 4 else None, fixed3(r.rms_time_error_ms))
+        checks.equal(f"{r.model} RMS y error", cells[7] if len(cells) > 7 else None, fixed3(r.rms_y_error_mm))
+    checks.true("the prediction error bars are drawn", dom.by_id("prediction-bars") is not None)
 
 
 def _inside_bar(dom, el, metric):
