@@ -11,6 +11,7 @@
 #include "engine/dem/clump/mass_properties.h"
 #include "scenario/compile.h"
 #include "scenario/run_kinds.h"
+#include "scenario/scenario_validation.h"
 #include "scenario/sweep_expansion.h"
 
 namespace sorter::scenario {
@@ -400,11 +401,19 @@ Status SweepCost(const v1::Scenario& s, JobCost* out) {
     const auto key = std::make_tuple(p.belt_velocity, p.mass_flow, p.mixture_index);
     auto it = by_feed.find(key);
     if (it == by_feed.end()) {
+      // Validated as the sorting run it will be before it is priced: the sweep's own
+      // validation does not look into its points (the server expands them after the
+      // cost), and a converter does not range-check (a base with dem.time_step 0 priced
+      // to NaN sphere-steps; found by tests/fuzz).
+      const v1::Scenario child = SweepChildScenario(s, p);
+      const std::string point_name =
+          "spec.scenario.sweep: point " + std::to_string(p.index) + " (" + DescribeSweepPoint(p) + ")";
+      if (Status st = ValidateScenario(child, "spec.scenario", NoFiles()); !st.ok()) {
+        return Status::InvalidArgument(point_name + " is not a valid sorting run: " + st.message());
+      }
       CompiledScenario point;
-      if (Status st = CompileSortingRun(SweepChildScenario(s, p), NoFiles(), &point); !st.ok()) {
-        return Status::InvalidArgument("spec.scenario.sweep: point " + std::to_string(p.index) + " (" +
-                                       DescribeSweepPoint(p) + ") is not a valid sorting run: spec.scenario." +
-                                       st.message());
+      if (Status st = CompileSortingRun(child, NoFiles(), &point); !st.ok()) {
+        return Status::InvalidArgument(point_name + " is not a valid sorting run: spec.scenario." + st.message());
       }
       it = by_feed.emplace(key, CostOfRun(point.config)).first;
     }

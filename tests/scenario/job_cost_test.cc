@@ -103,6 +103,18 @@ TEST(JobCost, ASweepSumsItsPointsSortingRuns) {
   EXPECT_EQ(sweep.runs, static_cast<int64_t>(ExpandSweepPoints(s).size()));
 }
 
+// A sweep whose base would not run is refused by its price, naming the point and the field,
+// never priced to NaN: the fuzzer's find (a base with dem.time_step 0 cost NaN sphere-steps).
+TEST(JobCost, ASweepWithAnInvalidBaseIsRefusedNotPricedToNaN) {
+  v1::Scenario s = Load("study_sorting_step_check.json");
+  s.mutable_sweep()->mutable_base()->mutable_dem()->set_time_step(0.0);
+  JobCost cost;
+  const Status st = EstimateJobCost(s, &cost);
+  ASSERT_FALSE(st.ok()) << cost.ToString();
+  EXPECT_NE(st.message().find("point 0"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("dem.time_step"), std::string::npos) << st.message();
+}
+
 // The static repose's lift takes its height over lift_speed: ten times slower, about ten
 // times the lift's share of simulated time (the settle and rest times stay).
 TEST(JobCost, AStaticReposeLiftTakesItsHeightOverItsSpeed) {
