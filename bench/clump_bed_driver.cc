@@ -275,9 +275,10 @@ int main(int argc, char** argv) {
   mean_z /= static_cast<double>(world.state().size());
   std::printf(
       "RESULT clumps=%d spheres=%d templates=%zu threads=%d steps=%d seconds=%.4f cpu_percent=%.1f "
-      "sphere_steps_per_s=%.6g mean_z=%.9g ke=%.9g clump_mass=%.6g\n",
+      "sphere_steps_per_s=%.6g mean_z=%.9g ke=%.9g clump_mass=%.6g kernel=%s\n",
       n, scene.spheres, shapes.size(), threads, steps, seconds, 100.0 * cpu / seconds / threads,
-      static_cast<double>(scene.spheres) * steps / seconds, mean_z, world.KineticEnergy(), shapes[0].mass);
+      static_cast<double>(scene.spheres) * steps / seconds, mean_z, world.KineticEnergy(), shapes[0].mass,
+      dem::StepKernelName(world.kernel()));
   const dem::StepProfile& prof = world.profile();
   std::fprintf(stderr, "STAGES threads=%d", threads);
   for (size_t s = 0; s < prof.seconds.size(); ++s) {

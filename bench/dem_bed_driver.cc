@@ -131,8 +131,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("READY n=%d settle_steps=%d settle_seconds=%.1f contacts_per_sphere=%.3f\n", spec.spheres(),
-              bed->settle_steps, settle_s, static_cast<double>(bed->world->contact_count()) / spec.spheres());
+  std::printf("READY n=%d settle_steps=%d settle_seconds=%.1f contacts_per_sphere=%.3f kernel=%s\n", spec.spheres(),
+              bed->settle_steps, settle_s, static_cast<double>(bed->world->contact_count()) / spec.spheres(),
+              sorter::engine::dem::StepKernelName(bed->world->kernel()));
   std::fflush(stdout);
   std::string line;
   while (std::getline(std::cin, line)) {

@@ -39,9 +39,9 @@ run_ours() {  # n threads
   local n=$1 t=$2 line
   line=$("$DRIVER" --clumps "$n" --steps "$STEPS" --threads "$t" 2>>"$WORK/driver_$n.log" | grep '^RESULT')
   echo "ours $n $t $(field sphere_steps_per_s "$line") $(field cpu_percent "$line") $(field mean_z "$line") $(field ke "$line")" >>"$RESULTS"
-  printf '   ours   N=%-5s threads=%s  %6.2f M sphere-steps/s  (cpu %s%%)  mean z %s m, KE %s J\n' "$n" "$t" \
-    "$(awk -v r="$(field sphere_steps_per_s "$line")" 'BEGIN { print r / 1e6 }')" "$(field cpu_percent "$line")" \
-    "$(field mean_z "$line")" "$(field ke "$line")"
+  printf '   ours   N=%-5s threads=%s  %6.2f M sphere-steps/s  (cpu %s%%)  mean z %s m, KE %s J  (kernel %s)\n' \
+    "$n" "$t" "$(awk -v r="$(field sphere_steps_per_s "$line")" 'BEGIN { print r / 1e6 }')" "$(field cpu_percent "$line")" \
+    "$(field mean_z "$line")" "$(field ke "$line")" "$(field kernel "$line")"
 }
 
 run_lammps() {  # n threads

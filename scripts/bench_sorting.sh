@@ -32,7 +32,8 @@ pct = lambda c: f"{100 * float(rates[c]['rate']):.1f} %" if c in rates else "-"
 print(f"{run} g/s, {threads} threads: wall {wall:.1f} s (target <= {target} s), TNR {pct('reject')}, "
       f"TPR {pct('accept')}, {float(s['sphereStepsPerSecond']):.3g} sphere-steps/s, "
       f"peak {s.get('peakClumps', 0)} particles / {s.get('peakSpheres', 0)} spheres, "
-      f"{s.get('neighbourRebuilds', 0)} list builds in {s['steps']} steps, peak RSS {rss_mib:.0f} MiB")
+      f"{s.get('neighbourRebuilds', 0)} list builds in {s['steps']} steps, peak RSS {rss_mib:.0f} MiB, "
+      f"DEM kernel {s.get('demKernel', '?')}")
 print(f"  {'stage':<24} {'seconds':>9} {'share':>7} {'us/step':>9}")
 for row in r.get("stepProfile", []):
     per = float(row["perStepUs"])

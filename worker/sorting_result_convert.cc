@@ -50,6 +50,7 @@ v1::SortingResult ToSortingResult(const es::SortingRunResult& r) {
   p->set_peak_clumps(s.peak_clumps);
   p->set_peak_spheres(s.peak_spheres);
   p->set_neighbour_rebuilds(s.neighbour_rebuilds);
+  p->set_dem_kernel(s.dem_kernel);
   for (const es::StageTimeRow& st : r.step_profile) {
     v1::SortingStageRow* q = out.add_step_profile();
     q->set_stage(st.stage);

@@ -34,6 +34,8 @@ def main():
         assert r["rate"] >= 0.75, (cls, r)
     summary = sorting["summary"][0]
     assert int(summary["steps"]) == 200000, summary["steps"]  # 1.2 s / 6e-6 s
+    # Hertz-Mindlin is not the fused kernels' law: the run took the sub-model calls, and says so.
+    assert summary.get("demKernel") == "sub_models", summary.get("demKernel")
     with h5py.File(out, "r") as h:
         effective = json.loads(h["scenario"][()])
     models = effective["sortingRun"]["dem"]["contactModels"]

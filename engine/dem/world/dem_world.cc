@@ -126,6 +126,20 @@ DemWorld::DemWorld(const DemModel& model, int threads)
     }
   }
   uniform_ = all_point_ && fused_ && shape_kernel_.size() == 1 && !shape_kernel_[0].rolling;
+  kernel_ = uniform_                                        ? StepKernel::kUniform
+            : fused_ && all_point_ && !shape_kernel_.empty() ? StepKernel::kPointSpheres
+            : fused_                                         ? StepKernel::kFusedClumps
+                                                             : StepKernel::kSubModels;
+}
+
+const char* StepKernelName(StepKernel k) {
+  switch (k) {
+    case StepKernel::kSubModels: return "sub_models";
+    case StepKernel::kFusedClumps: return "fused_clumps";
+    case StepKernel::kPointSpheres: return "point_spheres";
+    case StepKernel::kUniform: return "uniform";
+  }
+  return "unknown";
 }
 
 void DemWorld::SetThreads(int threads) {

@@ -97,6 +97,21 @@ namespace sorter::engine::dem {
 enum class Stage { kInsert = 0, kIntegrate1, kNeighbours, kContacts, kIntegrate2, kForcing, kRemove, kControl, kCount };
 const char* StageName(Stage s);
 
+// The kernels of the step, chosen once from the model when the world is built (the essay
+// below, "Point-sphere path" and "The contact law is written once"; docs/dem-performance.md).
+// Runs, results and benchmarks name the one they took, so a benchmark shows which path it
+// measured.
+enum class StepKernel {
+  kSubModels,     // any contact models: ContactLaw's sub-model calls for every contact
+  kFusedClumps,   // linear spring-dashpot + Coulomb spring (no or constant-torque rolling),
+                  // any shapes: FusedRow, the staged integration over clumps
+  kPointSpheres,  // the same law, every shape one sphere at its centre of mass: PointRow,
+                  // the first half kick writing the contact view
+  kUniform,       // point spheres of one shape, no rolling: the state read in place, the
+                  // touching pairs four at a time in vector lanes (dem_world_uniform.cc)
+};
+const char* StepKernelName(StepKernel k);  // "sub_models", "fused_clumps", "point_spheres", "uniform"
+
 struct StepProfile {
   std::array<double, static_cast<size_t>(Stage::kCount)> seconds{};  // accumulated wall time
   long long steps = 0;
@@ -237,6 +252,7 @@ class DemWorld {
 
   const DemState& state() const { return state_; }
   const StepProfile& profile() const { return profile_; }
+  StepKernel kernel() const { return kernel_; }
   long long neighbour_rebuilds() const { return neighbours_.rebuilds(); }
   const std::vector<RemovedClump>& removed() const { return removed_; }
   double KineticEnergy() const;
@@ -356,6 +372,7 @@ class DemWorld {
   // The uniform point path (dem_world_uniform.cc): all_point_, one shape, the fused law
   // without rolling. Its stages read the state arrays themselves: no contact view.
   bool uniform_ = false;
+  StepKernel kernel_ = StepKernel::kSubModels;  // from fused_, all_point_ and uniform_, set once
   struct CandidatePairs;
   void IntegrateUniform();
   // The first half kick and drift of clumps [c0, c1); true when the Verlet filter fires.

@@ -262,18 +262,24 @@ void DemWorld::ContactStage() {
       std::fill(force, force + clumps, Eigen::Vector3d::Zero());
       std::fill(torque, torque + clumps, Eigen::Vector3d::Zero());
     }
-    if (uniform_) {
-      UniformRange(part_begin_[p], part_begin_[p + 1], wall_history_, force, torque, &scratch_[p]);
-    } else if (fused_ && all_point_ && !shape_kernel_.empty()) {
-      if (shape_kernel_.size() == 1) {
-        PointRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
-      } else {
-        PointRange<false>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
-      }
-    } else if (fused_) {
-      ContactRange<true>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
-    } else {
-      ContactRange<false>(part_begin_[p], part_begin_[p + 1], force, torque, &scratch_[p]);
+    const size_t begin = part_begin_[p], end = part_begin_[p + 1];
+    switch (kernel_) {
+      case StepKernel::kUniform:
+        UniformRange(begin, end, wall_history_, force, torque, &scratch_[p]);
+        break;
+      case StepKernel::kPointSpheres:
+        if (shape_kernel_.size() == 1) {
+          PointRange<true>(begin, end, force, torque, &scratch_[p]);
+        } else {
+          PointRange<false>(begin, end, force, torque, &scratch_[p]);
+        }
+        break;
+      case StepKernel::kFusedClumps:
+        ContactRange<true>(begin, end, force, torque, &scratch_[p]);
+        break;
+      case StepKernel::kSubModels:
+        ContactRange<false>(begin, end, force, torque, &scratch_[p]);
+        break;
     }
   };
   // Point path: the second half kick (and the remove stage's checks) of each clump as soon

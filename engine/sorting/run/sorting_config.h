@@ -275,6 +275,7 @@ struct SortingSummary {
   // Of this attempt, like the wall time (a resumed run: since the resume).
   long long peak_clumps = 0, peak_spheres = 0;  // the most in the scene at any step's end
   long long neighbour_rebuilds = 0;             // Verlet list builds
+  std::string dem_kernel;                       // the DEM step's kernel (StepKernelName)
   SortingSubsystems subsystems;
 };
 

@@ -1189,6 +1189,7 @@ void SortingRunner::Finish(double wall_seconds, SortingRunResult* out) {
   m.peak_clumps = prof.peak_clumps;
   m.peak_spheres = prof.peak_spheres;
   m.neighbour_rebuilds = world_.neighbour_rebuilds();
+  m.dem_kernel = dem::StepKernelName(world_.kernel());
   out->threads = c_.threads;
   // The step profile: the world's stages (its control stage split into the sorter's),
   // the optimisation, and what is left of the wall time.

@@ -68,6 +68,12 @@ Result RunScene(const Scene& s, Path path) {
   DemModel model;
   EXPECT_TRUE(DemModel::Build(c, &model).ok());
   DemWorld world(model, s.threads);
+  // The kernel each path stands for, as the world chose it from the model.
+  const StepKernel want = path == Path::kSubModels          ? StepKernel::kSubModels
+                          : path == Path::kFusedClumpKernel ? StepKernel::kFusedClumps
+                          : !s.two_sizes && s.rolling == 0.0 ? StepKernel::kUniform
+                                                             : StepKernel::kPointSpheres;
+  EXPECT_EQ(world.kernel(), want) << "the world took " << StepKernelName(world.kernel());
   const int n = s.spheres_per_side;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {

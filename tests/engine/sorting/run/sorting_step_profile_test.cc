@@ -58,6 +58,9 @@ TEST(SortingStepProfile, StagesInStepOrderAddUpToTheWallTime) {
   EXPECT_GE(r.summary.peak_spheres, r.summary.peak_clumps);
   EXPECT_GT(r.summary.neighbour_rebuilds, 0);
   EXPECT_LE(r.summary.neighbour_rebuilds, r.summary.steps);
+  // The library's multi-sphere clumps with the linear law: the fused clump kernel, the path
+  // scripts/bench_clumps_vs_lammps.sh measures.
+  EXPECT_EQ(r.summary.dem_kernel, "fused_clumps");
 }
 
 }  // namespace
