@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <tuple>
@@ -11,8 +12,8 @@
 #include "engine/dem/clump/mass_properties.h"
 #include "scenario/compile.h"
 #include "scenario/run_kinds.h"
-#include "scenario/scenario_validation.h"
 #include "scenario/sweep_expansion.h"
+#include "scenario/sweep_validation.h"
 
 namespace sorter::scenario {
 namespace {
@@ -393,32 +394,37 @@ AssetPolicy NoFiles() {
 }
 
 Status SweepCost(const v1::Scenario& s, JobCost* out) {
+  // Each point is checked as the sorting job it will be, by the expansion the server's
+  // sweep creation uses (ForEachSweepChild: the same message, naming the first failing
+  // point and how many fail), before it is priced: a converter does not range-check, and
+  // a base with dem.time_step 0 priced to NaN sphere-steps (found by tests/fuzz). The
+  // point limit is the server's to apply when it expands the sweep.
   // Model and valve mode do not change what a point costs the DEM, nor the seed: points
   // that differ only in those share one compiled estimate.
+  v1::JobSpec spec;
+  *spec.mutable_scenario() = s;
   std::map<std::tuple<double, double, int>, JobCost> by_feed;
   JobCost total;
-  for (const SweepPoint& p : ExpandSweepPoints(s)) {
-    const auto key = std::make_tuple(p.belt_velocity, p.mass_flow, p.mixture_index);
-    auto it = by_feed.find(key);
-    if (it == by_feed.end()) {
-      // Validated as the sorting run it will be before it is priced: the sweep's own
-      // validation does not look into its points (the server expands them after the
-      // cost), and a converter does not range-check (a base with dem.time_step 0 priced
-      // to NaN sphere-steps; found by tests/fuzz).
-      const v1::Scenario child = SweepChildScenario(s, p);
-      const std::string point_name =
-          "spec.scenario.sweep: point " + std::to_string(p.index) + " (" + DescribeSweepPoint(p) + ")";
-      if (Status st = ValidateScenario(child, "spec.scenario", NoFiles()); !st.ok()) {
-        return Status::InvalidArgument(point_name + " is not a valid sorting run: " + st.message());
-      }
-      CompiledScenario point;
-      if (Status st = CompileSortingRun(child, NoFiles(), &point); !st.ok()) {
-        return Status::InvalidArgument(point_name + " is not a valid sorting run: spec.scenario." + st.message());
-      }
-      it = by_feed.emplace(key, CostOfRun(point.config)).first;
-    }
-    total.Add(it->second);
-  }
+  Status compiled = Status::Ok();
+  const Status valid = ForEachSweepChild(
+      spec, std::numeric_limits<int>::max(), [&](const SweepPoint& p, const v1::JobSpec& child) {
+        if (!compiled.ok()) return;
+        const auto key = std::make_tuple(p.belt_velocity, p.mass_flow, p.mixture_index);
+        auto it = by_feed.find(key);
+        if (it == by_feed.end()) {
+          CompiledScenario point;
+          if (Status st = CompileSortingRun(child.scenario(), NoFiles(), &point); !st.ok()) {
+            compiled = Status::InvalidArgument("spec.scenario.sweep: point " + std::to_string(p.index) + " (" +
+                                               DescribeSweepPoint(p) + ") is not a valid sorting run: spec.scenario." +
+                                               st.message());
+            return;
+          }
+          it = by_feed.emplace(key, CostOfRun(point.config)).first;
+        }
+        total.Add(it->second);
+      });
+  if (!valid.ok()) return valid;
+  if (!compiled.ok()) return compiled;
   *out = total;
   return Status::Ok();
 }
