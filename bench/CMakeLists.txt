@@ -10,7 +10,7 @@ add_executable(dem_bed_driver dem_bed_driver.cc)
 target_link_libraries(dem_bed_driver PRIVATE sorter_dem_world)
 # Our side of scripts/bench_clumps_vs_lammps.sh (the library's clumps against fix rigid/small).
 add_executable(clump_bed_driver clump_bed_driver.cc)
-target_link_libraries(clump_bed_driver PRIVATE sorter_dem_world sorter_dem_clump)
+target_link_libraries(clump_bed_driver PRIVATE sorter_dem_world sorter_dem_clump sorter_dem_transport)
 
 # What leaving out unused subsystems saves: a never-firing sorting run with and without
 # pruning, and the grid air field such a run no longer reads.

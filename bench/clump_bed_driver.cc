@@ -37,6 +37,7 @@
 
 #include "bench/dem_bed.h"
 #include "engine/dem/clump/clump_library_io.h"
+#include "engine/dem/transport/clump_shapes.h"
 
 namespace {
 
@@ -87,12 +88,6 @@ dem::ClumpShape SummedSphereShape(const ClumpTemplate& t, double scale, double d
   return shape;
 }
 
-double BoundingRadius(const dem::ClumpShape& s) {
-  double r = 0.0;
-  for (size_t k = 0; k < s.radii.size(); ++k) r = std::max(r, s.offsets[k].norm() + s.radii[k]);
-  return r;
-}
-
 // The --templates clumps of 4 to 10 spheres nearest the median mass, scaled to it.
 std::vector<dem::ClumpShape> PickShapes(const sorter::engine::ClumpLibrary& library, int count) {
   std::vector<const ClumpTemplate*> candidates;
@@ -129,7 +124,7 @@ struct Scene {
 // rest with a random template and orientation.
 bool BuildScene(const std::vector<dem::ClumpShape>& shapes, int n, Scene* scene) {
   double bound = 0.0;
-  for (const auto& s : shapes) bound = std::max(bound, BoundingRadius(s));
+  for (const auto& s : shapes) bound = std::max(bound, dem::BoundingRadius(s));
   const double pitch = 2.0 * bound * kLatticeGap;
   const int a = static_cast<int>(std::ceil(std::sqrt(n / 10.0)));
   const int layers = (n + a * a - 1) / (a * a);
@@ -174,7 +169,7 @@ bool WriteLammps(const Scene& scene, double density, const std::string& dir, int
   const auto& model = scene.model;
   const double mass = model.config().shapes[0].mass;
   double bound = 0.0;
-  for (const auto& s : model.config().shapes) bound = std::max(bound, BoundingRadius(s));
+  for (const auto& s : model.config().shapes) bound = std::max(bound, dem::BoundingRadius(s));
   const std::string base = dir + "/clumps_" + std::to_string(n);
   FILE* v = std::fopen((base + ".vars").c_str(), "w");
   if (!v) return false;

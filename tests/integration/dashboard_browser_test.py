@@ -108,13 +108,18 @@ class Checks:
             self.failures.append(what)
 
 
+def js_fixed(v, digits):
+    """JavaScript's v.toFixed(digits): it rounds the exact binary value half up
+    (81.25 -> "81.3"), where Python's format rounds half to even ("81.2"); Decimal
+    reproduces JavaScript's rule."""
+    return str(decimal.Decimal(v).quantize(decimal.Decimal(1).scaleb(-digits), rounding=decimal.ROUND_HALF_UP))
+
+
 def pct(v):
-    """The dashboard's percentage format (app.js pct: (100 * v).toFixed(1) + " %").
-    toFixed rounds the exact binary value half up (81.25 -> "81.3"), where Python's
-    format rounds half to even ("81.2"): Decimal reproduces JavaScript's rule."""
+    """The dashboard's percentage format (app.js pct: (100 * v).toFixed(1) + " %")."""
     if not math.isfinite(v):
         return "n/a"
-    return str(decimal.Decimal(100 * v).quantize(decimal.Decimal("0.1"), rounding=decimal.ROUND_HALF_UP)) + " %"
+    return js_fixed(100 * v, 1) + " %"
 
 
 def as_float(text):
@@ -192,11 +197,8 @@ def check_sorting_page(dom, results, rows, checks):
 
 
 def fixed3(v):
-    """app.js's f3: toFixed(3) of a finite value (JavaScript rounds the exact binary value
-    half up, as in pct), an en dash otherwise."""
-    if not math.isfinite(v):
-        return "\u2013"
-    return str(decimal.Decimal(v).quantize(decimal.Decimal("0.001"), rounding=decimal.ROUND_HALF_UP))
+    """app.js's f3: toFixed(3) of a finite value, an en dash otherwise."""
+    return js_fixed(v, 3) if math.isfinite(v) else "\u2013"
 
 
 def check_predictions(dom, results, checks):
